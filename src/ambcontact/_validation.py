@@ -1,0 +1,125 @@
+"""Field checks shared by the frozen parameter types of :mod:`ambcontact.model`.
+
+Each dataclass field declares its check and unit in its metadata; the
+:class:`Validated` mixin runs them all when an instance is built, so an
+invalid object can never exist.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Callable
+from typing import Any, ClassVar
+
+from .errors import ParameterError
+
+Check = Callable[[str, Any], None]
+
+
+def _is_real(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _real(path: str, value: Any, unit: str, lo: float, hi: float,
+          lo_open: bool, hi_open: bool, what: str) -> None:
+    ok = _is_real(value) and math.isfinite(value)
+    if ok:
+        ok = (value > lo if lo_open else value >= lo) and (value < hi if hi_open else value <= hi)
+    if not ok:
+        raise ParameterError(path, value, f"{what}{f' ({unit})' if unit else ''}")
+
+
+def positive(unit: str = "") -> Check:
+    """A finite number > 0."""
+    return lambda p, v: _real(p, v, unit, 0.0, math.inf, True, True, "a finite number > 0")
+
+
+def nonnegative(unit: str = "") -> Check:
+    """A finite number >= 0."""
+    return lambda p, v: _real(p, v, unit, 0.0, math.inf, False, True, "a finite number >= 0")
+
+
+def finite(unit: str = "") -> Check:
+    """Any finite number."""
+    return lambda p, v: _real(p, v, unit, -math.inf, math.inf, True, True, "a finite number")
+
+
+def between(lo: float, hi: float, unit: str = "", *, lo_open: bool = False,
+            hi_open: bool = False) -> Check:
+    """A finite number in the interval [lo, hi] (ends open on request)."""
+    left = "(" if lo_open else "["
+    right = ")" if hi_open else "]"
+    text = f"a finite number in {left}{lo:g}, {hi:g}{right}"
+    return lambda p, v: _real(p, v, unit, lo, hi, lo_open, hi_open, text)
+
+
+def one_of(*choices: str) -> Check:
+    """One of the given strings."""
+    def check(path: str, value: Any) -> None:
+        if value not in choices:
+            raise ParameterError(path, value, "one of " + ", ".join(repr(c) for c in choices))
+    return check
+
+
+def boolean() -> Check:
+    """True or False."""
+    def check(path: str, value: Any) -> None:
+        if not isinstance(value, bool):
+            raise ParameterError(path, value, "true or false")
+    return check
+
+
+def point(unit: str = "") -> Check:
+    """A pair (x, y) of finite numbers."""
+    def check(path: str, value: Any) -> None:
+        ok = isinstance(value, (tuple, list)) and len(value) == 2
+        if ok:
+            ok = all(_is_real(c) and math.isfinite(c) for c in value)
+        if not ok:
+            raise ParameterError(path, value, f"a pair [x, y] of finite numbers ({unit})")
+    return check
+
+
+def param(default: Any, check: Check, doc: str, unit: str = "") -> Any:
+    """A dataclass field carrying its check, unit and one-line description."""
+    return dataclasses.field(default=default,
+                             metadata={"check": check, "unit": unit, "doc": doc})
+
+
+class Validated:
+    """Mixin: run every field's check after ``__init__``.
+
+    Subclasses set ``section`` to the name used in error messages and
+    scenario files (``"rotor"``, ``"tdb"``, ...).
+    """
+
+    section: ClassVar[str] = ""
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):  # type: ignore[arg-type]
+            check = f.metadata.get("check")
+            value = getattr(self, f.name)
+            if isinstance(value, list) and f.metadata.get("check") is not None:
+                # Lists arrive from TOML; store tuples so instances stay hashable.
+                object.__setattr__(self, f.name, tuple(value))
+                value = tuple(value)
+            if check is not None:
+                check(f"{self.section}.{f.name}", value)
+            if _is_real(value) and not isinstance(value, float) and f.metadata.get("unit"):
+                object.__setattr__(self, f.name, float(value))
+        self._check_consistency()
+
+    def _check_consistency(self) -> None:
+        """Cross-field checks; overridden where a type has any."""
+
+    def replace(self, **changes: Any) -> Any:
+        """A copy with some fields changed, validated again.
+
+        Examples
+        --------
+        >>> from ambcontact.model import Rotor
+        >>> Rotor().replace(speed=1200.0).speed
+        1200.0
+        """
+        return dataclasses.replace(self, **changes)  # type: ignore[type-var]

@@ -1,0 +1,445 @@
+"""Compiled adaptive DOP853 integrator with contact events and breakpoints.
+
+The scheme is Dormand and Prince's explicit Runge-Kutta method of order 8
+with the 5th/3rd-order error estimate and the 7th-order dense output
+(Hairer, Norsett and Wanner, *Solving ODEs I*, II.10), with the
+coefficients of :mod:`scipy.integrate` (the same algorithm scipy's
+``DOP853`` runs, compiled here with numba and driven by the compiled
+right-hand side :func:`ambcontact.physics.rhs.rhs`).
+
+Beyond a textbook integrator it
+
+* locates every sign change of the penetration ``|z - zB| - c_r``
+  (contact onset and loss) by Illinois iteration on the step size, each
+  trial being a full Runge-Kutta step, so that no step integrates across
+  the kink of the contact force and the event time is accurate to a
+  penetration of ``1e-2 rtol c_r``;
+* rejects a step whose intermediate stages see a contact that its end
+  points do not (a grazing touch shorter than a step);
+* stops exactly on breakpoints (input steps and ramp ends) and restarts
+  the right-hand side in the new segment;
+* reports failure (step limit, step-size underflow, non-finite state) as
+  a status code with the time it happened, instead of raising or looping.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+from scipy.integrate._ivp import dop853_coefficients as _dop
+
+from .physics import layout as L
+from .physics.rhs import evaluate, rhs, rhs_at, spin_phasor
+
+N_STAGES = _dop.N_STAGES  # 12
+A = np.ascontiguousarray(_dop.A[:N_STAGES, :N_STAGES])
+B = np.ascontiguousarray(_dop.B)
+C = np.ascontiguousarray(_dop.C[:N_STAGES])
+E3 = np.ascontiguousarray(_dop.E3)
+E5 = np.ascontiguousarray(_dop.E5)
+D = np.ascontiguousarray(_dop.D)
+A_EXTRA = np.ascontiguousarray(_dop.A[N_STAGES + 1:])
+C_EXTRA = np.ascontiguousarray(_dop.C[N_STAGES + 1:])
+N_EXT = _dop.N_STAGES_EXTENDED  # 16
+N_DENSE = _dop.INTERPOLATOR_POWER  # 7
+
+_JIT = {"cache": True, "error_model": "numpy"}
+# The stepping core allocates nothing, so it is compiled without numba's
+# reference counting: with it, every array passed between the inlined
+# kernels costs atomic increments in the innermost loop (measured: 3x).
+_CORE = {**_JIT, "_nrt": False}
+
+SAFETY = 0.9
+MIN_FACTOR = 0.2
+MAX_FACTOR = 10.0
+ERROR_EXPONENT = -1.0 / 8.0
+MAX_GRAZING_REJECTIONS = 30
+
+# status codes (see ambcontact.result.Status)
+ST_SUCCESS = 0
+ST_MAX_STEPS = 1
+ST_STEP_UNDERFLOW = 2
+ST_NON_FINITE = 3
+ST_EVENTS_FULL = 4  # internal: the caller grows the event arrays
+
+# event kinds
+EV_ONSET = 1
+EV_LOSS = -1
+
+
+@njit(inline="always", **_JIT)
+def _stage(K, s, t, c0, s0, y, h, a, c, p, ip, ystage, kbuf):
+    """Stage ``s``: ``K[s] = f(t + c h, y + h sum_k a[k] K[k])``; returns its penetration.
+
+    ``c0, s0 = cos, sin(Omega t)`` at the start of the step.
+    """
+    n = y.size
+    for j in range(n):
+        acc = 0.0
+        for k in range(s):
+            acc += a[k] * K[k, j]
+        ystage[j] = y[j] + h * acc
+    cs, ss = spin_phasor(c0, s0, p[L.P_SPEED] * c * h)
+    delta = rhs_at(t + c * h, cs, ss, ystage, p, ip, kbuf)
+    for j in range(n):
+        K[s, j] = kbuf[j]
+    return delta
+
+
+@njit(inline="always", **_JIT)
+def _rk_step(t, y, f, h, p, ip, K, y_new, ystage, kbuf, in_contact):
+    """One DOP853 step of size ``h``; fills ``K`` and ``y_new``.
+
+    Returns ``(other_side, penetration, normal_force)``: whether an
+    intermediate stage saw the other side of the contact boundary, and
+    the contact state at the end of the step (from its FSAL evaluation).
+    """
+    n = y.size
+    for j in range(n):
+        K[0, j] = f[j]
+    other_side = False
+    c0, s0 = math.cos(p[L.P_SPEED] * t), math.sin(p[L.P_SPEED] * t)
+    for s in range(1, N_STAGES):
+        delta = _stage(K, s, t, c0, s0, y, h, A[s], C[s], p, ip, ystage, kbuf)
+        if (delta > 0.0) != in_contact:
+            other_side = True
+    for j in range(n):
+        acc = 0.0
+        for k in range(N_STAGES):
+            acc += B[k] * K[k, j]
+        y_new[j] = y[j] + h * acc
+    cs, ss = spin_phasor(c0, s0, p[L.P_SPEED] * h)
+    end = evaluate(t + h, cs, ss, y_new, p, ip, kbuf)
+    for j in range(n):
+        K[N_STAGES, j] = kbuf[j]
+    return other_side, end[L.D_PENETRATION], end[L.D_NORMAL_FORCE]
+
+
+@njit(inline="always", **_JIT)
+def _error_norm(K, h, y, y_new, rtol, atol):
+    """DOP853's combined 5th/3rd-order error norm (scipy's formula)."""
+    n = y.size
+    err5 = 0.0
+    err3 = 0.0
+    for j in range(n):
+        scale = atol[j] + rtol * max(abs(y[j]), abs(y_new[j]))
+        e5 = 0.0
+        e3 = 0.0
+        for k in range(N_STAGES + 1):
+            e5 += E5[k] * K[k, j]
+            e3 += E3[k] * K[k, j]
+        err5 += (e5 / scale) ** 2
+        err3 += (e3 / scale) ** 2
+    if err5 == 0.0 and err3 == 0.0:
+        return 0.0
+    return abs(h) * err5 / np.sqrt((err5 + 0.01 * err3) * n)
+
+
+@njit(inline="always", **_JIT)
+def _dense_coefficients(t, y, y_new, h, p, ip, K, F, ystage, kbuf):
+    """The 7 coefficient rows of the dense output of the step just taken."""
+    n = y.size
+    c0, s0 = math.cos(p[L.P_SPEED] * t), math.sin(p[L.P_SPEED] * t)
+    for s in range(N_STAGES + 1, N_EXT):
+        i = s - N_STAGES - 1
+        _stage(K, s, t, c0, s0, y, h, A_EXTRA[i], C_EXTRA[i], p, ip, ystage, kbuf)
+    for j in range(n):
+        dy = y_new[j] - y[j]
+        F[0, j] = dy
+        F[1, j] = h * K[0, j] - dy
+        F[2, j] = 2.0 * dy - h * (K[N_STAGES, j] + K[0, j])
+        for r in range(4):
+            acc = 0.0
+            for k in range(N_EXT):
+                acc += D[r, k] * K[k, j]
+            F[3 + r, j] = h * acc
+
+
+@njit(inline="always", **_JIT)
+def _dense_eval(F, y, x, out, row):
+    """Evaluate the dense output at the fraction ``x`` of the step into ``out[row]``."""
+    n = y.size
+    for j in range(n):
+        acc = 0.0
+        for i in range(N_DENSE):
+            acc += F[N_DENSE - 1 - i, j]
+            if i % 2 == 0:
+                acc *= x
+            else:
+                acc *= 1.0 - x
+        out[row, j] = acc + y[j]
+
+
+@njit(inline="always", **_JIT)
+def _locate_event(t, y, f, h, p, ip, K, y_new, ystage, kbuf, in_contact, q_start, q_end,
+                  event_tol):
+    """Shorten the step to the contact boundary; returns ``(h, penetration, normal force)``.
+
+    ``q`` is the penetration signed so that the boundary is crossed when
+    ``q > 0``. On return ``K`` and ``y_new`` hold the step to the far side
+    of the boundary, within ``event_tol`` of it.
+    """
+    sign = -1.0 if in_contact else 1.0
+    a, qa = 0.0, q_start
+    b, qb = h, q_end
+    side = 0
+    for _ in range(100):
+        if qb <= event_tol or (b - a) <= 4e-16 * max(abs(t), abs(h)):
+            break
+        hm = (a * qb - b * qa) / (qb - qa)
+        if not (a < hm < b):
+            hm = 0.5 * (a + b)
+        qm = sign * _rk_step(t, y, f, hm, p, ip, K, y_new, ystage, kbuf, in_contact)[1]
+        if qm > 0.0:
+            b, qb = hm, qm
+            if side == 1:
+                qa *= 0.5
+            side = 1
+        else:
+            a, qa = hm, qm
+            if side == -1:
+                qb *= 0.5
+            side = -1
+    _, delta, fn = _rk_step(t, y, f, b, p, ip, K, y_new, ystage, kbuf, in_contact)
+    return b, delta, fn
+
+
+@njit(inline="always", **_JIT)
+def _all_finite(v):
+    for x in v:
+        if not np.isfinite(x):
+            return False
+    return True
+
+
+@njit(**_JIT)
+def _grow(arr):
+    out = np.empty(2 * arr.size, dtype=arr.dtype)
+    out[: arr.size] = arr
+    return out
+
+
+@njit(**_JIT)
+def initial_step(t, y, p, ip, rtol, atol, max_step):
+    """A starting step size (Hairer's algorithm, as in scipy's ``select_initial_step``)."""
+    n = y.size
+    f0 = np.empty(n)
+    rhs(t, y, p, ip, f0)
+    d0 = 0.0
+    d1 = 0.0
+    for j in range(n):
+        scale = atol[j] + rtol * abs(y[j])
+        d0 += (y[j] / scale) ** 2
+        d1 += (f0[j] / scale) ** 2
+    d0 = np.sqrt(d0 / n)
+    d1 = np.sqrt(d1 / n)
+    h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+    h0 = min(h0, max_step)
+    y1 = y + h0 * f0
+    f1 = np.empty(n)
+    rhs(t + h0, y1, p, ip, f1)
+    d2 = 0.0
+    for j in range(n):
+        scale = atol[j] + rtol * abs(y[j])
+        d2 += ((f1[j] - f0[j]) / scale) ** 2
+    d2 = np.sqrt(d2 / n) / h0
+    if d1 <= 1e-15 and d2 <= 1e-15:
+        h1 = max(1e-6, h0 * 1e-3)
+    else:
+        h1 = (0.01 / max(d1, d2)) ** (1.0 / 8.0)
+    return min(100.0 * h0, h1, max_step)
+
+
+@njit(**_CORE)
+def _march(t, t_end, y, f, delta, h, in_contact, peak, p, ip, rtol, atol, max_step, max_steps,
+           t_out, i_out, y_out, breakpoints, i_bp, ev_time, ev_kind, ev_peak, n_events,
+           K, F, y_new, ystage, kbuf, counters):
+    """The stepping loop: advance ``(t, y, f)`` in place until ``t_end`` or a stop.
+
+    Compiled without numba's reference counting (nothing here allocates),
+    which keeps array views out of the hot loop. Returns ``(status, t,
+    penetration, h, in_contact, peak, i_out, i_bp, n_events)``; ``ST_EVENTS_FULL`` asks
+    the caller for larger event arrays. ``counters`` accumulates
+    ``[steps, rejected, rhs evaluations]``.
+    """
+    n = y.size
+    status = ST_SUCCESS
+    event_tol = 1e-2 * rtol * p[L.P_CLEARANCE]
+    while t < t_end:
+        if counters[0] >= max_steps:
+            status = ST_MAX_STEPS
+            break
+        if n_events >= ev_time.size:
+            status = ST_EVENTS_FULL
+            break
+        t_stop = t_end
+        if i_bp < breakpoints.size and breakpoints[i_bp] < t_stop:
+            t_stop = breakpoints[i_bp]
+        min_step = 10.0 * abs(np.nextafter(t, np.inf) - t)
+        sign = -1.0 if in_contact else 1.0
+        q_start = min(sign * delta, 0.0)
+        grazing = 0
+        rejected = False
+        non_finite = False
+        h_next = h
+        while True:
+            if h < min_step:
+                status = ST_NON_FINITE if non_finite else ST_STEP_UNDERFLOW
+                break
+            h_try = min(h, t_stop - t)
+            to_stop = h_try == t_stop - t
+            other, delta_new, fn_new = _rk_step(t, y, f, h_try, p, ip, K, y_new, ystage, kbuf,
+                                                in_contact)
+            counters[2] += N_STAGES
+            q_end = sign * delta_new
+            event = q_end > 0.0
+            if event:
+                h_try, delta_new, fn_new = _locate_event(t, y, f, h_try, p, ip, K, y_new, ystage,
+                                                         kbuf, in_contact, q_start, q_end,
+                                                         event_tol)
+                to_stop = False
+                counters[2] += 2 * N_STAGES
+            elif other and grazing < MAX_GRAZING_REJECTIONS:
+                # a stage touched the other side of the boundary: shorten until an end sees it
+                grazing += 1
+                counters[1] += 1
+                h = 0.5 * h_try
+                continue
+            if not _all_finite(y_new):
+                non_finite = True
+                counters[1] += 1
+                rejected = True
+                h = 0.25 * h_try
+                continue
+            err = _error_norm(K, h_try, y, y_new, rtol, atol)
+            if err < 1.0:
+                factor = MAX_FACTOR if err == 0.0 else min(MAX_FACTOR,
+                                                           SAFETY * err ** ERROR_EXPONENT)
+                if rejected:
+                    factor = min(factor, 1.0)
+                h_next = h_try * factor
+                if h_try < h and not rejected:
+                    # a step cut short by a breakpoint or an event says nothing against h
+                    h_next = max(h_next, h)
+                break
+            counters[1] += 1
+            rejected = True
+            h = h_try * max(MIN_FACTOR, SAFETY * err ** ERROR_EXPONENT)
+        if status != ST_SUCCESS:
+            break
+        counters[0] += 1
+        t_new = t_stop if to_stop else t + h_try
+        # dense output for the samples inside this step
+        if i_out < t_out.size and t_out[i_out] <= t_new:
+            _dense_coefficients(t, y, y_new, h_try, p, ip, K, F, ystage, kbuf)
+            counters[2] += N_EXT - N_STAGES - 1
+            while i_out < t_out.size and t_out[i_out] <= t_new:
+                _dense_eval(F, y, (t_out[i_out] - t) / h_try, y_out, i_out)
+                i_out += 1
+        t = t_new
+        delta = delta_new
+        for j in range(n):
+            y[j] = y_new[j]
+            f[j] = K[N_STAGES, j]
+        if in_contact:
+            peak = max(peak, fn_new)
+        if event:
+            ev_time[n_events] = t
+            ev_kind[n_events] = EV_LOSS if in_contact else EV_ONSET
+            ev_peak[n_events] = peak
+            n_events += 1
+            in_contact = not in_contact
+            peak = 0.0
+        if to_stop and t < t_end:
+            # a breakpoint: a new smooth segment switches the step inputs; restart f there
+            while i_bp < breakpoints.size and breakpoints[i_bp] <= t:
+                i_bp += 1
+            p[L.P_SEGMENT_START] = t
+            delta = rhs(t, y, p, ip, f)
+            counters[2] += 1
+        h = min(h_next, max_step)
+    return status, t, delta, h, in_contact, peak, i_out, i_bp, n_events
+
+
+@njit(**_JIT)
+def integrate(t0, t_end, y0, h, in_contact, peak, p, ip, rtol, atol, max_step, max_steps,
+              t_out, breakpoints):
+    """Integrate from ``t0`` to ``t_end``; sample the state at the times ``t_out``.
+
+    Parameters
+    ----------
+    t0, t_end : float
+        Start and end time (s).
+    y0 : ndarray
+        State at ``t0``.
+    h : float
+        First trial step (s); the last accepted proposal is returned so
+        that a run split into segments continues seamlessly.
+    in_contact : bool
+        Contact state at ``t0`` (decides which side of an exact zero of
+        the penetration the run starts on).
+    peak : float
+        Peak normal force of the contact episode under way at ``t0``.
+    p, ip : ndarray
+        Packed float and integer parameters (``p[P_SEGMENT_START]`` is
+        written here).
+    rtol : float
+        Relative tolerance.
+    atol : ndarray
+        Absolute tolerance of each state.
+    max_step : float
+        Largest step allowed (s).
+    max_steps : int
+        Step limit of this call.
+    t_out : ndarray
+        Increasing output times in ``[t0, t_end]``.
+    breakpoints : ndarray
+        Increasing times where an input is not smooth.
+
+    Returns
+    -------
+    tuple
+        ``(status, t, y, h, in_contact, peak, y_out, n_out, ev_time,
+        ev_kind, ev_peak, n_events, n_steps, n_rejected, n_rhs)``.
+    """
+    n = y0.size
+    y = y0.copy()
+    f = np.empty(n)
+    K = np.empty((N_EXT, n))
+    F = np.empty((N_DENSE, n))
+    y_new = np.empty(n)
+    ystage = np.empty(n)
+    kbuf = np.empty(n)
+    y_out = np.full((t_out.size, n), np.nan)
+    ev_time = np.empty(64)
+    ev_kind = np.empty(64, dtype=np.int64)
+    ev_peak = np.empty(64)
+    counters = np.zeros(3, dtype=np.int64)
+    i_out = 0
+    while i_out < t_out.size and t_out[i_out] <= t0:
+        y_out[i_out, :] = y
+        i_out += 1
+    i_bp = 0
+    while i_bp < breakpoints.size and breakpoints[i_bp] <= t0:
+        i_bp += 1
+    p[L.P_SEGMENT_START] = t0
+    delta = rhs(t0, y, p, ip, f)
+    counters[2] += 1
+    t = t0
+    h = min(h, max_step)
+    n_events = 0
+    while True:
+        status, t, delta, h, in_contact, peak, i_out, i_bp, n_events = _march(
+            t, t_end, y, f, delta, h, in_contact, peak, p, ip, rtol, atol, max_step, max_steps,
+            t_out, i_out, y_out, breakpoints, i_bp, ev_time, ev_kind, ev_peak, n_events,
+            K, F, y_new, ystage, kbuf, counters)
+        if status != ST_EVENTS_FULL:
+            break
+        ev_time = _grow(ev_time)
+        ev_kind = _grow(ev_kind)
+        ev_peak = _grow(ev_peak)
+    return (status, t, y, h, in_contact, peak, y_out, i_out, ev_time[:n_events],
+            ev_kind[:n_events], ev_peak[:n_events], n_events, counters[0], counters[1],
+            counters[2])

@@ -1,0 +1,149 @@
+"""Run a scenario through the compiled integrator and collect a :class:`Result`.
+
+>>> from ambcontact import presets, simulate
+>>> case = presets.paper("fig3")
+>>> result = simulate(case)
+>>> result.status.ok, result.in_contact_at_end
+(True, False)
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from . import integrator
+from .model import Scenario
+from .packing import Packed, pack
+from .physics import layout as L
+from .physics.rhs import diagnostics, penetration_of
+from .result import ContactEpisode, Result, SolverStats, Status
+
+
+def output_times(scenario: Scenario) -> np.ndarray:
+    """Uniform output grid from 0 to ``t_end`` (inclusive where it falls on the grid)."""
+    dt = 2.0 * math.pi / scenario.system.rotor.speed / scenario.solver.samples_per_revolution
+    n = int(math.floor(scenario.solver.t_end / dt * (1 + 1e-12))) + 1
+    return np.arange(n) * dt
+
+
+def _episodes(ev_time: np.ndarray, ev_kind: np.ndarray, ev_peak: np.ndarray,
+              started_in_contact: bool, in_contact_at_end: bool, final_peak: float
+              ) -> tuple[ContactEpisode, ...]:
+    """Pair onset and loss events into episodes."""
+    episodes = []
+    start = 0.0 if started_in_contact else None
+    for t, kind, peak in zip(ev_time, ev_kind, ev_peak, strict=True):
+        if kind == integrator.EV_ONSET:
+            start = float(t)
+        elif start is not None:
+            episodes.append(ContactEpisode(start, float(t), float(peak)))
+            start = None
+    if in_contact_at_end and start is not None:
+        episodes.append(ContactEpisode(start, None, float(final_peak)))
+    return tuple(episodes)
+
+
+def _run_segments(packed: Packed, scenario: Scenario, t_out: np.ndarray, progress) -> dict:
+    """Integrate in segments (one per progress tick) and concatenate."""
+    p = packed.p.copy()
+    y = packed.y0.copy()
+    t = 0.0
+    in_contact = bool(penetration_of(0.0, y, p, packed.ip) > 0.0)
+    started_in_contact = in_contact
+    peak = 0.0
+    rtol = scenario.solver.rtol
+    h = integrator.initial_step(0.0, y, p, packed.ip, rtol, packed.atol, packed.max_step)
+    t_end = scenario.solver.t_end
+    n_seg = 1 if progress is None else max(1, min(200, int(t_end / (20 * (t_out[1] - t_out[0])))))
+    edges = np.linspace(0.0, t_end, n_seg + 1)
+    ys, evs = [], []
+    totals = np.zeros(3, dtype=np.int64)
+    status = integrator.ST_SUCCESS
+    for k in range(n_seg):
+        lo = np.searchsorted(t_out, edges[k], side="left" if k == 0 else "right")
+        hi = np.searchsorted(t_out, edges[k + 1], side="right")
+        steps_left = scenario.solver.max_steps - int(totals[0])
+        out = integrator.integrate(t, edges[k + 1], y, h, in_contact, peak, p, packed.ip, rtol,
+                                   packed.atol, packed.max_step, steps_left, t_out[lo:hi],
+                                   packed.breakpoints)
+        (status, t, y, h, in_contact, peak, y_out, _, ev_t, ev_k, ev_p, _,
+         n_steps, n_rej, n_rhs) = out
+        ys.append(y_out)
+        evs.append((ev_t, ev_k, ev_p))
+        totals += (n_steps, n_rej, n_rhs)
+        if progress is not None:
+            progress(t / t_end)
+        if status != integrator.ST_SUCCESS:
+            break
+    y_all = np.full((t_out.size, packed.n_states), np.nan)
+    done = np.concatenate(ys) if ys else np.empty((0, packed.n_states))
+    y_all[: done.shape[0]] = done
+    ev_time = np.concatenate([e[0] for e in evs])
+    ev_kind = np.concatenate([e[1] for e in evs])
+    ev_peak = np.concatenate([e[2] for e in evs])
+    return dict(status=status, t_final=t, y_final=y, y_out=y_all, in_contact=in_contact,
+                peak=peak, ev_time=ev_time, ev_kind=ev_kind, ev_peak=ev_peak,
+                started_in_contact=started_in_contact, totals=totals)
+
+
+def simulate(scenario: Scenario, *, progress=None) -> Result:
+    """Simulate ``scenario`` and return its :class:`~ambcontact.result.Result`.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The system, initial state, inputs and solver settings.
+    progress : callable, optional
+        Called with the fraction done (0 to 1) as the run proceeds; the run
+        is then split into segments (same answer to within the tolerance).
+
+    Returns
+    -------
+    Result
+        Its ``status`` says whether the end time was reached; samples
+        after a failure are NaN.
+    """
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"simulate() takes a Scenario, not {type(scenario).__name__}")
+    packed = pack(scenario)
+    t_out = output_times(scenario)
+    start = time.perf_counter()
+    run = _run_segments(packed, scenario, t_out, progress)
+    wall = time.perf_counter() - start
+    return _collect(scenario, packed, t_out, run, wall)
+
+
+def _collect(scenario: Scenario, packed: Packed, t_out: np.ndarray, run: dict,
+             wall: float) -> Result:
+    """Build the Result: state columns, diagnostics, episodes and statistics."""
+    y = run["y_out"]
+    diag = diagnostics(t_out, np.nan_to_num(y), packed.p, packed.ip)
+    diag[np.isnan(y[:, 0])] = np.nan
+    cplx = lambda a, b: diag[:, a] + 1j * diag[:, b]  # noqa: E731
+    nonlinear = packed.ip[L.IP_AMB_MODEL] == L.AMB_NONLINEAR
+    episodes = _episodes(run["ev_time"], run["ev_kind"], run["ev_peak"],
+                         run["started_in_contact"], run["in_contact"], run["peak"])
+    n_steps, n_rej, n_rhs = (int(v) for v in run["totals"])
+    return Result(
+        scenario=scenario,
+        status=Status.from_code(int(run["status"])),
+        t_final=float(run["t_final"]),
+        t=t_out,
+        rotor_position=y[:, L.X] + 1j * y[:, L.Y],
+        rotor_velocity=y[:, L.VX] + 1j * y[:, L.VY],
+        tdb_position=cplx(L.D_TDB_X, L.D_TDB_Y),
+        tdb_velocity=cplx(L.D_TDB_VX, L.D_TDB_VY),
+        base_position=cplx(L.D_BASE_X, L.D_BASE_Y),
+        normal_force=diag[:, L.D_NORMAL_FORCE],
+        friction_force=diag[:, L.D_FRICTION_FORCE],
+        penetration=diag[:, L.D_PENETRATION],
+        amb_force=cplx(L.D_AMB_FX, L.D_AMB_FY),
+        coil_currents=diag[:, L.D_CURRENT_XP:L.D_CURRENT_YM + 1].copy() if nonlinear else None,
+        episodes=episodes,
+        stats=SolverStats(steps=n_steps, rejected_steps=n_rej, rhs_evaluations=n_rhs,
+                          events=int(run["ev_time"].size), wall_time_s=wall),
+        final_state=np.asarray(run["y_final"]).copy(),
+    )
