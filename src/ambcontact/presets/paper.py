@@ -60,7 +60,7 @@ def paper(case: str = "fig4") -> Scenario:
     if case == "fig1":
         return _base(LinearAMB())
     if case == "fig3":
-        return Scenario(system=System(amb=LinearAMB()), solver=Solver(t_end=0.1))
+        return Scenario(system=System(amb=LinearAMB()), solver=Solver(t_end=0.2))
     if case == "fig4":
         return nonlinear
     if case == "fig5":

@@ -1,0 +1,195 @@
+"""The ``ambcontact`` command line: a thin layer over the public API.
+
+Exit codes: 0 success, 2 bad input, 3 numerical failure of a run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+
+from . import __version__, presets
+from .analysis import summary
+from .errors import AmbContactError, ParameterError
+from .model import LinearAMB, NonlinearAMB, Scenario
+from .simulate import simulate
+
+EXIT_OK = 0
+EXIT_BAD_INPUT = 2
+EXIT_NUMERICAL = 3
+
+
+class UsageError(AmbContactError):
+    """The command line's words are off (unknown option, missing or malformed value)."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports bad options as one line and exit code 2."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        raise UsageError(f"{message} (see '{self.prog} --help')")
+
+
+def _add_simulate(sub) -> None:
+    p = sub.add_parser("simulate", help="run one case and print or save its results")
+    p.add_argument("--preset", default="paper", choices=sorted(presets.PRESETS),
+                   help="shipped parameter set (default: paper)")
+    p.add_argument("--case", default="fig4", choices=sorted(presets.PAPER_CASES),
+                   help="case of the preset to start from (default: fig4)")
+    p.add_argument("--amb", choices=["linear", "nonlinear"], help="AMB model")
+    p.add_argument("--contact-stiffness", type=float, metavar="N_PER_M")
+    p.add_argument("--rigid-tdb", action="store_true", help="TDB fixed to its base")
+    p.add_argument("--speed", type=float, metavar="RAD_S", help="spin speed Omega")
+    p.add_argument("--unbalance", type=float, metavar="N", help="unbalance force f_u")
+    p.add_argument("--kick", type=float, nargs=2, metavar=("VX", "VY"),
+                   help="initial rotor velocity (m/s)")
+    p.add_argument("--t-end", type=float, metavar="S", help="end time (s)")
+    p.add_argument("--amb-force", type=float, metavar="N",
+                   help="synchronous AMB force amplitude after the ramp")
+    p.add_argument("--amb-phase", type=float, metavar="DEG",
+                   help="phase of the AMB force from the unbalance force")
+    p.add_argument("--ramp-start", type=float, metavar="S", help="start of the input ramps")
+    p.add_argument("--ramp-time", type=float, metavar="S", help="duration of the input ramps")
+    p.add_argument("--tdb-whirl", type=float, metavar="M", help="TDB base whirl radius (m)")
+    p.add_argument("--tdb-phase", type=float, metavar="DEG",
+                   help="phase of the TDB whirl from the unbalance force")
+    p.add_argument("--rtol", type=float, help="relative tolerance")
+    p.add_argument("--max-steps", type=int, help="step limit of the run")
+    p.add_argument("--out", metavar="FILE.nc", help="write the results as NetCDF")
+    p.add_argument("--csv", metavar="FILE.csv", help="write the time histories as CSV")
+    p.add_argument("--plot", metavar="FILE.png", help="draw the orbits (fixed and rotating)")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def _add_paper(sub) -> None:
+    p = sub.add_parser("paper", help="reproduce every case of the paper on the shipped preset")
+    p.add_argument("--out", default="paper-out", metavar="DIR",
+                   help="output folder (default: paper-out)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``ambcontact`` command."""
+    parser = _Parser(prog="ambcontact", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"ambcontact {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    _add_simulate(sub)
+    _add_paper(sub)
+    return parser
+
+
+def _amb_of(kind: str | None, current):
+    if kind is None or kind == current.kind:
+        return current
+    cls = LinearAMB if kind == "linear" else NonlinearAMB
+    return cls(natural_frequency=current.natural_frequency,
+               damping_ratio=current.damping_ratio)
+
+
+def scenario_from_args(args: argparse.Namespace) -> Scenario:
+    """The scenario the ``simulate`` options describe (preset case, then overrides)."""
+    sc = presets.PRESETS[args.preset](args.case)
+    sysm = sc.system
+    rotor = sysm.rotor.replace(**_given(speed=args.speed, unbalance_force=args.unbalance))
+    tdb = sysm.tdb.replace(rigid=True) if args.rigid_tdb else sysm.tdb
+    contact = sysm.contact.replace(**_given(stiffness=args.contact_stiffness))
+    sysm = sysm.replace(rotor=rotor, amb=_amb_of(args.amb, sysm.amb), tdb=tdb, contact=contact)
+    ramp = _given(ramp_start=args.ramp_start, ramp_time=args.ramp_time)
+    force = sc.amb_force.replace(**_given(amplitude=args.amb_force, phase_deg=args.amb_phase),
+                                 **ramp)
+    whirl = sc.tdb_whirl.replace(**_given(radius=args.tdb_whirl, phase_deg=args.tdb_phase),
+                                 **ramp)
+    initial = sc.initial
+    if args.kick is not None:
+        initial = initial.replace(rotor_velocity=tuple(args.kick))
+    solver = sc.solver.replace(**_given(t_end=args.t_end, rtol=args.rtol,
+                                        max_steps=args.max_steps))
+    return sc.replace(system=sysm, amb_force=force, tdb_whirl=whirl, initial=initial,
+                      solver=solver)
+
+
+def _given(**values):
+    """Only the options the user gave."""
+    return {k: v for k, v in values.items() if v is not None}
+
+
+def _progress_bar(quiet: bool, total: float = 1.0, desc: str = "simulating"):
+    from tqdm import tqdm
+
+    return tqdm(total=total, desc=desc, disable=True if quiet else None, unit="run",
+                bar_format="{l_bar}{bar}| {n:.0%} [{elapsed}<{remaining}]", file=sys.stderr,
+                leave=False)
+
+
+def _run_simulate(args: argparse.Namespace) -> int:
+    scenario = scenario_from_args(args)
+    bar = _progress_bar(args.quiet)
+
+    def tick(fraction: float) -> None:
+        bar.n = fraction
+        bar.refresh()
+
+    with bar:
+        result = simulate(scenario, progress=None if bar.disable else tick)
+    _write_outputs(result, args)
+    info = summary(result)
+    if args.json:
+        print(json.dumps(info, indent=2))
+    else:
+        _print_summary(info)
+    return EXIT_OK if result.status.ok else EXIT_NUMERICAL
+
+
+def _write_outputs(result, args: argparse.Namespace) -> None:
+    if args.out:
+        from .io import save_netcdf
+
+        save_netcdf(result, args.out)
+    if args.csv:
+        from .io import save_csv
+
+        save_csv(result, args.csv)
+    if args.plot:
+        from . import plotting
+
+        plotting.save(plotting.orbits(result), args.plot)
+
+
+def _print_summary(info: dict) -> None:
+    w = info["rotating_frame_final"]
+    print(f"status: {info['status_message']}")
+    print(f"contact episodes: {info['contact_episodes']}, "
+          f"in contact at end: {info['in_contact_at_end']}")
+    print(f"mean contact force, last 10 revolutions: "
+          f"{info['mean_contact_force_last_10_revs_N']:.1f} N")
+    print(f"final rotating-frame position: u = {w['u_mm']:.4f} mm, v = {w['v_mm']:.4f} mm "
+          f"(radius {w['radius_mm']:.4f} mm, angle {w['angle_deg']:.1f} deg)")
+    print(f"steps: {info['steps']} in {info['wall_time_s'] * 1e3:.0f} ms")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``ambcontact`` console script."""
+    try:
+        args = build_parser().parse_args(argv)
+        if args.command == "simulate":
+            return _run_simulate(args)
+        from .reproduce import run_paper
+
+        return run_paper(args.out, quiet=args.quiet)
+    except (ParameterError, AmbContactError) as err:
+        print(f"ambcontact: error: {err}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except OSError as err:
+        print(f"ambcontact: error: {err.strerror or err}: {err.filename or ''}".rstrip(": "),
+              file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("ambcontact: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,76 @@
+"""The command line: JSON output, options reaching the model, bad input as one line."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from ambcontact import cli
+
+
+def run(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "ambcontact.cli", *args], capture_output=True,
+                          text=True, timeout=300)
+
+
+def test_simulate_json_keys_and_values(capsys):
+    code = cli.main(["simulate", "--amb", "linear", "--t-end", "0.2", "--json", "--quiet"])
+    assert code == 0
+    info = json.loads(capsys.readouterr().out)
+    for key in ("in_contact_at_end", "contact_episodes", "last_contact_end_s",
+                "mean_contact_force_last_10_revs_N", "rotating_frame_final",
+                "orbit_radius_last_10_revs_mm", "status", "steps"):
+        assert key in info
+    assert set(info["rotating_frame_final"]) == {"u_mm", "v_mm", "radius_mm", "angle_deg"}
+    assert set(info["orbit_radius_last_10_revs_mm"]) == {"min", "max"}
+    assert info["in_contact_at_end"] is True and info["status"] == "success"
+
+
+def test_options_reach_the_scenario():
+    args = cli.build_parser().parse_args(
+        ["simulate", "--amb", "linear", "--contact-stiffness", "2e9", "--rigid-tdb",
+         "--speed", "900", "--unbalance", "300", "--kick", "0.1", "0.2", "--t-end", "0.3",
+         "--amb-force", "100", "--amb-phase", "170", "--ramp-start", "0.05",
+         "--ramp-time", "0.02", "--tdb-whirl", "5e-5", "--tdb-phase", "30", "--rtol", "1e-7"])
+    sc = cli.scenario_from_args(args)
+    assert sc.system.amb.kind == "linear"
+    assert sc.system.contact.stiffness == 2e9 and sc.system.tdb.rigid
+    assert sc.system.rotor.speed == 900 and sc.system.rotor.unbalance_force == 300
+    assert sc.initial.rotor_velocity == (0.1, 0.2)
+    assert (sc.amb_force.amplitude, sc.amb_force.phase_deg) == (100, 170)
+    assert (sc.tdb_whirl.radius, sc.tdb_whirl.phase_deg) == (5e-5, 30)
+    assert sc.amb_force.ramp_start == sc.tdb_whirl.ramp_start == 0.05
+    assert sc.solver.t_end == 0.3 and sc.solver.rtol == 1e-7
+
+
+@pytest.mark.parametrize("args", [
+    ["simulate", "--speed", "-3"],
+    ["simulate", "--speed", "abc"],
+    ["simulate", "--bogus"],
+    ["simulate", "--kick", "1"],
+    ["simulate", "--kick", "nan", "0"],
+    ["simulate", "--amb", "magnetic"],
+    ["simulate", "--rtol", "5"],
+    ["simulate", "--contact-stiffness", "0"],
+    ["simulate", "--ramp-time", "-1"],
+    ["simulate", "--out", "/nonexistent-dir/x.nc", "--t-end", "0.01"],
+    [],
+    ["frobnicate"],
+])
+def test_bad_options_one_line_exit_2(args):
+    proc = run(*args)
+    assert proc.returncode == 2, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1, proc.stderr
+    assert lines[0].startswith("ambcontact: error:")
+    assert "Traceback" not in proc.stderr
+
+
+def test_numerical_failure_exits_3(capsys):
+    code = cli.main(["simulate", "--max-steps", "200", "--quiet", "--json"])
+    assert code == 3
+    info = json.loads(capsys.readouterr().out)
+    assert info["status"] == "max_steps" and info["t_final_s"] < 0.5

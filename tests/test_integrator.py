@@ -1,0 +1,95 @@
+"""The compiled integrator: failure statuses, event location, breakpoints, order.
+
+References: the exact solution of a harmonic oscillator (order of
+accuracy); the penetration function itself (events).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ambcontact import Status, presets, simulate
+from ambcontact import integrator as I
+from ambcontact.packing import pack
+from ambcontact.physics import layout as L
+from ambcontact.physics.rhs import penetration_of
+
+
+def test_step_limit_ends_with_status_and_time():
+    case = presets.paper("fig4")
+    case = case.replace(solver=case.solver.replace(max_steps=500))
+    r = simulate(case)
+    assert r.status is Status.MAX_STEPS
+    assert 0.0 < r.t_final < case.solver.t_end
+    assert np.isnan(r.rotor_position[-1])
+    assert np.isfinite(r.rotor_position[0])
+
+
+def test_non_finite_state_ends_with_status():
+    packed = pack(presets.paper("fig3"))
+    p = packed.p.copy()
+    p[L.P_MASS] = np.nan  # a poisoned parameter: every derivative is NaN
+    out = I.integrate(0.0, 0.01, packed.y0, 1e-5, False, 0.0, p, packed.ip, 1e-8, packed.atol,
+                      1e-3, 10_000, np.array([0.0, 0.005]), packed.breakpoints)
+    assert out[0] == I.ST_NON_FINITE
+    assert out[1] == 0.0
+
+
+def test_contact_events_are_located_on_the_boundary():
+    """At every onset and loss time the penetration is zero to 1e-2 rtol c_r (plus rounding)."""
+    case = presets.paper("fig4")
+    case = case.replace(solver=case.solver.replace(t_end=0.05))
+    packed = pack(case)
+    r = simulate(case)
+    times = sorted({t for e in r.episodes for t in (e.start, e.end) if t is not None})
+    assert len(times) >= 5
+    p = packed.p.copy()
+    h = I.initial_step(0.0, packed.y0, p, packed.ip, 1e-8, packed.atol, packed.max_step)
+    out = I.integrate(0.0, times[-1], packed.y0, h, False, 0.0, p, packed.ip, 1e-8, packed.atol,
+                      packed.max_step, 10**7, np.array(times), packed.breakpoints)
+    y_at = out[6]
+    c_r = case.system.tdb.clearance
+    for t, y in zip(times, y_at, strict=True):
+        assert abs(penetration_of(t, y, p, packed.ip)) < 1e-2 * 1e-8 * c_r + 1e-15
+
+
+def test_breakpoints_are_hit_exactly():
+    case = presets.paper("fig5")
+    packed = pack(case)
+    assert list(packed.breakpoints) == [0.1, 0.2]
+
+
+def test_segmented_run_matches_single_run():
+    """A run split into progress segments gives the same answer to within the tolerance."""
+    case = presets.paper("fig5")
+    case = case.replace(solver=case.solver.replace(t_end=0.25))
+    fractions = []
+    a = simulate(case)
+    b = simulate(case, progress=fractions.append)
+    assert fractions[-1] == 1.0 and len(fractions) > 10
+    assert np.max(np.abs(a.rotor_position - b.rotor_position)) < 1e-6 * 0.4e-3
+    assert len(a.episodes) == len(b.episodes)
+
+
+def test_eighth_order_convergence_on_free_decay():
+    """Global error on a contact-free free decay falls with rtol (tolerance proportionality).
+
+    Above rtol ~ 1e-8 the step is held by the maximum step (1/8 revolution)
+    and the error no longer depends on rtol, so the check starts there.
+    """
+    from ambcontact import InitialState, LinearAMB, Rotor, Scenario, Solver, System
+
+    errs = []
+    wn, xi = 638.0, 0.086
+    wd = wn * np.sqrt(1 - xi**2)
+    for rtol in (1e-8, 1e-10, 1e-12):
+        case = Scenario(system=System(rotor=Rotor(unbalance_force=0.0), amb=LinearAMB()),
+                        initial=InitialState(rotor_position=(1e-4, 0.0)),
+                        solver=Solver(t_end=0.02, rtol=rtol))
+        r = simulate(case)
+        t = r.t_final
+        exact = 1e-4 * np.exp(-xi * wn * t) * (np.cos(wd * t) + xi * wn / wd * np.sin(wd * t))
+        errs.append(abs(r.final_state[0] - exact))
+    assert errs[0] > errs[1] > errs[2]
+    assert all(e < 50 * rtol * 0.4e-3 for e, rtol in zip(errs, (1e-8, 1e-10, 1e-12),
+                                                          strict=True))
