@@ -82,25 +82,25 @@ def test_bad_field_names_field_value_and_range(cls, name, value, path):
 
 
 def test_clearance_must_be_smaller_than_magnetic_gap():
-    with pytest.raises(ParameterError, match="amb.nominal_gap"):
+    with pytest.raises(ParameterError, match=r"amb\.nominal_gap"):
         System(amb=NonlinearAMB(nominal_gap=0.3e-3))
     System(amb=LinearAMB(), tdb=TDB(clearance=0.9e-3))  # no magnets: no limit
 
 
 def test_initial_position_inside_clearance():
-    with pytest.raises(ParameterError, match="initial.rotor_position"):
+    with pytest.raises(ParameterError, match=r"initial\.rotor_position"):
         Scenario(initial=InitialState(rotor_position=(0.5e-3, 0.0)))
 
 
 def test_wrong_component_types():
-    with pytest.raises(ParameterError, match="system.amb"):
+    with pytest.raises(ParameterError, match=r"system\.amb"):
         System(amb=TDB())
-    with pytest.raises(ParameterError, match="scenario.solver"):
+    with pytest.raises(ParameterError, match=r"scenario\.solver"):
         Scenario(solver=Rotor())
 
 
 def test_replace_validates_again():
-    with pytest.raises(ParameterError, match="tdb.mount_stiffness"):
+    with pytest.raises(ParameterError, match=r"tdb\.mount_stiffness"):
         TDB().replace(mount_stiffness=-1.0)
 
 

@@ -4,7 +4,7 @@ The main calls:
 
 >>> from ambcontact import presets, simulate
 >>> result = simulate(presets.paper("fig3"))
->>> round(abs(result.rotating_position[-1]) * 1e3, 3)   # contact-free orbit radius, mm
+>>> round(float(abs(result.rotating_position[-1])) * 1e3, 3)  # contact-free radius, mm
 0.166
 """
 

@@ -198,7 +198,7 @@ def ramp_amplitude(target: float, start: float, duration: float, t: float) -> fl
 
     Examples
     --------
-    >>> ramp_amplitude(270.0, start=0.1, duration=0.1, t=0.15)
+    >>> ramp_amplitude(270.0, start=0.0, duration=0.2, t=0.1)
     135.0
     """
     if t < start:

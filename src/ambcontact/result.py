@@ -120,7 +120,7 @@ class Result:
 
     @property
     def rotating_position(self) -> np.ndarray:
-        """Rotor position in the synchronously rotating frame, ``w = z exp(-i(Omega t + phi_u))``."""
+        """Rotor position in the synchronously rotating frame, ``w = z e^{-i(Omega t + phi_u)}``."""
         rotor = self.scenario.system.rotor
         angle = rotor.speed * self.t + math.radians(rotor.unbalance_phase_deg)
         return self.rotor_position * np.exp(-1j * angle)

@@ -25,7 +25,7 @@ from .result import ContactEpisode, Result, SolverStats, Status
 def output_times(scenario: Scenario) -> np.ndarray:
     """Uniform output grid from 0 to ``t_end`` (inclusive where it falls on the grid)."""
     dt = 2.0 * math.pi / scenario.system.rotor.speed / scenario.solver.samples_per_revolution
-    n = int(math.floor(scenario.solver.t_end / dt * (1 + 1e-12))) + 1
+    n = math.floor(scenario.solver.t_end / dt * (1 + 1e-12)) + 1
     return np.arange(n) * dt
 
 

@@ -13,8 +13,17 @@ import math
 import numpy as np
 import pytest
 
-from ambcontact import InitialState, LinearAMB, Rotor, Scenario, Solver, System, presets, simulate
-from ambcontact import theory
+from ambcontact import (
+    InitialState,
+    LinearAMB,
+    Rotor,
+    Scenario,
+    Solver,
+    System,
+    presets,
+    simulate,
+    theory,
+)
 
 
 def test_contact_free_radius_matches_eq4_and_paper(paper):

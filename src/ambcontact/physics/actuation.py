@@ -17,8 +17,8 @@ def ramp(target: float, start: float, duration: float, t: float, t_seg: float) -
 
     Examples
     --------
-    >>> ramp(270.0, 0.1, 0.1, 0.15, 0.1)
-    135.0
+    >>> ramp(270.0, 0.1, 0.1, 0.15, 0.1)  # half way up
+    134.99999999999994
     >>> ramp(1.0, 0.1, 0.0, 0.1, 0.1)  # a step, on from its own segment
     1.0
     """

@@ -1,0 +1,309 @@
+"""Results files: an :class:`xarray.Dataset` view of a Result, NetCDF and CSV.
+
+The dataset has a ``time`` dimension (s) with the fixed-frame positions and
+velocities of the rotor, the TDB centre and the TDB base, the rotor in the
+synchronously rotating frame ``w = u + i v = z exp(-i(Omega t + phi_u))``
+(the unbalance force along +u), the contact forces and penetration, the
+AMB force and, for the nonlinear AMB, the coil currents along a
+``magnet`` dimension (``"+x", "-x", "+y", "-y"``). Contact episodes lie
+along an ``episode`` dimension; ``final_state`` along ``state``. Complex
+numbers are never stored, only their real (x) and imaginary (y) parts.
+Global attributes hold the scenario as JSON (:mod:`ambcontact.serialize`),
+the ambcontact version, the status, ``t_final``, the solver statistics and
+the conventions.
+
+>>> import tempfile, pathlib
+>>> from ambcontact import presets, simulate
+>>> result = simulate(presets.paper("fig3"))
+>>> path = pathlib.Path(tempfile.mkdtemp()) / "fig3.nc"
+>>> save_netcdf(result, path)
+>>> back = load_netcdf(path)
+>>> back.scenario == result.scenario, back.status.name, bool((back.t == result.t).all())
+(True, 'SUCCESS', True)
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from .errors import AmbContactError
+from .result import ContactEpisode, Result, SolverStats, Status
+from .serialize import scenario_from_dict, scenario_to_dict
+
+__all__ = [
+    "FORMAT_NAME",
+    "FORMAT_VERSION",
+    "MAGNETS",
+    "ResultsFileError",
+    "load_netcdf",
+    "save_csv",
+    "save_netcdf",
+    "to_dataset",
+]
+
+#: Value of the ``ambcontact_format`` global attribute that marks a results file.
+FORMAT_NAME = "ambcontact results"
+#: Layout version of the results file (``ambcontact_format_version``).
+FORMAT_VERSION = 1
+#: The magnets of the nonlinear AMB, in the column order of ``Result.coil_currents``.
+MAGNETS = ("+x", "-x", "+y", "-y")
+
+CONVENTIONS = (
+    "SI units; complex positions z = x + i y in the fixed frame, stored as their x and y "
+    "parts; rotating frame w = u + i v = z exp(-i(Omega t + phi_u)), in which the unbalance "
+    "force points along +u; angles in degrees; phases of the control inputs (synchronous "
+    "AMB force, TDB whirl) measured from the unbalance force"
+)
+
+_ROTATING = "rotating frame w = z exp(-i(Omega t + phi_u)), unbalance force along +u"
+
+# name: (Result attribute, part, units, long_name)
+_TIME_VARIABLES: dict[str, tuple[str, str, str, str]] = {
+    "rotor_x": ("rotor_position", "real", "m", "rotor centre x, fixed frame"),
+    "rotor_y": ("rotor_position", "imag", "m", "rotor centre y, fixed frame"),
+    "rotor_vx": ("rotor_velocity", "real", "m/s", "rotor centre velocity x, fixed frame"),
+    "rotor_vy": ("rotor_velocity", "imag", "m/s", "rotor centre velocity y, fixed frame"),
+    "tdb_x": ("tdb_position", "real", "m", "TDB centre x, fixed frame"),
+    "tdb_y": ("tdb_position", "imag", "m", "TDB centre y, fixed frame"),
+    "tdb_vx": ("tdb_velocity", "real", "m/s", "TDB centre velocity x, fixed frame"),
+    "tdb_vy": ("tdb_velocity", "imag", "m/s", "TDB centre velocity y, fixed frame"),
+    "base_x": ("base_position", "real", "m", "TDB base x, fixed frame"),
+    "base_y": ("base_position", "imag", "m", "TDB base y, fixed frame"),
+    "rotating_u": ("rotating_position", "real", "m", f"rotor centre u, {_ROTATING}"),
+    "rotating_v": ("rotating_position", "imag", "m", f"rotor centre v, {_ROTATING}"),
+    "normal_force": ("normal_force", "", "N", "contact normal force (>= 0)"),
+    "friction_force": ("friction_force", "", "N",
+                       "contact friction force along the tangent i n (negative opposes a "
+                       "positive slip)"),
+    "penetration": ("penetration", "", "m",
+                    "penetration |z - zB| - c_r (negative when apart)"),
+    "amb_force_x": ("amb_force", "real", "N", "AMB feedback force on the rotor x"),
+    "amb_force_y": ("amb_force", "imag", "N", "AMB feedback force on the rotor y"),
+}
+#: Variables rebuilt as complex arrays on loading (the rotating frame is derived).
+_COMPLEX = {"rotor_position": ("rotor_x", "rotor_y"), "rotor_velocity": ("rotor_vx", "rotor_vy"),
+            "tdb_position": ("tdb_x", "tdb_y"), "tdb_velocity": ("tdb_vx", "tdb_vy"),
+            "base_position": ("base_x", "base_y"), "amb_force": ("amb_force_x", "amb_force_y")}
+_REAL = ("normal_force", "friction_force", "penetration")
+_STATS = ("steps", "rejected_steps", "rhs_evaluations", "events", "wall_time_s")
+
+
+class ResultsFileError(AmbContactError, OSError):
+    """A results file is missing, unreadable or not an ambcontact results file."""
+
+
+def _version() -> str:
+    from . import __version__
+
+    return __version__
+
+
+def to_dataset(result: Result) -> xr.Dataset:
+    """The time histories, episodes and metadata of ``result`` as a Dataset.
+
+    Parameters
+    ----------
+    result : Result
+        A finished run (from :func:`ambcontact.simulate` or :func:`load_netcdf`).
+
+    Returns
+    -------
+    xarray.Dataset
+        Dimensions ``time`` (s), ``episode`` and ``state``, plus ``magnet``
+        for the nonlinear AMB (variable ``coil_current``). Every variable
+        has ``units`` and ``long_name``; the global attributes are described
+        in the module docstring.
+
+    Examples
+    --------
+    >>> from ambcontact import presets, simulate
+    >>> ds = to_dataset(simulate(presets.paper("fig3")))
+    >>> ds["rotor_x"].attrs["units"], "coil_current" in ds, ds.attrs["status"]
+    ('m', False, 'SUCCESS')
+    """
+    if not isinstance(result, Result):
+        raise TypeError(f"to_dataset() takes a Result, not {type(result).__name__}")
+    data: dict[str, tuple] = {}
+    for name, (attr, part, units, long_name) in _TIME_VARIABLES.items():
+        values = np.asarray(getattr(result, attr))
+        values = getattr(values, part) if part else values
+        data[name] = ("time", np.asarray(values, dtype=float),
+                      {"units": units, "long_name": long_name})
+    if result.coil_currents is not None:
+        data["coil_current"] = (("time", "magnet"), np.asarray(result.coil_currents, float),
+                                {"units": "A", "long_name": "coil current of each magnet"})
+    episodes = result.episodes
+    data["episode_start"] = ("episode", np.array([e.start for e in episodes], float),
+                             {"units": "s", "long_name": "contact onset time"})
+    data["episode_end"] = ("episode",
+                           np.array([math.nan if e.end is None else e.end for e in episodes],
+                                    float),
+                           {"units": "s",
+                            "long_name": "contact loss time (NaN: in contact at the end)"})
+    data["episode_peak_force"] = ("episode", np.array([e.peak_force for e in episodes], float),
+                                  {"units": "N", "long_name": "peak normal contact force"})
+    data["final_state"] = ("state", np.asarray(result.final_state, float),
+                           {"units": "1", "long_name": "full state vector at t_final (SI, "
+                            "layout of ambcontact.physics.layout)"})
+    coords: dict[str, tuple] = {
+        "time": ("time", np.asarray(result.t, float), {"units": "s", "long_name": "time"}),
+        "episode": ("episode", np.arange(len(episodes)),
+                    {"units": "1", "long_name": "contact episode number"}),
+    }
+    if result.coil_currents is not None:
+        coords["magnet"] = ("magnet", np.array(MAGNETS, dtype=object),
+                            {"units": "1", "long_name": "electromagnet (axis and side)"})
+    stats = {f"solver_{k}": getattr(result.stats, k) for k in _STATS}
+    attrs = {
+        "title": "ambcontact simulation results",
+        "ambcontact_format": FORMAT_NAME,
+        "ambcontact_format_version": FORMAT_VERSION,
+        "ambcontact_version": _version(),
+        "scenario": json.dumps(scenario_to_dict(result.scenario)),
+        "amb_model": result.scenario.system.amb.kind,
+        "status": result.status.name,
+        "status_message": result.status.value,
+        "t_final": float(result.t_final),
+        **stats,
+        "conventions": CONVENTIONS,
+    }
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def save_netcdf(result: Result, path: str | os.PathLike) -> None:
+    """Write ``result`` to a NetCDF-4 file (engine ``netcdf4``).
+
+    Parameters
+    ----------
+    result : Result
+    path : str or path-like
+        Overwritten if it exists. :func:`load_netcdf` reads it back.
+    """
+    ds = to_dataset(result)
+    try:
+        ds.to_netcdf(Path(path), engine="netcdf4", format="NETCDF4")
+    except OSError as exc:
+        raise ResultsFileError(f"cannot write the results file {os.fspath(path)!r}: {exc}") \
+            from exc
+
+
+def _complex(ds: xr.Dataset, x: str, y: str) -> np.ndarray:
+    out = np.empty(ds.sizes["time"], dtype=complex)
+    out.real = ds[x].values
+    out.imag = ds[y].values
+    return out
+
+
+def load_netcdf(path: str | os.PathLike) -> Result:
+    """Read a results file written by :func:`save_netcdf` back into a Result.
+
+    Parameters
+    ----------
+    path : str or path-like
+
+    Returns
+    -------
+    Result
+        With its scenario, status, episodes, solver statistics and final
+        state; ``coil_currents`` is None for the linearised AMB.
+
+    Raises
+    ------
+    ResultsFileError
+        The file does not exist, cannot be read as NetCDF, or is not an
+        ambcontact results file.
+    ParameterError
+        The stored scenario is not valid for this version of ambcontact.
+    """
+    name = os.fspath(path)
+    if not Path(path).is_file():
+        raise ResultsFileError(f"no results file at {name!r}")
+    try:
+        with xr.open_dataset(Path(path), engine="netcdf4") as handle:
+            ds = handle.load()
+    except (OSError, ValueError, RuntimeError) as exc:
+        raise ResultsFileError(f"{name!r} is not a readable NetCDF file: {exc}") from exc
+    if ds.attrs.get("ambcontact_format") != FORMAT_NAME:
+        raise ResultsFileError(f"{name!r} is not an ambcontact results file (no "
+                               f"ambcontact_format = {FORMAT_NAME!r} global attribute)")
+    version = ds.attrs.get("ambcontact_format_version")
+    if version != FORMAT_VERSION:
+        raise ResultsFileError(f"{name!r} has results-file layout version {version!r}; this "
+                               f"ambcontact reads version {FORMAT_VERSION}")
+    try:
+        return _result_from_dataset(ds)
+    except (KeyError, ValueError, TypeError, json.JSONDecodeError) as exc:
+        if isinstance(exc, AmbContactError):
+            raise
+        raise ResultsFileError(f"{name!r} is an incomplete or damaged ambcontact results "
+                               f"file: {exc!r}") from exc
+
+
+def _result_from_dataset(ds: xr.Dataset) -> Result:
+    scenario = scenario_from_dict(json.loads(ds.attrs["scenario"]))
+    ends = ds["episode_end"].values
+    episodes = tuple(
+        ContactEpisode(float(s), None if math.isnan(e) else float(e), float(p))
+        for s, e, p in zip(ds["episode_start"].values, ends, ds["episode_peak_force"].values,
+                           strict=True))
+    stats = SolverStats(**{k: (float if k == "wall_time_s" else int)(ds.attrs[f"solver_{k}"])
+                           for k in _STATS})
+    fields = {attr: _complex(ds, *xy) for attr, xy in _COMPLEX.items()}
+    fields.update({attr: np.asarray(ds[attr].values, float) for attr in _REAL})
+    currents = ds["coil_current"].values.copy() if "coil_current" in ds else None
+    return Result(
+        scenario=scenario,
+        status=Status[str(ds.attrs["status"])],
+        t_final=float(ds.attrs["t_final"]),
+        t=np.asarray(ds["time"].values, float),
+        coil_currents=currents,
+        episodes=episodes,
+        stats=stats,
+        final_state=np.asarray(ds["final_state"].values, float),
+        **fields,
+    )
+
+
+def _csv_unit(units: str) -> str:
+    return {"m/s": "m_per_s"}.get(units, units)
+
+
+def save_csv(result: Result, path: str | os.PathLike) -> None:
+    """Write the time histories of ``result`` to CSV, one row per output sample.
+
+    The header names each column with its unit, e.g. ``time_s,rotor_x_m,
+    rotor_vx_m_per_s,...,normal_force_N,...``, then for the nonlinear AMB
+    ``coil_current_xp_A, coil_current_xm_A, coil_current_yp_A,
+    coil_current_ym_A`` (magnets +x, -x, +y, -y). Values are written with
+    17 significant digits; samples after a failed run are ``nan``.
+    Episodes and metadata are not in the CSV: use :func:`save_netcdf`.
+
+    Parameters
+    ----------
+    result : Result
+    path : str or path-like
+    """
+    ds = to_dataset(result)
+    names = [f"time_{ds['time'].attrs['units']}"]
+    columns = [ds["time"].values]
+    for name in _TIME_VARIABLES:
+        names.append(f"{name}_{_csv_unit(ds[name].attrs['units'])}")
+        columns.append(ds[name].values)
+    if "coil_current" in ds:
+        for k, magnet in enumerate(MAGNETS):
+            tag = magnet[1] + ("p" if magnet[0] == "+" else "m")
+            names.append(f"coil_current_{tag}_A")
+            columns.append(ds["coil_current"].values[:, k])
+    table = np.column_stack(columns)
+    try:
+        np.savetxt(Path(path), table, delimiter=",", header=",".join(names), comments="",
+                   fmt="%.17g")
+    except OSError as exc:
+        raise ResultsFileError(f"cannot write the CSV file {os.fspath(path)!r}: {exc}") \
+            from exc

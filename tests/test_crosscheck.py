@@ -1,0 +1,271 @@
+"""Cross-checks of the compiled engine against the independent reference model.
+
+The reference is :mod:`ambcontact.reference`: the equations of DESIGN.md
+("The model") written again in plain Python with complex arithmetic and
+integrated with :func:`scipy.integrate.solve_ivp` (DOP853). It shares no
+force code with :mod:`ambcontact.physics`, so agreement checks both the
+kernels and the integrator.
+
+Tolerances are stated in units of ``rtol`` times the natural size of each
+state (the engine's ``atol / rtol``: ``c_r`` for positions, ``c_r
+max(Omega, wn)`` for velocities, ``c_r / wn`` for PID integrals).
+"""
+
+from __future__ import annotations
+
+import math
+import zlib
+
+import numpy as np
+import pytest
+
+from ambcontact import presets, simulate
+from ambcontact.model import (
+    Contact,
+    LinearAMB,
+    NonlinearAMB,
+    Rotor,
+    Scenario,
+    SynchronousAMBForce,
+    System,
+    TDBWhirl,
+)
+from ambcontact.packing import pack, pack_params
+from ambcontact.physics import layout as L
+from ambcontact.physics.rhs import rhs as compiled_rhs
+from ambcontact.reference import (
+    pid_gains,
+    reference_penetration,
+    reference_rhs,
+    solve_reference,
+    state_layout,
+)
+
+RTOL = 1e-9
+T_END = 0.03
+
+# Bounds on the engine-vs-reference difference, in units of RTOL x natural size.
+# Both integrators keep local errors at RTOL; what they assert is the global
+# error after several contact onsets and losses.
+# fig1 (linear AMB): measured 0.08 (final state) and 0.8 (trajectory): bound 20.
+# fig4 (nonlinear AMB): measured 72 and 132. The coil currents are clipped at
+# 0 for about a fifth of the run (physics/amb.py coil_currents), a kink of the
+# right-hand side that neither integrator locates (only contact is an event),
+# so the error no longer scales with the tolerance: the engine at 1e-9,
+# 1e-10 and 1e-11 all differ from the engine at 1e-12 by 1.5e-9 to 2.6e-9 in
+# the final state. Bound 1000.
+BOUNDS = {"fig1": 20.0, "fig4": 1000.0}
+
+
+def _short(case: str) -> Scenario:
+    scenario = presets.paper(case)
+    return scenario.replace(solver=scenario.solver.replace(t_end=T_END, rtol=RTOL))
+
+
+@pytest.fixture(scope="module", params=["fig1", "fig4"])
+def pair(request):
+    """The engine's Result and the reference solution of one short contact run."""
+    case = request.param
+    scenario = _short(case)
+    result = simulate(scenario)
+    ref = solve_reference(scenario, method="DOP853", rtol=RTOL, t_eval=result.t)
+    return case, scenario, result, ref
+
+
+def test_runs_cross_several_contacts(pair):
+    """Both runs reach t_end, through at least 5 contact episodes (reference: solve_ivp)."""
+    _, _, result, ref = pair
+    assert result.status.ok and ref.success, ref.message
+    assert len(result.episodes) >= 5
+    assert ref.t_final == pytest.approx(T_END, abs=0.0)
+
+
+def test_final_state_agrees(pair):
+    """Final rotor/TDB/controller state: engine vs solve_ivp DOP853 on the reference RHS.
+
+    Asserted: ``|y_engine - y_ref| <= BOUNDS[case] x rtol x natural size``
+    for every state (see ``BOUNDS`` for the measured values and why fig4's
+    bound is larger).
+    """
+    case, scenario, result, ref = pair
+    scale = pack(scenario).atol / RTOL
+    err = np.abs(result.final_state - ref.y_final) / scale
+    assert np.max(err) <= BOUNDS[case] * RTOL, err / RTOL
+
+
+def test_trajectory_agrees(pair):
+    """Sampled rotor and TDB orbits: engine (dense output) vs solve_ivp DOP853 (dense output).
+
+    Asserted at all 64-per-revolution samples: ``|z_e - z_ref|`` and
+    ``|zB_e - zB_ref| <= BOUNDS[case] x rtol x c_r``.
+    """
+    case, scenario, result, ref = pair
+    assert np.array_equal(ref.t, result.t)
+    c_r = scenario.system.tdb.clearance
+    lay = state_layout(scenario)
+    z_ref = ref.y[:, 0] + 1j * ref.y[:, 1]
+    zb_ref = ref.y[:, lay.tdb] + 1j * ref.y[:, lay.tdb + 1]
+    assert np.max(np.abs(result.rotor_position - z_ref)) <= BOUNDS[case] * RTOL * c_r
+    assert np.max(np.abs(result.tdb_position - zb_ref)) <= BOUNDS[case] * RTOL * c_r
+
+
+def test_contact_times_agree(pair):
+    """Contact onset/loss times: Result.episodes vs the terminal events of solve_ivp DOP853.
+
+    Same number and order of onsets and losses. A position error ``e``
+    moves a crossing by ``e / |d delta/dt|``, so each time is asserted to
+    ``BOUNDS[case] x rtol x c_r / |radial speed at the event| + 1e-12 s``
+    (the radial speed taken from the reference state at the event).
+    """
+    case, scenario, result, ref = pair
+    times, kinds = [], []
+    for episode in result.episodes:
+        times.append(episode.start)
+        kinds.append(1)
+        if episode.end is not None:
+            times.append(episode.end)
+            kinds.append(-1)
+    assert kinds == ref.event_kinds.tolist()
+    c_r = scenario.system.tdb.clearance
+    lay = state_layout(scenario)
+    # radial speed at each reference event, from a short re-run to the event
+    speeds = []
+    for t_event in ref.event_times:
+        y = solve_reference(scenario.replace(solver=scenario.solver.replace(t_end=t_event)),
+                            rtol=RTOL, events=False, t_eval=np.array([t_event])).y_final
+        d = complex(y[0] - y[lay.tdb], y[1] - y[lay.tdb + 1])
+        dv = complex(y[2] - y[lay.tdb + 2], y[3] - y[lay.tdb + 3])
+        speeds.append(abs((d.conjugate() * dv).real / abs(d)))
+    bound = BOUNDS[case] * RTOL * c_r / np.array(speeds) + 1e-12
+    assert np.all(np.abs(np.array(times) - ref.event_times) <= bound)
+
+
+# --- the right-hand side itself -------------------------------------------------------
+
+LAWS = {"linear": (1e9, 200.0), "hertz": (5e10, 200.0), "hunt-crossley": (5e10, 0.3)}
+AMBS = {
+    "linear": LinearAMB(),
+    "pid": NonlinearAMB(),
+    "pd-filter": NonlinearAMB(integral_pole_ratio=0.0, derivative_filter_time=1e-4),
+    "pid-filter": NonlinearAMB(derivative_filter_time=5e-5),
+}
+# (time, ramp time) pairs: before the ramps, on them, after them; steps (ramp time 0)
+# before and after their start. The unbalance steps in at 0.02 s.
+TIMES = [(0.01, 0.1), (0.05, 0.1), (0.137, 0.1), (0.31, 0.1), (0.09, 0.0), (0.1, 0.0),
+         (0.4, 0.0)]
+
+
+def _scenario(law: str, amb_name: str, rigid: bool, ramp_time: float) -> Scenario:
+    stiffness, damping = LAWS[law]
+    system = System(rotor=Rotor(unbalance_phase_deg=37.0, unbalance_on_time=0.02),
+                    amb=AMBS[amb_name],
+                    contact=Contact(law=law, stiffness=stiffness, damping=damping))
+    system = system.replace(tdb=system.tdb.replace(rigid=rigid))
+    return Scenario(system=system,
+                    amb_force=SynchronousAMBForce(210.0, 150.0, ramp_start=0.1,
+                                                  ramp_time=ramp_time),
+                    tdb_whirl=TDBWhirl(0.05e-3, -70.0, ramp_start=0.1, ramp_time=ramp_time))
+
+
+def _random_states(scenario: Scenario, t: float, rng: np.random.Generator, n: int
+                   ) -> np.ndarray:
+    """States around the contact circle: apart, grazing, deep, near-zero slip, clipped coils."""
+    lay = state_layout(scenario)
+    tdb = scenario.system.tdb
+    c_r, speed = tdb.clearance, scenario.system.rotor.speed
+    whirl = scenario.tdb_whirl
+    a = whirl.radius_at(t)
+    phase = speed * t + math.radians(scenario.system.rotor.unbalance_phase_deg + whirl.phase_deg)
+    base = a * np.exp(1j * phase)
+    states = np.zeros((n, lay.n_states))
+    for j in range(n):
+        zb = base + (rng.normal(0, 2e-5) + 1j * rng.normal(0, 2e-5) if lay.tdb >= 0 else 0.0)
+        vb = rng.normal(0, 0.3) + 1j * rng.normal(0, 0.3) if lay.tdb >= 0 else 0.0
+        kind = j % 5
+        delta = [rng.uniform(-1e-4, -1e-7), rng.uniform(0, 1e-8), rng.uniform(1e-7, 5e-6),
+                 rng.uniform(1e-7, 5e-6), rng.uniform(-1e-4, 5e-6)][kind]
+        n_hat = np.exp(1j * rng.uniform(-np.pi, np.pi))
+        z = zb + (c_r + delta) * n_hat
+        radial = rng.normal(0, [0.2, 0.2, 1.5, 0.2, 3.0][kind])
+        tangential = rng.normal(0, 0.5)
+        if kind == 3:  # slip within a few regularisation widths of zero
+            tangential = -speed * tdb.rotor_radius + rng.normal(0, 2e-3)
+        v_rel = (radial + 1j * tangential) * n_hat
+        if lay.tdb < 0:  # rigid: the TDB moves with its base
+            dphase = 1j * speed * base
+            vb = dphase + (whirl.radius / whirl.ramp_time * np.exp(1j * phase)
+                           if whirl.ramp_start < t < whirl.ramp_start + whirl.ramp_time else 0.0)
+        v = vb + v_rel
+        states[j, :4] = z.real, z.imag, v.real, v.imag
+        if lay.tdb >= 0:
+            states[j, lay.tdb:lay.tdb + 4] = zb.real, zb.imag, vb.real, vb.imag
+        if lay.pid >= 0:
+            states[j, lay.pid:lay.pid + 2] = rng.normal(0, 2e-5, 2)
+        if lay.filt >= 0:
+            tau = scenario.system.amb.derivative_filter_time
+            states[j, lay.filt:lay.filt + 2] = (states[j, :2]
+                                                - tau * states[j, 2:4] * rng.uniform(0.5, 1.5, 2))
+    return states
+
+
+@pytest.mark.parametrize("rigid", [False, True], ids=["resilient", "rigid"])
+@pytest.mark.parametrize("amb_name", list(AMBS))
+@pytest.mark.parametrize("law", list(LAWS))
+def test_rhs_matches_compiled(law, amb_name, rigid):
+    """reference_rhs (plain Python, complex) vs the compiled physics.rhs.rhs at random states.
+
+    Reference: :func:`ambcontact.reference.reference_rhs`, written from
+    DESIGN.md. 40 states per input time, in and out of contact, near zero
+    slip, with coils clipped at 0 and at i_max, under a ramped and a stepped
+    synchronous AMB force and TDB base whirl. Agreement to rounding:
+    ``rtol 1e-11`` and ``atol 1e-11 x`` the largest value of each component.
+    """
+    rng = np.random.default_rng(zlib.crc32(f"{law}/{amb_name}/{rigid}".encode()))
+    in_contact = 0
+    for t, ramp_time in TIMES:
+        scenario = _scenario(law, amb_name, rigid, ramp_time)
+        p, ip = pack_params(scenario)
+        p[L.P_SEGMENT_START] = t
+        f_ref = reference_rhs(scenario)
+        f_pen = reference_penetration(scenario)
+        states = _random_states(scenario, t, rng, 40)
+        got = np.empty_like(states)
+        want = np.empty_like(states)
+        pen = np.empty(len(states))
+        for j, y in enumerate(states):
+            pen[j] = compiled_rhs(t, y, p, ip, got[j])
+            want[j] = f_ref(t, y)
+        in_contact += int(np.sum(pen > 0))
+        scale = np.max(np.abs(want), axis=0)
+        excess = np.abs(got - want) / (1e-11 * (np.abs(want) + scale))
+        worst = np.unravel_index(np.argmax(excess), excess.shape)
+        assert excess[worst] <= 1.0, (
+            f"t = {t}, ramp_time = {ramp_time}, state {worst[0]}, component {worst[1]}: "
+            f"compiled {got[worst]!r}, reference {want[worst]!r}")
+        np.testing.assert_array_equal(pen > 0, [f_pen(t, y) > 0 for y in states])
+    assert 0 < in_contact < len(TIMES) * 40
+
+
+def test_layout_and_gains_agree_with_packing():
+    """The reference's own state layout and PID calibration vs packing and NonlinearAMB.gains."""
+    for amb in AMBS.values():
+        for rigid in (False, True):
+            scenario = _scenario("linear", "linear", rigid, 0.1)
+            scenario = scenario.replace(system=scenario.system.replace(amb=amb))
+            lay = state_layout(scenario)
+            _, ip = pack_params(scenario)
+            assert (lay.tdb, lay.pid, lay.filt, lay.n_states) == tuple(
+                int(ip[k]) for k in (L.IP_TDB, L.IP_PID, L.IP_FILTER, L.IP_N_STATES))
+        if isinstance(amb, NonlinearAMB):
+            np.testing.assert_allclose(pid_gains(amb, 4.25), amb.gains(4.25), rtol=1e-14)
+
+
+def test_coils_clip_in_random_states():
+    """The random states of test_rhs_matches_compiled reach both current limits (reference RHS)."""
+    scenario = _scenario("linear", "pid", False, 0.1)
+    amb = scenario.system.amb
+    kp, ki, kd = pid_gains(amb, scenario.system.rotor.mass)
+    y = _random_states(scenario, 0.05, np.random.default_rng(1), 200)
+    control = -(kp * y[:, 0] + ki * y[:, 8] + kd * y[:, 2])
+    assert np.any(amb.bias_current + control <= 0.0)
+    assert np.any(np.abs(control) >= amb.max_current - amb.bias_current)
