@@ -49,6 +49,9 @@ _JIT = {"cache": True, "error_model": "numpy"}
 # The stepping core allocates nothing, so it is compiled without numba's
 # reference counting: with it, every array passed between the inlined
 # kernels costs atomic increments in the innermost loop (measured: 3x).
+# The right-hand side is inlined into the step functions (one copy per
+# call site); the step functions themselves stay separate calls, which
+# keeps the first compilation short.
 _CORE = {**_JIT, "_nrt": False}
 
 SAFETY = 0.9
@@ -88,7 +91,7 @@ def _stage(K, s, t, c0, s0, y, h, a, c, p, ip, ystage, kbuf):
     return delta
 
 
-@njit(inline="always", **_JIT)
+@njit(**_CORE)
 def _rk_step(t, y, f, h, p, ip, K, y_new, ystage, kbuf, in_contact):
     """One DOP853 step of size ``h``; fills ``K`` and ``y_new``.
 
@@ -137,7 +140,7 @@ def _error_norm(K, h, y, y_new, rtol, atol):
     return abs(h) * err5 / np.sqrt((err5 + 0.01 * err3) * n)
 
 
-@njit(inline="always", **_JIT)
+@njit(**_CORE)
 def _dense_coefficients(t, y, y_new, h, p, ip, K, F, ystage, kbuf):
     """The 7 coefficient rows of the dense output of the step just taken."""
     n = y.size
@@ -172,7 +175,7 @@ def _dense_eval(F, y, x, out, row):
         out[row, j] = acc + y[j]
 
 
-@njit(inline="always", **_JIT)
+@njit(**_CORE)
 def _locate_event(t, y, f, h, p, ip, K, y_new, ystage, kbuf, in_contact, q_start, q_end,
                   event_tol):
     """Shorten the step to the contact boundary; returns ``(h, penetration, normal force)``.
