@@ -28,21 +28,16 @@ ARRAYS = ("t", "rotor_position", "rotor_velocity", "tdb_position", "tdb_velocity
           "final_state")
 
 
-def short(case: str, t_end: float) -> Scenario:
-    s = presets.paper(case)
-    return s.replace(solver=s.solver.replace(t_end=t_end))
-
-
 @pytest.fixture(scope="module")
 def linear_run():
     """Linearised AMB, kicked into contact (episodes, one still open at the end)."""
-    return simulate(short("fig1", 0.03))
+    return simulate(presets.paper("fig1").with_solver(t_end=0.03))
 
 
 @pytest.fixture(scope="module")
 def nonlinear_run():
     """Nonlinear AMB with a synchronous AMB force ramp (coil currents present)."""
-    s = short("fig5", 0.03)
+    s = presets.paper("fig5").with_solver(t_end=0.03)
     return simulate(s.replace(amb_force=s.amb_force.replace(ramp_start=0.01, ramp_time=0.01)))
 
 
@@ -85,7 +80,7 @@ def test_netcdf_round_trip_without_episodes(tmp_path):
 
 
 def test_netcdf_round_trip_of_a_failed_run(tmp_path):
-    s = short("fig4", 0.05)
+    s = presets.paper("fig4").with_solver(t_end=0.05)
     result = simulate(s.replace(solver=s.solver.replace(max_steps=200)))
     assert result.status is Status.MAX_STEPS
     assert np.isnan(result.rotor_position[-1])

@@ -16,11 +16,6 @@ from ambcontact.errors import ParameterError
 from ambcontact.io import load_netcdf, save_netcdf
 
 
-def short(case: str, t_end: float):
-    s = presets.paper(case)
-    return s.replace(solver=s.solver.replace(t_end=t_end))
-
-
 @pytest.fixture(scope="module")
 def free():
     """Paper Fig. 3: contact-free, linearised AMB."""
@@ -30,20 +25,20 @@ def free():
 @pytest.fixture(scope="module")
 def rub():
     """Paper Fig. 4, shortened: nonlinear AMB, kicked into contact."""
-    return simulate(short("fig4", 0.05))
+    return simulate(presets.paper("fig4").with_solver(t_end=0.05))
 
 
 @pytest.fixture(scope="module")
 def ramp():
     """Paper Fig. 6b with an early, short ramp of synchronous AMB force."""
-    s = short("fig6b", 0.05)
+    s = presets.paper("fig6b").with_solver(t_end=0.05)
     return simulate(s.replace(amb_force=s.amb_force.replace(ramp_start=0.01, ramp_time=0.02)))
 
 
 @pytest.fixture(scope="module")
 def whirl():
     """Paper Fig. 8 with an early, short ramp of TDB whirl."""
-    s = short("fig8", 0.05)
+    s = presets.paper("fig8").with_solver(t_end=0.05)
     return simulate(s.replace(tdb_whirl=s.tdb_whirl.replace(ramp_start=0.01, ramp_time=0.02)))
 
 

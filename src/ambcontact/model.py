@@ -305,6 +305,16 @@ class Scenario(Validated):
     tdb_whirl: TDBWhirl = field(default_factory=TDBWhirl)
     solver: Solver = field(default_factory=Solver)
 
+    def with_solver(self, **changes) -> Scenario:
+        """A copy with solver settings changed (``t_end``, ``rtol``, ...).
+
+        Examples
+        --------
+        >>> Scenario().with_solver(t_end=0.05).solver.t_end
+        0.05
+        """
+        return self.replace(solver=self.solver.replace(**changes))
+
     def _check_consistency(self) -> None:
         _check_types(self, system=System, initial=InitialState, amb_force=SynchronousAMBForce,
                      tdb_whirl=TDBWhirl, solver=Solver)

@@ -191,14 +191,6 @@ def penetration_of(t, y, p, ip):
     return penetration(y[L.X], y[L.Y], xb, yb, p[L.P_CLEARANCE])[0]
 
 
-@njit(inline="always", **_JIT)
-def normal_force_of(t, y, p, ip):
-    """Contact normal force of state ``y`` (N)."""
-    xb, yb, vxb, vyb = _tdb_position_velocity(t, y, p, ip)
-    return _contact(y[L.X], y[L.Y], y[L.VX], y[L.VY], xb, yb, vxb, vyb,
-                    ip[L.IP_CONTACT_LAW], p)[1]
-
-
 @njit(**_JIT)
 def diagnostics(t, y, p, ip):
     """Forces and contact quantities at every sample: shape ``(len(t), N_DIAGNOSTICS)``.
