@@ -80,10 +80,13 @@ def _stage(K, s, t, c0, s0, y, h, a, c, p, ip, ystage, kbuf):
     """
     n = y.size
     for j in range(n):
-        acc = 0.0
-        for k in range(s):
-            acc += a[k] * K[k, j]
-        ystage[j] = y[j] + h * acc
+        ystage[j] = y[j]
+    for k in range(s):
+        # DOP853's tableau is sparse: skipping its zeros saves a third of the work
+        if a[k] != 0.0:
+            ak = h * a[k]
+            for j in range(n):
+                ystage[j] += ak * K[k, j]
     cs, ss = spin_phasor(c0, s0, p[L.P_SPEED] * c * h)
     delta = rhs_at(t + c * h, cs, ss, ystage, p, ip, kbuf)
     for j in range(n):
@@ -91,7 +94,7 @@ def _stage(K, s, t, c0, s0, y, h, a, c, p, ip, ystage, kbuf):
     return delta
 
 
-@njit(**_CORE)
+@njit(inline="always", **_JIT)
 def _rk_step(t, y, f, h, p, ip, K, y_new, ystage, kbuf, in_contact):
     """One DOP853 step of size ``h``; fills ``K`` and ``y_new``.
 
@@ -109,10 +112,12 @@ def _rk_step(t, y, f, h, p, ip, K, y_new, ystage, kbuf, in_contact):
         if (delta > 0.0) != in_contact:
             other_side = True
     for j in range(n):
-        acc = 0.0
-        for k in range(N_STAGES):
-            acc += B[k] * K[k, j]
-        y_new[j] = y[j] + h * acc
+        y_new[j] = y[j]
+    for k in range(N_STAGES):
+        if B[k] != 0.0:
+            bk = h * B[k]
+            for j in range(n):
+                y_new[j] += bk * K[k, j]
     cs, ss = spin_phasor(c0, s0, p[L.P_SPEED] * h)
     end = evaluate(t + h, cs, ss, y_new, p, ip, kbuf)
     for j in range(n):
@@ -120,21 +125,34 @@ def _rk_step(t, y, f, h, p, ip, K, y_new, ystage, kbuf, in_contact):
     return other_side, end[L.D_PENETRATION], end[L.D_NORMAL_FORCE]
 
 
+# The same step as a separate function, for the event search: the hot loop
+# inlines _rk_step, the rare event search calls this copy.
+_rk_step_call = njit(**_CORE)(_rk_step.py_func)
+
+
 @njit(inline="always", **_JIT)
-def _error_norm(K, h, y, y_new, rtol, atol):
-    """DOP853's combined 5th/3rd-order error norm (scipy's formula)."""
+def _error_norm(K, h, y, y_new, rtol, atol, e5, e3):
+    """DOP853's combined 5th/3rd-order error norm (scipy's formula).
+
+    ``e5`` and ``e3`` are scratch arrays of the state's length.
+    """
     n = y.size
+    for j in range(n):
+        e5[j] = 0.0
+        e3[j] = 0.0
+    for k in range(N_STAGES + 1):
+        if E5[k] != 0.0:
+            for j in range(n):
+                e5[j] += E5[k] * K[k, j]
+        if E3[k] != 0.0:
+            for j in range(n):
+                e3[j] += E3[k] * K[k, j]
     err5 = 0.0
     err3 = 0.0
     for j in range(n):
         scale = atol[j] + rtol * max(abs(y[j]), abs(y_new[j]))
-        e5 = 0.0
-        e3 = 0.0
-        for k in range(N_STAGES + 1):
-            e5 += E5[k] * K[k, j]
-            e3 += E3[k] * K[k, j]
-        err5 += (e5 / scale) ** 2
-        err3 += (e3 / scale) ** 2
+        err5 += (e5[j] / scale) ** 2
+        err3 += (e3[j] / scale) ** 2
     if err5 == 0.0 and err3 == 0.0:
         return 0.0
     return abs(h) * err5 / np.sqrt((err5 + 0.01 * err3) * n)
@@ -194,7 +212,7 @@ def _locate_event(t, y, f, h, p, ip, K, y_new, ystage, kbuf, in_contact, q_start
         hm = (a * qb - b * qa) / (qb - qa)
         if not (a < hm < b):
             hm = 0.5 * (a + b)
-        qm = sign * _rk_step(t, y, f, hm, p, ip, K, y_new, ystage, kbuf, in_contact)[1]
+        qm = sign * _rk_step_call(t, y, f, hm, p, ip, K, y_new, ystage, kbuf, in_contact)[1]
         if qm > 0.0:
             b, qb = hm, qm
             if side == 1:
@@ -205,7 +223,7 @@ def _locate_event(t, y, f, h, p, ip, K, y_new, ystage, kbuf, in_contact, q_start
             if side == -1:
                 qb *= 0.5
             side = -1
-    _, delta, fn = _rk_step(t, y, f, b, p, ip, K, y_new, ystage, kbuf, in_contact)
+    _, delta, fn = _rk_step_call(t, y, f, b, p, ip, K, y_new, ystage, kbuf, in_contact)
     return b, delta, fn
 
 
@@ -316,7 +334,7 @@ def _march(t, t_end, y, f, delta, h, in_contact, peak, p, ip, rtol, atol, max_st
                 rejected = True
                 h = 0.25 * h_try
                 continue
-            err = _error_norm(K, h_try, y, y_new, rtol, atol)
+            err = _error_norm(K, h_try, y, y_new, rtol, atol, ystage, kbuf)
             if err < 1.0:
                 factor = MAX_FACTOR if err == 0.0 else min(MAX_FACTOR,
                                                            SAFETY * err ** ERROR_EXPONENT)

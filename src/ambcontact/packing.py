@@ -66,6 +66,7 @@ def pack_params(scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
     rotor, tdb, contact = sysm.rotor, sysm.tdb, sysm.contact
     p = np.zeros(L.N_PARAMS)
     p[L.P_MASS] = rotor.mass
+    p[L.P_INV_MASS] = 1.0 / rotor.mass
     p[L.P_SPEED] = rotor.speed
     p[L.P_UNB_FORCE] = rotor.unbalance_force
     phi_u = math.radians(rotor.unbalance_phase_deg)
@@ -73,6 +74,7 @@ def pack_params(scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
     p[L.P_UNB_ON] = rotor.unbalance_on_time
     _amb_params(scenario, p)
     p[L.P_TDB_MASS] = tdb.mass
+    p[L.P_INV_TDB_MASS] = 1.0 / tdb.mass
     p[L.P_TDB_K] = tdb.mount_stiffness
     p[L.P_TDB_C] = tdb.mount_damping
     p[L.P_CLEARANCE] = tdb.clearance

@@ -20,7 +20,8 @@ def penetration(x: float, y: float, xb: float, yb: float, clearance: float
     r = math.sqrt(dx * dx + dy * dy)
     if r == 0.0:
         return -clearance, 1.0, 0.0
-    return r - clearance, dx / r, dy / r
+    inv_r = 1.0 / r
+    return r - clearance, dx * inv_r, dy * inv_r
 
 
 @njit(cache=True, inline="always", error_model="numpy")

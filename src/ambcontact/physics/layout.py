@@ -50,7 +50,9 @@ P_SEGMENT_START = 33  # start time of the current smooth segment (set by the int
 P_UNB_SIN = 34  # sin(phi_u)
 P_AMBF_SIN = 35  # sin(phi_u + phi_AMB)
 P_WHIRL_SIN = 36  # sin(phi_u + phi_TDB)
-N_PARAMS = 37
+P_INV_MASS = 37  # 1 / m (divisions are the slow part of the kernels)
+P_INV_TDB_MASS = 38  # 1 / m_B
+N_PARAMS = 39
 
 # --- integer parameters ip[...] ---
 IP_AMB_MODEL = 0  # AMB_LINEAR or AMB_NONLINEAR

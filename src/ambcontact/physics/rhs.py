@@ -120,14 +120,14 @@ def evaluate(t, c, s, y, p, ip, dydt):
     delta, fn, ft, slip, cfx, cfy = _contact(x, yy, vx, vy, xb, yb, vxb, vyb,
                                              ip[L.IP_CONTACT_LAW], p)
     ex_x, ex_y = _inputs(t, c, s, p)
-    inv_m = 1.0 / p[L.P_MASS]
+    inv_m = p[L.P_INV_MASS]
     dydt[L.X] = vx
     dydt[L.Y] = vy
     dydt[L.VX] = (fx + cfx + ex_x) * inv_m
     dydt[L.VY] = (fy + cfy + ex_y) * inv_m
     if k_tdb >= 0:
         kb, cb = p[L.P_TDB_K], p[L.P_TDB_C]
-        inv_mb = 1.0 / p[L.P_TDB_MASS]
+        inv_mb = p[L.P_INV_TDB_MASS]
         dydt[k_tdb] = vxb
         dydt[k_tdb + 1] = vyb
         dydt[k_tdb + 2] = (-kb * (xb - bx) - cb * (vxb - bvx) - cfx) * inv_mb
