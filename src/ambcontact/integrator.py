@@ -150,9 +150,9 @@ def _error_norm(K, h, y, y_new, rtol, atol, e5, e3):
     err5 = 0.0
     err3 = 0.0
     for j in range(n):
-        scale = atol[j] + rtol * max(abs(y[j]), abs(y_new[j]))
-        err5 += (e5[j] / scale) ** 2
-        err3 += (e3[j] / scale) ** 2
+        inv_scale = 1.0 / (atol[j] + rtol * max(abs(y[j]), abs(y_new[j])))
+        err5 += (e5[j] * inv_scale) ** 2
+        err3 += (e3[j] * inv_scale) ** 2
     if err5 == 0.0 and err3 == 0.0:
         return 0.0
     return abs(h) * err5 / np.sqrt((err5 + 0.01 * err3) * n)

@@ -20,6 +20,12 @@ from .friction import friction_force, slip_velocity
 
 _JIT = {"cache": True, "error_model": "numpy"}
 
+# Taylor coefficients of cos and sin: (-1)^k / (2k)! and (-1)^k / (2k+1)!
+_C2, _C4, _C6, _C8, _C10, _C12, _C14 = (
+    (-1) ** k / math.factorial(2 * k) for k in range(1, 8))
+_S3, _S5, _S7, _S9, _S11, _S13, _S15 = (
+    (-1) ** k / math.factorial(2 * k + 1) for k in range(1, 8))
+
 
 @njit(inline="always", **_JIT)
 def _amb(model, x, y, vx, vy, int_x, int_y, rate_x, rate_y, p):
@@ -153,11 +159,13 @@ def spin_phasor(c0, s0, dx):
     if abs(dx) >= 0.25:
         cd, sd = math.cos(dx), math.sin(dx)
     else:
+        # Horner in x^2 with the Taylor coefficients as products (a division
+        # per term would cost more than the libm calls this replaces)
         x2 = dx * dx
-        cd = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0 * (
-            1.0 - x2 / 90.0 * (1.0 - x2 / 132.0 * (1.0 - x2 / 182.0))))))
-        sd = dx * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0 * (
-            1.0 - x2 / 110.0 * (1.0 - x2 / 156.0 * (1.0 - x2 / 210.0)))))))
+        cd = 1.0 + x2 * (_C2 + x2 * (_C4 + x2 * (_C6 + x2 * (_C8 + x2 * (_C10 + x2 * (
+            _C12 + x2 * _C14))))))
+        sd = dx * (1.0 + x2 * (_S3 + x2 * (_S5 + x2 * (_S7 + x2 * (_S9 + x2 * (_S11 + x2 * (
+            _S13 + x2 * _S15)))))))
     return c0 * cd - s0 * sd, s0 * cd + c0 * sd
 
 
