@@ -1,7 +1,9 @@
 """Closed-form synchronous analysis (paper Section 3).
 
-So far: the contact-free orbit (Eq. 4) and the rotating-frame transient
-after a step of unbalance (Eq. 11), for the linearised AMB (``wn``, ``xi``;
+So far: the contact-free orbit (Eq. 4), the rotating-frame transient after
+a step of unbalance (Eq. 11) and every steady forward synchronous rub with
+a rigid TDB and rigid contact (Eqs 5-10) with its existence limits, for the
+linearised AMB (``wn``, ``xi``;
 a nonlinear AMB is represented by its linearisation at the centre, which
 its calibration makes equal to ``wn``, ``xi``).
 
@@ -10,6 +12,10 @@ real and positive in the rotating frame.
 """
 
 from __future__ import annotations
+
+import cmath
+import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -58,3 +64,93 @@ def step_response_rotating(system: System, t: np.ndarray) -> np.ndarray:
     a = (-xi * wn - 1j * (om + wd)) / (2j * wd) * np.exp(-1j * (om - wd) * t)
     b = (-xi * wn - 1j * (om - wd)) / (2j * wd) * np.exp(-1j * (om + wd) * t)
     return contact_free_orbit(system) * (1.0 + np.exp(-xi * wn * t) * (a - b))
+
+
+@dataclass(frozen=True)
+class RubBranch:
+    """One steady forward synchronous rub (rigid TDB, rigid contact; paper Eqs 5-10).
+
+    Attributes
+    ----------
+    contact_force : float
+        Normal contact force ``f_c`` (N), positive.
+    psi_deg : float
+        The paper's rub angle ``psi`` (deg): ``w_C = c_r exp(-i psi)``.
+    angle_deg : float
+        Our rotating-frame angle of the contact point, ``arg(w_C) = -psi`` (deg).
+    driving_force : float
+        Resultant synchronous driving force ``f_s = f_u c_r / r_E`` (N).
+    """
+
+    contact_force: float
+    psi_deg: float
+    angle_deg: float
+    driving_force: float
+
+
+def _rub_quadratic(system: System) -> tuple[complex, complex]:
+    """``Z = D c_r`` and ``q = 1 + i mu``: a rub satisfies ``f_u e^{i psi} = Z + f_c q``."""
+    z = _dynamic_stiffness(system) * system.tdb.clearance
+    q = 1.0 + 1j * system.contact.friction_coefficient
+    return z, q
+
+
+def rub_branches(system: System) -> list[RubBranch]:
+    """Every steady forward synchronous rub, in closed form, largest contact force first.
+
+    Eq. (5) gives ``f_c (1 + i mu) = f_u e^{i psi} - D c_r`` with
+    ``D = m (wn^2 - Omega^2 + 2 i xi wn Omega)``. With ``f_c`` real (Eq. 8)
+    the point ``Z + f_c q`` (``Z = D c_r``, ``q = 1 + i mu``) must lie on the
+    circle of radius ``f_u``: a quadratic in ``f_c``,
+    ``|q|^2 f_c^2 + 2 Re(Z conj q) f_c + |Z|^2 - f_u^2 = 0``, whose positive
+    roots (Eq. 9) are the branches; ``psi = arg(Z + f_c q)``.
+
+    Examples
+    --------
+    >>> from ambcontact.model import System
+    >>> [round(b.contact_force) for b in rub_branches(System())]
+    [1349, 644]
+    """
+    z, q = _rub_quadratic(system)
+    fu = system.rotor.unbalance_force
+    a = abs(q) ** 2
+    b = (z * q.conjugate()).real
+    c = abs(z) ** 2 - fu**2
+    disc = b * b - a * c
+    if disc < 0.0 or fu == 0.0:
+        return []
+    roots = {(-b + math.sqrt(disc)) / a, (-b - math.sqrt(disc)) / a}
+    branches = []
+    for fc in sorted(roots, reverse=True):
+        if fc <= 0.0:
+            continue
+        psi = math.degrees(cmath.phase(z + fc * q))  # in (-180, 180]
+        angle = 180.0 if psi == 180.0 else -psi  # arg(w_C), kept in (-180, 180]
+        branches.append(RubBranch(contact_force=fc, psi_deg=psi, angle_deg=angle,
+                                  driving_force=abs(z)))
+    return branches
+
+
+def rub_position(system: System, branch: RubBranch) -> complex:
+    """Rotating-frame rotor position ``w_C = c_r exp(-i psi)`` of a branch (m)."""
+    return system.tdb.clearance * cmath.exp(-1j * math.radians(branch.psi_deg))
+
+
+def contact_free_max_unbalance(system: System) -> float:
+    """Largest unbalance with a contact-free orbit inside the clearance, ``|D| c_r`` (N)."""
+    return abs(_rub_quadratic(system)[0])
+
+
+def rub_min_unbalance(system: System) -> float:
+    """Smallest unbalance for which a steady rub exists (N).
+
+    Two branches appear together where the quadratic's discriminant
+    vanishes, ``f_u = |Im(Z conj q)| / |q|``, if its roots are positive
+    there (``Re(Z conj q) < 0``, typically above the AMB resonance);
+    otherwise a rub needs ``f_u > |Z|`` (no contact-free orbit left).
+    """
+    z, q = _rub_quadratic(system)
+    zq = z * q.conjugate()
+    if zq.real < 0.0:
+        return abs(zq.imag) / abs(q)
+    return abs(z)
