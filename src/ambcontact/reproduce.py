@@ -119,6 +119,9 @@ def compute(tick: Callable[[str], None] = lambda _: None) -> tuple[dict, dict[st
         "contact_stiffness_study": stiff,
         "cases": {case: analysis.summary(r) for case, r in results.items()},
     }
+    ours["theory_rigid_tdb"] = theory_numbers(results["fig1"].scenario.system)
+    tick("fig1 with a rigid TDB")
+    ours["theory_rigid_tdb"]["simulated"] = rigid_tdb_rub()
     numbers = {"paper": PAPER_NUMBERS, "ours": ours,
                "conventions": analysis.CONVENTIONS,
                "notes": {"tdb_whirl": "radius 0.1 mm ramped in over 0.1 s from t = 0.1 s; "
@@ -126,6 +129,33 @@ def compute(tick: Callable[[str], None] = lambda _: None) -> tuple[dict, dict[st
                          "amb_force": "ramped from 0 at t = 0.1 s to the paper's value "
                                       "over 0.1 s and held"}}
     return numbers, results
+
+
+def theory_numbers(system) -> dict:
+    """Closed-form synchronous analysis of ``system`` (rigid TDB, rigid contact)."""
+    w_e = theory.contact_free_orbit(system)
+    return {
+        "contact_free": {"radius_mm": abs(w_e) * 1e3,
+                         "angle_deg": analysis.angle_deg(w_e),
+                         "exists": abs(w_e) < system.tdb.clearance},
+        "rub_branches": [{"contact_force_N": b.contact_force, "psi_deg": b.psi_deg,
+                          "angle_deg": b.angle_deg, "driving_force_N": b.driving_force,
+                          "stable": b.stable} for b in theory.rub_branches(system)],
+        "rub_min_unbalance_N": theory.rub_min_unbalance(system),
+        "contact_free_max_unbalance_N": theory.contact_free_max_unbalance(system),
+    }
+
+
+def rigid_tdb_rub() -> dict:
+    """The Fig 1 kick with a rigid TDB and a stiff, damped contact: the simulated rub."""
+    case = presets.paper("fig1")
+    sysm = case.system.replace(tdb=case.system.tdb.replace(rigid=True),
+                               contact=case.system.contact.replace(stiffness=5e9, damping=2e3))
+    s = analysis.summary(simulate(case.replace(system=sysm)))
+    return {"contact_stiffness_N_per_m": 5e9, "contact_damping_N_s_per_m": 2e3,
+            "in_contact_at_end": s["in_contact_at_end"],
+            "mean_contact_force_N": s["mean_contact_force_last_10_revs_N"],
+            "angle_deg": s["rotating_frame_mean_last_10_revs"]["angle_deg"]}
 
 
 def _best_phase(windows: list[list[float]]) -> float | None:
@@ -210,6 +240,24 @@ def report_markdown(numbers: dict, figures: list[str]) -> str:
              "phases may differ from its values by a constant.", "",
              "| quantity | paper | ambcontact |", "|---|---|---|"]
     lines += [f"| {a} | {b} | {c} |" for a, b, c in rows]
+    th = ours["theory_rigid_tdb"]
+    lines += ["", "## Closed-form rub (rigid TDB, rigid contact; Eqs 5-10)", "",
+              f"Bi-stable band of the unbalance: a rub exists above "
+              f"{th['rub_min_unbalance_N']:.1f} N, the contact-free orbit below "
+              f"{th['contact_free_max_unbalance_N']:.1f} N (f_u = 425 N).", "",
+              "| branch | contact force (N) | psi (deg) | arg(w_C) (deg) | stable |",
+              "|---|---|---|---|---|"]
+    for i, b in enumerate(th["rub_branches"], 1):
+        lines.append(f"| {i} | {b['contact_force_N']:.1f} | {b['psi_deg']:.2f} "
+                     f"| {b['angle_deg']:.2f} | {_fmt(b['stable'])} |")
+    fig1 = ours["cases"]["fig1"]
+    sim = th["simulated"]
+    lines += ["", "The simulated Fig 1 rub (resilient TDB, compliant contact) settles at "
+              f"{fig1['mean_contact_force_last_10_revs_N']:.1f} N, "
+              f"arg(w) = {fig1['rotating_frame_mean_last_10_revs']['angle_deg']:.2f} deg, "
+              "near branch 1. With a rigid TDB (contact 5e9 N/m, damping 2e3 N s/m) the "
+              f"simulation settles at {sim['mean_contact_force_N']:.1f} N, "
+              f"arg(w) = {sim['angle_deg']:.2f} deg."]
     lines += ["", "## Steady rub against contact stiffness (Fig 4 case)", "",
               "| contact stiffness (N/m) | in contact at end | mean contact force (N) | "
               "radius (mm) | angle (deg) |", "|---|---|---|---|---|"]
@@ -227,7 +275,7 @@ def run_paper(out: str | Path, quiet: bool = False) -> int:
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    total = 7 + int(360 / TDB_PHASE_STEP_DEG) + len(STIFFNESSES)
+    total = 8 + int(360 / TDB_PHASE_STEP_DEG) + len(STIFFNESSES)
     with tqdm(total=total, desc="paper", disable=True if quiet else None, unit="run",
               leave=False) as bar:
         def tick(label: str) -> None:

@@ -2,7 +2,8 @@
 
 So far: the contact-free orbit (Eq. 4), the rotating-frame transient after
 a step of unbalance (Eq. 11) and every steady forward synchronous rub with
-a rigid TDB and rigid contact (Eqs 5-10) with its existence limits, for the
+a rigid TDB and rigid contact (Eqs 5-10) with its existence limits and
+its stability, for the
 linearised AMB (``wn``, ``xi``;
 a nonlinear AMB is represented by its linearisation at the centre, which
 its calibration makes equal to ``wn``, ``xi``).
@@ -80,12 +81,16 @@ class RubBranch:
         Our rotating-frame angle of the contact point, ``arg(w_C) = -psi`` (deg).
     driving_force : float
         Resultant synchronous driving force ``f_s = f_u c_r / r_E`` (N).
+    stable : bool
+        Whether the rub is an attractor of the rotor sliding on the
+        clearance circle (see :func:`rub_stiffness`).
     """
 
     contact_force: float
     psi_deg: float
     angle_deg: float
     driving_force: float
+    stable: bool
 
 
 def _rub_quadratic(system: System) -> tuple[complex, complex]:
@@ -127,8 +132,32 @@ def rub_branches(system: System) -> list[RubBranch]:
         psi = math.degrees(cmath.phase(z + fc * q))  # in (-180, 180]
         angle = 180.0 if psi == 180.0 else -psi  # arg(w_C), kept in (-180, 180]
         branches.append(RubBranch(contact_force=fc, psi_deg=psi, angle_deg=angle,
-                                  driving_force=abs(z)))
+                                  driving_force=abs(z),
+                                  stable=rub_stiffness(system, angle) > 0.0))
     return branches
+
+
+def rub_stiffness(system: System, angle_deg: float) -> float:
+    """Angular stiffness of the sliding rotor about a rub at ``arg(w) = angle_deg`` (1/s^2).
+
+    With a rigid TDB and rigid contact the rotor keeps ``w = c_r e^{i theta}``
+    and Eq. (3) splits along the normal (which gives ``f_c``) and the
+    tangent. Eliminating ``f_c`` (friction ``-mu f_c`` along the tangent,
+    the slip being positive) leaves
+
+    ``theta'' + (2 xi wn + 2 mu Omega) theta' + mu theta'^2
+    = -F (sin theta + mu cos theta) + mu Re K - Im K``
+
+    with ``F = f_u / (m c_r)`` and ``K = wn^2 - Omega^2 + 2 i xi wn Omega``,
+    whose equilibria are the branches of :func:`rub_branches`. Its damping
+    ``2 xi wn + 2 mu Omega`` is positive, so a branch is an attractor
+    exactly when the linearised stiffness ``F (cos theta - mu sin theta)``
+    is positive.
+    """
+    f = system.rotor.unbalance_force / (system.rotor.mass * system.tdb.clearance)
+    mu = system.contact.friction_coefficient
+    theta = math.radians(angle_deg)
+    return f * (math.cos(theta) - mu * math.sin(theta))
 
 
 def rub_position(system: System, branch: RubBranch) -> complex:

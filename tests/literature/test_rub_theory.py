@@ -101,3 +101,32 @@ def test_properties(fu, speed):
         assert b.contact_force > 0.0
     inside = abs(theory.contact_free_orbit(sysm)) < sysm.tdb.clearance
     assert inside == (fu < theory.contact_free_max_unbalance(sysm))
+
+
+@pytest.mark.parametrize("index", [0, 1])
+def test_stability_verdict_matches_a_simulation_started_on_the_branch(index):
+    """Started on each branch (synchronous whirl on the clearance circle): the stable one
+    stays in one unbroken contact; the unstable one leaves it (here for the orbit E)."""
+    from ambcontact import InitialState
+
+    case = presets.paper("fig1")
+    sysm = case.system.replace(tdb=TDB(rigid=True), contact=Contact(stiffness=5e9, damping=2e3))
+    branch = theory.rub_branches(sysm)[index]
+    w = theory.rub_position(sysm, branch) * (1 - 1e-9)
+    v = 1j * sysm.rotor.speed * w
+    start = InitialState(rotor_position=(w.real, w.imag), rotor_velocity=(v.real, v.imag))
+    result = simulate(case.replace(system=sysm, initial=start).with_solver(t_end=0.3))
+    assert result.in_contact_at_end == branch.stable
+    if branch.stable:
+        assert len(result.episodes) == 1
+        w_end = analysis.mean_rotating_position(result)
+        assert analysis.angle_deg(w_end) == pytest.approx(branch.angle_deg, abs=0.1)
+    else:
+        w_e = theory.contact_free_orbit(sysm)
+        assert abs(analysis.final_rotating_position(result) - w_e) < 0.01 * abs(w_e)
+
+
+def test_paper_data_has_one_stable_and_one_unstable_branch():
+    """Existence is not stability: the low-force branch exists but is a saddle."""
+    stable = [b.stable for b in theory.rub_branches(_system())]
+    assert stable == [True, False]

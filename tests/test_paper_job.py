@@ -1,0 +1,48 @@
+"""``ambcontact paper``: every figure, the report and the summary are written and agree."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from ambcontact import cli
+from ambcontact.reproduce import phase_windows
+
+
+@pytest.fixture(scope="module")
+def paper_out(tmp_path_factory):
+    out = tmp_path_factory.mktemp("paper")
+    assert cli.main(["paper", "--out", str(out), "--quiet"]) == 0
+    return out
+
+
+def test_writes_every_figure_report_and_summary(paper_out):
+    for name in ("fig1", "fig3", "fig4", "fig5", "fig6", "fig7", "fig8"):
+        png = paper_out / f"{name}.png"
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        assert png.stat().st_size > 10_000
+    report = (paper_out / "report.md").read_text()
+    assert "| quantity | paper | ambcontact |" in report
+    assert "measured from the unbalance force" in report
+
+
+def test_summary_numbers(paper_out):
+    numbers = json.loads((paper_out / "summary.json").read_text())
+    ours = numbers["ours"]
+    assert ours["contact_free_radius_mm"] == pytest.approx(0.166, abs=5e-4)
+    assert ours["fig1_persistent_rub"] and ours["fig4_persistent_rub"]
+    for key, target in ours["amb_ramp_target_N"].items():
+        assert 0 < ours["amb_loss_force_N"][key] <= target
+    assert ours["tdb_whirl_recovery_phase_windows_deg"]
+    th = ours["theory_rigid_tdb"]
+    assert [b["stable"] for b in th["rub_branches"]] == [True, False]
+    assert th["simulated"]["mean_contact_force_N"] == pytest.approx(
+        th["rub_branches"][0]["contact_force_N"], rel=2e-3)
+    assert "phi_u" in numbers["conventions"]["rotating_frame"]
+
+
+def test_phase_windows_wrap_through_180():
+    rows = [(p, p >= 150 or p <= -150) for p in range(-180, 180, 10)]
+    assert phase_windows([(float(p), ok) for p, ok in rows], 10.0) == [[150.0, -150.0]]
+    assert phase_windows([(0.0, False), (90.0, False)], 90.0) == []
