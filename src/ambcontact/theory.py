@@ -3,7 +3,8 @@
 So far: the contact-free orbit (Eq. 4), the rotating-frame transient after
 a step of unbalance (Eq. 11) and every steady forward synchronous rub with
 a rigid TDB and rigid contact (Eqs 5-10) with its existence limits and
-its stability, for the
+its stability, and the synchronous AMB forces and TDB whirls that leave no
+steady rub (paper section 4), for the
 linearised AMB (``wn``, ``xi``;
 a nonlinear AMB is represented by its linearisation at the centre, which
 its calibration makes equal to ``wn``, ``xi``).
@@ -183,3 +184,92 @@ def rub_min_unbalance(system: System) -> float:
     if zq.real < 0.0:
         return abs(zq.imag) / abs(q)
     return abs(z)
+
+
+# --- recovery: synchronous inputs that leave no steady rub --------------------------------
+#
+# In the rotating frame a synchronous AMB force A e^{i(Omega t + phi_u + phi)} is the
+# constant A e^{i phi}, and a synchronous TDB whirl a e^{i(Omega t + phi_u + phi)} puts the
+# (rigid) TDB centre at the constant b = a e^{i phi}. Either way the rub equation keeps the
+# form of rub_branches with the unbalance f_u replaced by an effective force
+#   f_eff = f_u + A e^{i phi}          (AMB force)
+#   f_eff = f_u - D b                  (TDB whirl; the contact circle is centred on b)
+# so no steady rub remains exactly when |f_eff| < rub_min_unbalance: a disc in the
+# AMB-force plane centred on -f_u, and a disc in the TDB-centre plane centred on the
+# contact-free orbit w_E = f_u / D, of radius rub_min_unbalance / |D|.
+
+
+def _effective_unbalance_limit(system: System) -> float:
+    """The unbalance below which no rub exists, at this speed (N)."""
+    return rub_min_unbalance(system.replace(rotor=system.rotor.replace(unbalance_force=1.0)))
+
+
+def amb_force_recovers(system: System, amplitude: float, phase_deg: float) -> bool:
+    """Whether a synchronous AMB force (phase from the unbalance force) leaves no steady rub."""
+    f_eff = system.rotor.unbalance_force + amplitude * cmath.exp(1j * math.radians(phase_deg))
+    return abs(f_eff) < _effective_unbalance_limit(system)
+
+
+def amb_recovery_min_force(system: System, phase_deg: float) -> float | None:
+    """Smallest synchronous AMB force at ``phase_deg`` that leaves no steady rub (N).
+
+    None where no amplitude does (the line of that phase misses the disc).
+
+    Examples
+    --------
+    >>> from ambcontact.model import LinearAMB, System
+    >>> round(amb_recovery_min_force(System(amb=LinearAMB()), 180.0), 1)
+    188.3
+    """
+    fu = system.rotor.unbalance_force
+    f_min = _effective_unbalance_limit(system)
+    if fu < f_min:
+        return 0.0
+    c = math.cos(math.radians(phase_deg))
+    disc = f_min**2 - fu**2 * (1.0 - c * c)
+    if disc < 0.0 or -fu * c - math.sqrt(disc) <= 0.0:
+        return None
+    return -fu * c - math.sqrt(disc)
+
+
+def tdb_whirl_recovers(system: System, radius: float, phase_deg: float) -> bool:
+    """Whether a synchronous TDB whirl (phase from the unbalance force) leaves no steady rub."""
+    b = radius * cmath.exp(1j * math.radians(phase_deg))
+    f_eff = system.rotor.unbalance_force - _dynamic_stiffness(system) * b
+    return abs(f_eff) < _effective_unbalance_limit(system)
+
+
+def tdb_recovery_phase_window(system: System, radius: float) -> list[list[float]]:
+    """Phases (deg, from the unbalance force) at which a TDB whirl of ``radius`` ends the rub.
+
+    Returns ``[]`` or one interval ``[from, to]`` in (-180, 180], read
+    counter-clockwise (``from > to`` when it wraps through 180), or
+    ``[[-180, 180]]`` when every phase works.
+
+    Examples
+    --------
+    >>> from ambcontact.model import LinearAMB, System
+    >>> [[round(a, 1), round(b, 1)] for a, b in tdb_recovery_phase_window(
+    ...     System(amb=LinearAMB()), 0.1e-3)]
+    [[161.4, -140.4]]
+    """
+    w_e = contact_free_orbit(system)
+    rho = _effective_unbalance_limit(system) / abs(_dynamic_stiffness(system))
+    r_e = abs(w_e)
+    if radius == 0.0 or r_e == 0.0:
+        return [[-180.0, 180.0]] if r_e < rho else []
+    cos_half = (radius**2 + r_e**2 - rho**2) / (2.0 * radius * r_e)
+    if cos_half >= 1.0:
+        return []
+    if cos_half <= -1.0:
+        return [[-180.0, 180.0]]
+    centre = math.degrees(cmath.phase(w_e))
+    half = math.degrees(math.acos(cos_half))
+    return [[_wrap_deg(centre - half), _wrap_deg(centre + half)]]
+
+
+def _wrap_deg(angle: float) -> float:
+    """``angle`` in (-180, 180]."""
+    a = math.fmod(angle + 180.0, 360.0)
+    a = a + 360.0 if a <= 0.0 else a
+    return a - 180.0
