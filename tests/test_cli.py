@@ -74,3 +74,22 @@ def test_numerical_failure_exits_3(capsys):
     assert code == 3
     info = json.loads(capsys.readouterr().out)
     assert info["status"] == "max_steps" and info["t_final_s"] < 0.5
+
+
+def test_theory_json(capsys):
+    assert cli.main(["theory", "--json", "--phases", "180,90", "--tdb-radius", "1e-4"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    assert set(info["contact_free"]) >= {"radius_mm", "phase_deg", "exists"}
+    assert [set(b) >= {"contact_force_N", "psi_deg", "driving_force_N", "stable"}
+            for b in info["rub_branches"]] == [True, True]
+    assert info["amb_recovery_min_force_N"]["90"] is None
+    assert info["amb_recovery_min_force_N"]["180"] > 0
+    assert info["rub_min_unbalance_N"] < 425 < info["contact_free_max_unbalance_N"]
+    assert len(info["tdb_recovery_phase_window_deg"]) == 1
+
+
+@pytest.mark.parametrize("args", [["theory", "--phases", "a,b"], ["theory", "--speed", "-1"],
+                                  ["theory", "--tdb-radius", "-1e-4"]])
+def test_theory_bad_options(args):
+    proc = run(*args)
+    assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1

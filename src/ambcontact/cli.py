@@ -71,6 +71,55 @@ def _add_paper(sub) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
+def _phases(text: str) -> list[float]:
+    try:
+        return [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected degrees separated by commas, e.g. 180,150,-150; got {text!r}") from None
+
+
+def _add_theory(sub) -> None:
+    p = sub.add_parser("theory", help="closed-form synchronous analysis (paper Eqs 4-10)")
+    p.add_argument("--preset", default="paper", choices=sorted(presets.PRESETS))
+    p.add_argument("--speed", type=float, metavar="RAD_S", help="spin speed Omega")
+    p.add_argument("--unbalance", type=float, metavar="N", help="unbalance force f_u")
+    p.add_argument("--phases", type=_phases, default=[180.0, 150.0, -150.0], metavar="DEG,...",
+                   help="AMB force phases (from the unbalance force) to evaluate")
+    p.add_argument("--tdb-radius", type=float, default=0.1e-3, metavar="M",
+                   help="TDB whirl radius for the recovery window (default 1e-4 m)")
+    p.add_argument("--json", action="store_true", help="print the results as JSON")
+
+
+def _run_theory(args: argparse.Namespace) -> int:
+    from . import theory
+
+    sysm = presets.PRESETS[args.preset]("fig1").system
+    sysm = sysm.replace(rotor=sysm.rotor.replace(
+        **_given(speed=args.speed, unbalance_force=args.unbalance)))
+    if not (args.tdb_radius >= 0.0):
+        raise ParameterError("--tdb-radius", args.tdb_radius, "a number >= 0 (m)")
+    info = theory.summary(sysm, args.phases, args.tdb_radius)
+    if args.json:
+        print(json.dumps(info, indent=2))
+        return EXIT_OK
+    free = info["contact_free"]
+    print(f"contact-free orbit: radius {free['radius_mm']:.4f} mm at {free['angle_deg']:.1f} deg"
+          f" ({'exists' if free['exists'] else 'outside the clearance'})")
+    for i, b in enumerate(info["rub_branches"], 1):
+        print(f"rub branch {i}: f_c = {b['contact_force_N']:.1f} N at {b['angle_deg']:.2f} deg"
+              f" ({'stable' if b['stable'] else 'unstable'})")
+    print(f"rub exists above f_u = {info['rub_min_unbalance_N']:.1f} N; contact-free orbit "
+          f"below {info['contact_free_max_unbalance_N']:.1f} N")
+    for phase, force in info["amb_recovery_min_force_N"].items():
+        text = "no amplitude recovers" if force is None else f"{force:.1f} N"
+        print(f"AMB force at {phase} deg (from unbalance) that ends the rub: {text}")
+    windows = ", ".join(f"[{a:.1f}, {b:.1f}]" for a, b in
+                        info["tdb_recovery_phase_window_deg"]) or "none"
+    print(f"TDB whirl {info['tdb_radius_mm']:.3f} mm recovers at phases: {windows} deg")
+    return EXIT_OK
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``ambcontact`` command."""
     parser = _Parser(prog="ambcontact", description=__doc__.splitlines()[0])
@@ -78,6 +127,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     _add_simulate(sub)
     _add_paper(sub)
+    _add_theory(sub)
     return parser
 
 
@@ -176,6 +226,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = build_parser().parse_args(argv)
         if args.command == "simulate":
             return _run_simulate(args)
+        if args.command == "theory":
+            return _run_theory(args)
         from .reproduce import run_paper
 
         return run_paper(args.out, quiet=args.quiet)

@@ -119,7 +119,7 @@ def compute(tick: Callable[[str], None] = lambda _: None) -> tuple[dict, dict[st
         "contact_stiffness_study": stiff,
         "cases": {case: analysis.summary(r) for case, r in results.items()},
     }
-    ours["theory_rigid_tdb"] = theory_numbers(results["fig1"].scenario.system)
+    ours["theory_rigid_tdb"] = theory.summary(results["fig1"].scenario.system)
     tick("fig1 with a rigid TDB")
     ours["theory_rigid_tdb"]["simulated"] = rigid_tdb_rub()
     numbers = {"paper": PAPER_NUMBERS, "ours": ours,
@@ -129,21 +129,6 @@ def compute(tick: Callable[[str], None] = lambda _: None) -> tuple[dict, dict[st
                          "amb_force": "ramped from 0 at t = 0.1 s to the paper's value "
                                       "over 0.1 s and held"}}
     return numbers, results
-
-
-def theory_numbers(system) -> dict:
-    """Closed-form synchronous analysis of ``system`` (rigid TDB, rigid contact)."""
-    w_e = theory.contact_free_orbit(system)
-    return {
-        "contact_free": {"radius_mm": abs(w_e) * 1e3,
-                         "angle_deg": analysis.angle_deg(w_e),
-                         "exists": abs(w_e) < system.tdb.clearance},
-        "rub_branches": [{"contact_force_N": b.contact_force, "psi_deg": b.psi_deg,
-                          "angle_deg": b.angle_deg, "driving_force_N": b.driving_force,
-                          "stable": b.stable} for b in theory.rub_branches(system)],
-        "rub_min_unbalance_N": theory.rub_min_unbalance(system),
-        "contact_free_max_unbalance_N": theory.contact_free_max_unbalance(system),
-    }
 
 
 def rigid_tdb_rub() -> dict:
@@ -226,21 +211,25 @@ def report_markdown(numbers: dict, figures: list[str]) -> str:
         ("Persistent rub after 0.3 m/s kick, nonlinear AMB (Fig 4)", "yes",
          _fmt(ours["fig4_persistent_rub"])),
     ]
+    th = ours["theory_rigid_tdb"]
     for key in ("180", "150", "-150"):
         rows.append((f"AMB force amplitude at loss of contact, phase {key} deg (Figs 5-6)",
                      f"{paper['amb_loss_force_N'][key]:.0f} N",
                      _fmt(ours["amb_loss_force_N"][key], " N")
-                     + f" (ramp target {ours['amb_ramp_target_N'][key]:.0f} N)"))
+                     + f" (ramp target {ours['amb_ramp_target_N'][key]:.0f} N; closed form, "
+                     f"rigid TDB, quasi-static: "
+                     f"{_fmt(th['amb_recovery_min_force_N'][key], ' N')})"))
     rows.append(("TDB whirl 0.1 mm recovers (Fig 8)", "yes, at 90 deg (origin not stated)",
                  f"at 90 deg from unbalance: {_fmt(ours['tdb_whirl_recovers_at_paper_phase'])}; "
-                 f"recovering phases: {windows} deg"))
+                 f"recovering phases: {windows} deg (closed form, rigid TDB: "
+                 + ", ".join(f"[{a:+.0f}, {b:+.0f}]" for a, b in
+                             th["tdb_recovery_phase_window_deg"]) + " deg)"))
     lines = ["# ambcontact: the paper's cases on the shipped preset", "",
              "Phases are measured from the unbalance force; the rotating frame is "
              "w = z exp(-i(Omega t + phi_u)). The paper does not state its phase origin, so "
              "phases may differ from its values by a constant.", "",
              "| quantity | paper | ambcontact |", "|---|---|---|"]
     lines += [f"| {a} | {b} | {c} |" for a, b, c in rows]
-    th = ours["theory_rigid_tdb"]
     lines += ["", "## Closed-form rub (rigid TDB, rigid contact; Eqs 5-10)", "",
               f"Bi-stable band of the unbalance: a rub exists above "
               f"{th['rub_min_unbalance_N']:.1f} N, the contact-free orbit below "

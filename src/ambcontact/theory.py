@@ -273,3 +273,39 @@ def _wrap_deg(angle: float) -> float:
     a = math.fmod(angle + 180.0, 360.0)
     a = a + 360.0 if a <= 0.0 else a
     return a - 180.0
+
+
+def summary(system: System, phases_deg=(180.0, 150.0, -150.0),
+            tdb_radius: float = 0.1e-3) -> dict:
+    """Every closed-form number of ``system`` as a JSON-ready dict.
+
+    Lengths in mm, angles in degrees, phases of inputs from the unbalance
+    force; the rub model is the paper's (rigid TDB, rigid contact).
+
+    Examples
+    --------
+    >>> from ambcontact.model import LinearAMB, System
+    >>> s = summary(System(amb=LinearAMB()))
+    >>> [b["stable"] for b in s["rub_branches"]]
+    [True, False]
+    """
+    w_e = contact_free_orbit(system)
+    angle = math.degrees(cmath.phase(w_e))
+    return {
+        "model": "rigid TDB, rigid contact, linearised AMB (paper Eqs 4-10)",
+        "contact_free": {"radius_mm": abs(w_e) * 1e3, "angle_deg": angle,
+                         "phase_deg": -angle, "exists": abs(w_e) < system.tdb.clearance},
+        "rub_branches": [{"contact_force_N": b.contact_force, "psi_deg": b.psi_deg,
+                          "angle_deg": b.angle_deg, "driving_force_N": b.driving_force,
+                          "stable": b.stable} for b in rub_branches(system)],
+        "rub_min_unbalance_N": rub_min_unbalance(system),
+        "contact_free_max_unbalance_N": contact_free_max_unbalance(system),
+        "amb_recovery_min_force_N": {f"{p:g}": amb_recovery_min_force(system, p)
+                                     for p in phases_deg},
+        "tdb_radius_mm": tdb_radius * 1e3,
+        "tdb_recovery_phase_window_deg": tdb_recovery_phase_window(system, tdb_radius),
+        "conventions": {"angle": "arg(w) in (-180, 180], w = z exp(-i(Omega t + phi_u))",
+                        "phase_deg": "the paper's phi: w_E = r_E exp(-i phi)",
+                        "psi_deg": "the paper's psi: w_C = c_r exp(-i psi)",
+                        "input_phases": "measured from the unbalance force"},
+    }
