@@ -1,0 +1,102 @@
+"""Closed-form synchronous analysis (paper Sections 3 and 4), no plotting or I/O.
+
+* :mod:`.orbit`: the contact-free orbit (Eq. 4) and its transient (Eq. 11);
+* :mod:`.rub`: every steady forward rub, its existence limits and stability,
+  in the paper's form (rigid TDB, rigid contact) or with the real hardware
+  (resilient TDB, linear contact);
+* :mod:`.recovery`: the synchronous AMB forces and TDB whirls that leave no
+  steady rub.
+
+The AMB is the linearised one (``wn``, ``xi``); a nonlinear AMB is
+represented by its linearisation at the centre, which its calibration makes
+equal to ``wn``, ``xi``. Conventions: ``w = z exp(-i(Omega t + phi_u))``;
+angles ``arg(w)`` in (-180, 180]; input phases from the unbalance force.
+"""
+
+from __future__ import annotations
+
+import cmath
+import math
+
+from ..model import System
+from .orbit import contact_free_orbit, dynamic_stiffness, step_response_rotating
+from .recovery import (
+    amb_force_recovers,
+    amb_recovery_min_force,
+    tdb_recovery_phase_window,
+    tdb_whirl_recovers,
+)
+from .rub import (
+    FORMS,
+    RubBranch,
+    contact_free_max_unbalance,
+    rotating_eigenvalues,
+    rub_branches,
+    rub_min_unbalance,
+    rub_model,
+    rub_position,
+    rub_stiffness,
+)
+
+__all__ = [
+    "FORMS",
+    "RubBranch",
+    "amb_force_recovers",
+    "amb_recovery_min_force",
+    "contact_free_max_unbalance",
+    "contact_free_orbit",
+    "dynamic_stiffness",
+    "rotating_eigenvalues",
+    "rub_branches",
+    "rub_min_unbalance",
+    "rub_model",
+    "rub_position",
+    "rub_stiffness",
+    "step_response_rotating",
+    "summary",
+    "tdb_recovery_phase_window",
+    "tdb_whirl_recovers",
+]
+
+MODELS = {
+    "paper": "rigid TDB, rigid contact, linearised AMB (paper Eqs 4-10)",
+    "hardware": "resilient TDB (rigid if tdb.rigid), linear contact, linearised AMB",
+}
+
+
+def summary(system: System, phases_deg=(180.0, 150.0, -150.0), tdb_radius: float = 0.1e-3,
+            form: str = "paper") -> dict:
+    """Every closed-form number of ``system`` as a JSON-ready dict.
+
+    Lengths in mm, angles in degrees, phases of inputs from the unbalance
+    force.
+
+    Examples
+    --------
+    >>> from ambcontact.model import LinearAMB, System
+    >>> s = summary(System(amb=LinearAMB()))
+    >>> [b["stable"] for b in s["rub_branches"]]
+    [True, False]
+    """
+    w_e = contact_free_orbit(system)
+    angle = math.degrees(cmath.phase(w_e))
+    return {
+        "model": MODELS[rub_model(system, form).form],
+        "form": form,
+        "contact_free": {"radius_mm": abs(w_e) * 1e3, "angle_deg": angle,
+                         "phase_deg": -angle, "exists": abs(w_e) < system.tdb.clearance},
+        "rub_branches": [{"contact_force_N": b.contact_force, "psi_deg": b.psi_deg,
+                          "angle_deg": b.angle_deg, "radius_mm": abs(b.rotor_position) * 1e3,
+                          "driving_force_N": b.driving_force, "stable": b.stable}
+                         for b in rub_branches(system, form)],
+        "rub_min_unbalance_N": rub_min_unbalance(system, form),
+        "contact_free_max_unbalance_N": contact_free_max_unbalance(system),
+        "amb_recovery_min_force_N": {f"{p:g}": amb_recovery_min_force(system, p, form)
+                                     for p in phases_deg},
+        "tdb_radius_mm": tdb_radius * 1e3,
+        "tdb_recovery_phase_window_deg": tdb_recovery_phase_window(system, tdb_radius, form),
+        "conventions": {"angle": "arg(w) in (-180, 180], w = z exp(-i(Omega t + phi_u))",
+                        "phase_deg": "the paper's phi: w_E = r_E exp(-i phi)",
+                        "psi_deg": "the paper's psi of the contact normal: n = exp(-i psi)",
+                        "input_phases": "measured from the unbalance force"},
+    }

@@ -1,0 +1,99 @@
+"""Synchronous inputs that leave no steady rub (paper section 4), in closed form.
+
+In the rotating frame a synchronous AMB force ``A e^{i(Omega t + phi_u +
+phi)}`` is the constant ``A e^{i phi}``, and a synchronous whirl of the TDB
+base ``a e^{i(Omega t + phi_u + phi)}`` the constant ``b = a e^{i phi}``,
+which moves the TDB centre by ``T b`` (``T`` the mount's synchronous
+transfer, 1 for a rigid TDB). Either way the rub condition
+``n (Z + f_c Q) = f_eff`` of :mod:`.rub` keeps its form with the unbalance
+replaced by an effective force
+
+``f_eff = f_u + A e^{i phi}`` (AMB force) or ``f_eff = f_u - D T b`` (TDB whirl),
+
+so no steady rub remains exactly when ``|f_eff| < rub_threshold``: a disc
+in the AMB-force plane centred on ``-f_u``, and a disc in the base plane
+centred on ``w_E / T`` of radius ``rub_threshold / |D T|``. Phases are
+measured from the unbalance force.
+"""
+
+from __future__ import annotations
+
+import cmath
+import math
+
+from ..model import System
+from .rub import _wrap_deg, rub_model, rub_threshold
+
+
+def amb_force_recovers(system: System, amplitude: float, phase_deg: float,
+                       form: str = "paper") -> bool:
+    """Whether a synchronous AMB force leaves no steady rub."""
+    f_eff = system.rotor.unbalance_force + amplitude * cmath.exp(1j * math.radians(phase_deg))
+    return abs(f_eff) < rub_threshold(rub_model(system, form))
+
+
+def amb_recovery_min_force(system: System, phase_deg: float, form: str = "paper"
+                           ) -> float | None:
+    """Smallest synchronous AMB force at ``phase_deg`` that leaves no steady rub (N).
+
+    0 when no rub exists anyway; None where no amplitude works (the line of
+    that phase misses the disc).
+
+    Examples
+    --------
+    >>> from ambcontact.model import LinearAMB, System
+    >>> round(amb_recovery_min_force(System(amb=LinearAMB()), 180.0), 1)
+    188.3
+    """
+    fu = system.rotor.unbalance_force
+    f_min = rub_threshold(rub_model(system, form))
+    if fu < f_min:
+        return 0.0
+    c = math.cos(math.radians(phase_deg))
+    disc = f_min**2 - fu**2 * (1.0 - c * c)
+    if disc < 0.0 or -fu * c - math.sqrt(disc) <= 0.0:
+        return None
+    return -fu * c - math.sqrt(disc)
+
+
+def _tdb_disc(system: System, form: str) -> tuple[complex, float]:
+    """Centre and radius (m) of the disc of base positions that leave no rub."""
+    model = rub_model(system, form)
+    gain = model.d * model.tdb_transfer
+    return system.rotor.unbalance_force / gain, rub_threshold(model) / abs(gain)
+
+
+def tdb_whirl_recovers(system: System, radius: float, phase_deg: float,
+                       form: str = "paper") -> bool:
+    """Whether a synchronous TDB base whirl leaves no steady rub."""
+    centre, rho = _tdb_disc(system, form)
+    return abs(radius * cmath.exp(1j * math.radians(phase_deg)) - centre) < rho
+
+
+def tdb_recovery_phase_window(system: System, radius: float, form: str = "paper"
+                              ) -> list[list[float]]:
+    """Phases (deg) at which a TDB whirl of ``radius`` (m) leaves no steady rub.
+
+    Returns ``[]`` or one interval ``[from, to]`` in (-180, 180], read
+    counter-clockwise (``from > to`` when it wraps through 180), or
+    ``[[-180, 180]]`` when every phase works.
+
+    Examples
+    --------
+    >>> from ambcontact.model import LinearAMB, System
+    >>> [[round(a, 1), round(b, 1)] for a, b in tdb_recovery_phase_window(
+    ...     System(amb=LinearAMB()), 0.1e-3)]
+    [[161.4, -140.4]]
+    """
+    centre, rho = _tdb_disc(system, form)
+    r_c = abs(centre)
+    if radius == 0.0 or r_c == 0.0:
+        return [[-180.0, 180.0]] if r_c < rho else []
+    cos_half = (radius**2 + r_c**2 - rho**2) / (2.0 * radius * r_c)
+    if cos_half >= 1.0:
+        return []
+    if cos_half <= -1.0:
+        return [[-180.0, 180.0]]
+    mid = math.degrees(cmath.phase(centre))
+    half = math.degrees(math.acos(cos_half))
+    return [[_wrap_deg(mid - half), _wrap_deg(mid + half)]]
