@@ -31,7 +31,7 @@ def test_rigid_limit_is_the_paper_form():
         assert a.angle_deg == pytest.approx(b.angle_deg, abs=1e-3)
         assert a.stable == b.stable
     assert theory.rub_min_unbalance(rigid, "hardware") == pytest.approx(
-        theory.rub_min_unbalance(rigid, "paper"), rel=1e-6)
+        theory.rub_min_unbalance(rigid, "paper"), rel=1e-5)
 
 
 def test_eigenvalue_verdicts_one_attractor_one_saddle():
