@@ -86,6 +86,17 @@ def test_theory_json(capsys):
     assert info["amb_recovery_min_force_N"]["180"] > 0
     assert info["rub_min_unbalance_N"] < 425 < info["contact_free_max_unbalance_N"]
     assert len(info["tdb_recovery_phase_window_deg"]) == 1
+    assert info["form"] == "hardware"
+
+
+def test_theory_forms_differ(capsys):
+    out = {}
+    for extra in ([], ["--form", "paper"], ["--rigid-tdb"]):
+        assert cli.main(["theory", "--json", *extra]) == 0
+        out[" ".join(extra)] = json.loads(capsys.readouterr().out)
+    forces = {k: round(v["rub_branches"][0]["contact_force_N"]) for k, v in out.items()}
+    # hardware: resilient TDB; paper: rigid TDB and contact; rigid TDB with 1e9 N/m contact
+    assert forces == {"": 1401, "--form paper": 1349, "--rigid-tdb": 1352}
 
 
 @pytest.mark.parametrize("args", [["theory", "--phases", "a,b"], ["theory", "--speed", "-1"],

@@ -88,6 +88,10 @@ def _add_theory(sub) -> None:
                    help="AMB force phases (from the unbalance force) to evaluate")
     p.add_argument("--tdb-radius", type=float, default=0.1e-3, metavar="M",
                    help="TDB whirl radius for the recovery window (default 1e-4 m)")
+    p.add_argument("--form", choices=["hardware", "paper"], default="hardware",
+                   help="hardware: resilient TDB and linear contact (default); "
+                        "paper: rigid TDB and rigid contact (Eqs 5-10)")
+    p.add_argument("--rigid-tdb", action="store_true", help="TDB fixed to its base")
     p.add_argument("--json", action="store_true", help="print the results as JSON")
 
 
@@ -97,13 +101,16 @@ def _run_theory(args: argparse.Namespace) -> int:
     sysm = presets.PRESETS[args.preset]("fig1").system
     sysm = sysm.replace(rotor=sysm.rotor.replace(
         **_given(speed=args.speed, unbalance_force=args.unbalance)))
+    if args.rigid_tdb:
+        sysm = sysm.replace(tdb=sysm.tdb.replace(rigid=True))
     if not (args.tdb_radius >= 0.0):
         raise ParameterError("--tdb-radius", args.tdb_radius, "a number >= 0 (m)")
-    info = theory.summary(sysm, args.phases, args.tdb_radius)
+    info = theory.summary(sysm, args.phases, args.tdb_radius, form=args.form)
     if args.json:
         print(json.dumps(info, indent=2))
         return EXIT_OK
     free = info["contact_free"]
+    print(f"model: {info['model']}")
     print(f"contact-free orbit: radius {free['radius_mm']:.4f} mm at {free['angle_deg']:.1f} deg"
           f" ({'exists' if free['exists'] else 'outside the clearance'})")
     for i, b in enumerate(info["rub_branches"], 1):

@@ -120,6 +120,7 @@ def compute(tick: Callable[[str], None] = lambda _: None) -> tuple[dict, dict[st
         "cases": {case: analysis.summary(r) for case, r in results.items()},
     }
     ours["theory_rigid_tdb"] = theory.summary(results["fig1"].scenario.system)
+    ours["theory_hardware"] = theory.summary(results["fig1"].scenario.system, form="hardware")
     tick("fig1 with a rigid TDB")
     ours["theory_rigid_tdb"]["simulated"] = rigid_tdb_rub()
     numbers = {"paper": PAPER_NUMBERS, "ours": ours,
@@ -197,6 +198,11 @@ def _fmt(value, unit: str = "") -> str:
     return f"{value:.3g}{unit}"
 
 
+def _windows(theory_numbers: dict) -> str:
+    return ", ".join(f"[{a:+.0f}, {b:+.0f}] deg" for a, b in
+                     theory_numbers["tdb_recovery_phase_window_deg"]) or "none"
+
+
 def report_markdown(numbers: dict, figures: list[str]) -> str:
     """The report: the paper's numbers beside ours, then the figures."""
     paper, ours = numbers["paper"], numbers["ours"]
@@ -211,19 +217,19 @@ def report_markdown(numbers: dict, figures: list[str]) -> str:
         ("Persistent rub after 0.3 m/s kick, nonlinear AMB (Fig 4)", "yes",
          _fmt(ours["fig4_persistent_rub"])),
     ]
-    th = ours["theory_rigid_tdb"]
+    th, hw = ours["theory_rigid_tdb"], ours["theory_hardware"]
     for key in ("180", "150", "-150"):
         rows.append((f"AMB force amplitude at loss of contact, phase {key} deg (Figs 5-6)",
                      f"{paper['amb_loss_force_N'][key]:.0f} N",
                      _fmt(ours["amb_loss_force_N"][key], " N")
-                     + f" (ramp target {ours['amb_ramp_target_N'][key]:.0f} N; closed form, "
-                     f"rigid TDB, quasi-static: "
-                     f"{_fmt(th['amb_recovery_min_force_N'][key], ' N')})"))
+                     + f" (ramp target {ours['amb_ramp_target_N'][key]:.0f} N; quasi-static "
+                     f"closed form: {_fmt(hw['amb_recovery_min_force_N'][key], ' N')} "
+                     f"with the real TDB, {_fmt(th['amb_recovery_min_force_N'][key], ' N')} "
+                     "in the paper form)"))
     rows.append(("TDB whirl 0.1 mm recovers (Fig 8)", "yes, at 90 deg (origin not stated)",
                  f"at 90 deg from unbalance: {_fmt(ours['tdb_whirl_recovers_at_paper_phase'])}; "
-                 f"recovering phases: {windows} deg (closed form, rigid TDB: "
-                 + ", ".join(f"[{a:+.0f}, {b:+.0f}]" for a, b in
-                             th["tdb_recovery_phase_window_deg"]) + " deg)"))
+                 f"recovering phases: {windows} deg (closed form: "
+                 f"{_windows(hw)} with the real TDB, {_windows(th)} in the paper form)"))
     lines = ["# ambcontact: the paper's cases on the shipped preset", "",
              "Phases are measured from the unbalance force; the rotating frame is "
              "w = z exp(-i(Omega t + phi_u)). The paper does not state its phase origin, so "
@@ -241,10 +247,13 @@ def report_markdown(numbers: dict, figures: list[str]) -> str:
                      f"| {b['angle_deg']:.2f} | {_fmt(b['stable'])} |")
     fig1 = ours["cases"]["fig1"]
     sim = th["simulated"]
+    hw1 = hw["rub_branches"][0]
     lines += ["", "The simulated Fig 1 rub (resilient TDB, compliant contact) settles at "
               f"{fig1['mean_contact_force_last_10_revs_N']:.1f} N, "
-              f"arg(w) = {fig1['rotating_frame_mean_last_10_revs']['angle_deg']:.2f} deg, "
-              "near branch 1. With a rigid TDB (contact 5e9 N/m, damping 2e3 N s/m) the "
+              f"arg(w) = {fig1['rotating_frame_mean_last_10_revs']['angle_deg']:.2f} deg; "
+              f"the closed form with the real hardware gives {hw1['contact_force_N']:.1f} N "
+              f"at {hw1['angle_deg']:.2f} deg ({'stable' if hw1['stable'] else 'unstable'}). "
+              "With a rigid TDB (contact 5e9 N/m, damping 2e3 N s/m) the "
               f"simulation settles at {sim['mean_contact_force_N']:.1f} N, "
               f"arg(w) = {sim['angle_deg']:.2f} deg."]
     lines += ["", "## Steady rub against contact stiffness (Fig 4 case)", "",
