@@ -92,7 +92,39 @@ def _add_theory(sub) -> None:
                    help="hardware: resilient TDB and linear contact (default); "
                         "paper: rigid TDB and rigid contact (Eqs 5-10)")
     p.add_argument("--rigid-tdb", action="store_true", help="TDB fixed to its base")
+    p.add_argument("--map", metavar="DIR",
+                   help="write the speed x unbalance and recovery maps (PNG and NetCDF)")
     p.add_argument("--json", action="store_true", help="print the results as JSON")
+
+
+def _write_theory_maps(sysm, form: str, out: str) -> list[str]:
+    """The closed-form maps of ``sysm`` as PNG and NetCDF files in ``out``."""
+    from pathlib import Path
+
+    import numpy as np
+
+    from . import plotting, theory, theory_plots
+
+    folder = Path(out)
+    folder.mkdir(parents=True, exist_ok=True)
+    om, fu = sysm.rotor.speed, sysm.rotor.unbalance_force
+    phases = np.arange(-180.0, 180.0, 2.0)
+    maps = {
+        "bistability": (theory.bistability_map(
+            sysm, np.linspace(0.2 * om, 3.0 * om, 70), np.linspace(0.02 * fu, 5.0 * fu, 70),
+            form), lambda ds: theory_plots.bistability_figure(ds, marker=(om, fu))),
+        "amb_recovery": (theory.amb_recovery_map(sysm, np.linspace(0.0, 2.0 * fu, 100),
+                                                 phases, form), theory_plots.recovery_figure),
+        "tdb_recovery": (theory.tdb_recovery_map(
+            sysm, np.linspace(0.0, sysm.tdb.clearance, 100), phases, form),
+            theory_plots.recovery_figure),
+    }
+    written = []
+    for name, (ds, draw) in maps.items():
+        ds.to_netcdf(folder / f"{name}.nc")
+        plotting.save(draw(ds), folder / f"{name}.png")
+        written += [f"{name}.nc", f"{name}.png"]
+    return written
 
 
 def _run_theory(args: argparse.Namespace) -> int:
@@ -106,6 +138,8 @@ def _run_theory(args: argparse.Namespace) -> int:
     if not (args.tdb_radius >= 0.0):
         raise ParameterError("--tdb-radius", args.tdb_radius, "a number >= 0 (m)")
     info = theory.summary(sysm, args.phases, args.tdb_radius, form=args.form)
+    if args.map:
+        info["map_files"] = _write_theory_maps(sysm, args.form, args.map)
     if args.json:
         print(json.dumps(info, indent=2))
         return EXIT_OK

@@ -5,7 +5,9 @@
   in the paper's form (rigid TDB, rigid contact) or with the real hardware
   (resilient TDB, linear contact);
 * :mod:`.recovery`: the synchronous AMB forces and TDB whirls that leave no
-  steady rub.
+  steady rub;
+* :mod:`.maps`: the same over grids (speed x unbalance regions, recovery
+  regions), as xarray Datasets.
 
 The AMB is the linearised one (``wn``, ``xi``); a nonlinear AMB is
 represented by its linearisation at the centre, which its calibration makes
@@ -19,6 +21,7 @@ import cmath
 import math
 
 from ..model import System
+from .maps import REGIONS, amb_recovery_map, bistability_map, tdb_recovery_map
 from .orbit import contact_free_orbit, dynamic_stiffness, step_response_rotating
 from .recovery import (
     amb_force_recovers,
@@ -40,9 +43,12 @@ from .rub import (
 
 __all__ = [
     "FORMS",
+    "REGIONS",
     "RubBranch",
     "amb_force_recovers",
+    "amb_recovery_map",
     "amb_recovery_min_force",
+    "bistability_map",
     "contact_free_max_unbalance",
     "contact_free_orbit",
     "dynamic_stiffness",
@@ -54,6 +60,7 @@ __all__ = [
     "rub_stiffness",
     "step_response_rotating",
     "summary",
+    "tdb_recovery_map",
     "tdb_recovery_phase_window",
     "tdb_whirl_recovers",
 ]

@@ -1,0 +1,102 @@
+"""Closed-form maps: where a machine is contact-free, bi-stable or rubbing; recovery regions.
+
+The maps are labelled :class:`xarray.Dataset` objects (computing only; the
+figures are in :mod:`ambcontact.plotting`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from ..model import System
+from .orbit import contact_free_orbit
+from .recovery import amb_force_recovers, tdb_whirl_recovers
+from .rub import rub_branches
+
+#: region codes of :func:`bistability_map`
+REGIONS = {
+    0: "contact-free only",
+    1: "bi-stable (contact-free and a stable rub)",
+    2: "contact-free, rub exists but unstable",
+    3: "rub only",
+    4: "neither (no contact-free orbit, no stable rub)",
+}
+
+
+def _region(system: System, form: str) -> tuple[int, int, int]:
+    """Region code, number of rub branches and of stable ones."""
+    free = abs(contact_free_orbit(system)) < system.tdb.clearance
+    branches = rub_branches(system, form)
+    stable = sum(b.stable for b in branches)
+    if free:
+        code = 0 if not branches else (1 if stable else 2)
+    else:
+        code = 3 if stable else 4
+    return code, len(branches), stable
+
+
+def bistability_map(system: System, speeds: np.ndarray, unbalances: np.ndarray,
+                    form: str = "paper") -> xr.Dataset:
+    """Region of every (speed, unbalance) point (codes in ``REGIONS``).
+
+    Examples
+    --------
+    >>> from ambcontact.model import LinearAMB, System
+    >>> ds = bistability_map(System(amb=LinearAMB()), [1000.0], [100.0, 425.0, 2000.0])
+    >>> ds.region.values.tolist()
+    [[0, 1, 3]]
+    """
+    speeds = np.asarray(speeds, dtype=float)
+    unbalances = np.asarray(unbalances, dtype=float)
+    shape = (speeds.size, unbalances.size)
+    region = np.zeros(shape, dtype=np.int8)
+    n_branches = np.zeros(shape, dtype=np.int8)
+    n_stable = np.zeros(shape, dtype=np.int8)
+    for i, om in enumerate(speeds):
+        for j, fu in enumerate(unbalances):
+            s = system.replace(rotor=system.rotor.replace(speed=float(om),
+                                                          unbalance_force=float(fu)))
+            region[i, j], n_branches[i, j], n_stable[i, j] = _region(s, form)
+    coords = {"speed": ("speed", speeds, {"units": "rad/s", "long_name": "spin speed Omega"}),
+              "unbalance": ("unbalance", unbalances,
+                            {"units": "N", "long_name": "unbalance force f_u"})}
+    return xr.Dataset(
+        {"region": (("speed", "unbalance"), region,
+                    {"long_name": "closed-form region",
+                     "flag_values": list(REGIONS), "flag_meanings": list(REGIONS.values())}),
+         "rub_branches": (("speed", "unbalance"), n_branches, {"long_name": "rub branches"}),
+         "stable_rub_branches": (("speed", "unbalance"), n_stable,
+                                 {"long_name": "stable rub branches"})},
+        coords=coords, attrs={"form": form, "kind": "bistability map"})
+
+
+def amb_recovery_map(system: System, amplitudes: np.ndarray, phases_deg: np.ndarray,
+                     form: str = "paper") -> xr.Dataset:
+    """Whether each synchronous AMB force (amplitude, phase from unbalance) leaves no rub."""
+    amplitudes = np.asarray(amplitudes, dtype=float)
+    phases_deg = np.asarray(phases_deg, dtype=float)
+    ok = np.array([[amb_force_recovers(system, a, p, form) for p in phases_deg]
+                   for a in amplitudes])
+    return xr.Dataset(
+        {"recovers": (("amplitude", "phase"), ok,
+                      {"long_name": "no steady rub remains"})},
+        coords={"amplitude": ("amplitude", amplitudes, {"units": "N"}),
+                "phase": ("phase", phases_deg,
+                          {"units": "deg", "long_name": "phase from the unbalance force"})},
+        attrs={"form": form, "kind": "AMB force recovery map"})
+
+
+def tdb_recovery_map(system: System, radii: np.ndarray, phases_deg: np.ndarray,
+                     form: str = "paper") -> xr.Dataset:
+    """Whether each synchronous TDB whirl (radius, phase from unbalance) leaves no rub."""
+    radii = np.asarray(radii, dtype=float)
+    phases_deg = np.asarray(phases_deg, dtype=float)
+    ok = np.array([[tdb_whirl_recovers(system, r, p, form) for p in phases_deg]
+                   for r in radii])
+    return xr.Dataset(
+        {"recovers": (("radius", "phase"), ok, {"long_name": "no steady rub remains"})},
+        coords={"radius": ("radius", radii, {"units": "m"}),
+                "phase": ("phase", phases_deg,
+                          {"units": "deg", "long_name": "phase from the unbalance force"})},
+        attrs={"form": form, "kind": "TDB whirl recovery map"})
