@@ -236,6 +236,15 @@ def report_markdown(numbers: dict, figures: list[str]) -> str:
              "phases may differ from its values by a constant.", "",
              "| quantity | paper | ambcontact |", "|---|---|---|"]
     lines += [f"| {a} | {b} | {c} |" for a, b, c in rows]
+    lines += ["", "Why the simulated thresholds lie above the closed forms: the closed forms are "
+              "quasi-static (the rub is lost where its stable branch merges with the saddle), "
+              "while the 0.1 s ramps keep rising during the few revolutions the rotor needs to "
+              "slide off, so contact is lost late; slower ramps approach the closed form "
+              "(tested). The TDB's mount moves the thresholds (hardware against paper form), "
+              "and the simulated cases use the nonlinear 8-pole AMB, whose forces at 0.4 mm "
+              "from the centre differ from the linearisation the theory uses (which also makes "
+              "+150 and -150 deg unequal in the simulation while they are mirror images in "
+              "the theory)."]
     lines += ["", "## Closed-form rub (rigid TDB, rigid contact; Eqs 5-10)", "",
               f"Bi-stable band of the unbalance: a rub exists above "
               f"{th['rub_min_unbalance_N']:.1f} N, the contact-free orbit below "

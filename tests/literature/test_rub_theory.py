@@ -97,8 +97,9 @@ def test_simulated_rub_with_rigid_tdb_sits_on_the_high_branch():
 @given(fu=st.floats(1.0, 3000.0), speed=st.floats(100.0, 3000.0))
 def test_properties(fu, speed):
     sysm = _system(fu, speed)
-    for b in theory.rub_branches(sysm):
-        assert b.contact_force > 0.0
+    for form in theory.FORMS:
+        for b in theory.rub_branches(sysm, form):
+            assert b.contact_force > 0.0
     inside = abs(theory.contact_free_orbit(sysm)) < sysm.tdb.clearance
     assert inside == (fu < theory.contact_free_max_unbalance(sysm))
 
