@@ -248,13 +248,21 @@ class TDBWhirl(Validated):
 
 @dataclass(frozen=True)
 class InitialState(Validated):
-    """Initial rotor position and velocity (fixed frame); the TDB starts at rest on its base."""
+    """Initial rotor and TDB states (fixed frame).
+
+    By default the TDB ring starts at rest on its base; ``tdb_offset`` and
+    ``tdb_velocity`` move it from there (resilient TDB only).
+    """
 
     section = "initial"
     rotor_position: tuple[float, float] = param((0.0, 0.0), point("m"), "rotor centre (x, y)",
                                                 "m")
     rotor_velocity: tuple[float, float] = param((0.0, 0.0), point("m/s"),
                                                 "rotor velocity (vx, vy)", "m/s")
+    tdb_offset: tuple[float, float] = param((0.0, 0.0), point("m"),
+                                            "TDB ring centre relative to its base (x, y)", "m")
+    tdb_velocity: tuple[float, float] = param((0.0, 0.0), point("m/s"),
+                                              "TDB ring velocity relative to its base", "m/s")
 
 
 @dataclass(frozen=True)
@@ -318,11 +326,17 @@ class Scenario(Validated):
     def _check_consistency(self) -> None:
         _check_types(self, system=System, initial=InitialState, amb_force=SynchronousAMBForce,
                      tdb_whirl=TDBWhirl, solver=Solver)
-        r = math.hypot(*self.initial.rotor_position)
+        initial = self.initial
+        if self.system.tdb.rigid:
+            for name in ("tdb_offset", "tdb_velocity"):
+                if any(getattr(initial, name)):
+                    raise ParameterError(f"initial.{name}", getattr(initial, name),
+                                         "[0, 0] for a rigid TDB (it moves with its base)")
+        (x, y), (xb, yb) = initial.rotor_position, initial.tdb_offset
         limit = self.system.tdb.clearance
-        if r > limit:
-            raise ParameterError("initial.rotor_position", self.initial.rotor_position,
-                                 f"inside the clearance circle (|z| <= {limit} m)")
+        if math.hypot(x - xb, y - yb) > limit:
+            raise ParameterError("initial.rotor_position", initial.rotor_position,
+                                 f"inside the clearance circle (|z - zB| <= {limit} m)")
 
 
 def _check_types(obj: Validated, **expected: type | tuple[type, ...]) -> None:

@@ -102,7 +102,7 @@ def pack_params(scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _initial_state(scenario: Scenario, ip: np.ndarray) -> np.ndarray:
-    """Rotor as given; TDB at rest on its base; controller states zero."""
+    """Rotor as given; TDB on its base plus the given offset; controller states zero."""
     y0 = np.zeros(int(ip[L.IP_N_STATES]))
     y0[L.X], y0[L.Y] = scenario.initial.rotor_position
     y0[L.VX], y0[L.VY] = scenario.initial.rotor_velocity
@@ -114,6 +114,10 @@ def _initial_state(scenario: Scenario, ip: np.ndarray) -> np.ndarray:
         speed = scenario.system.rotor.speed
         y0[k], y0[k + 1] = whirl.radius * math.cos(phase), whirl.radius * math.sin(phase)
         y0[k + 2], y0[k + 3] = -speed * y0[k + 1], speed * y0[k]
+    k = int(ip[L.IP_TDB])
+    if k >= 0:
+        y0[k:k + 2] += scenario.initial.tdb_offset
+        y0[k + 2:k + 4] += scenario.initial.tdb_velocity
     k = int(ip[L.IP_FILTER])
     if k >= 0:
         y0[k], y0[k + 1] = y0[L.X], y0[L.Y]

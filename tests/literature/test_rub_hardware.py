@@ -62,3 +62,30 @@ def test_hardware_threshold_bounds_slow_ramps_from_below():
         lost.append(analysis.amb_force_at_last_loss(r))
     assert threshold < lost[1] < lost[0]
     assert lost[1] < 1.2 * threshold
+
+
+@pytest.mark.parametrize("index", [0, 1])
+def test_hardware_stability_verdict_against_a_run_started_on_the_branch(index):
+    """Rotor and TDB started on a branch in synchronous whirl: the attractor keeps one
+    unbroken contact at the same point; the saddle leaves it."""
+    from ambcontact import InitialState
+
+    case = presets.paper("fig1")
+    sysm = case.system
+    branch = theory.rub_branches(sysm, "hardware")[index]
+    om = sysm.rotor.speed
+    w, w_b = branch.rotor_position, branch.tdb_position
+    # on the clearance circle around the branch's TDB centre (a start may not penetrate)
+    n = (w - w_b) / abs(w - w_b)
+    w = w_b + n * sysm.tdb.clearance * (1 - 1e-12)
+    v, v_b = 1j * om * w, 1j * om * w_b
+    start = InitialState(rotor_position=(w.real, w.imag), rotor_velocity=(v.real, v.imag),
+                         tdb_offset=(w_b.real, w_b.imag), tdb_velocity=(v_b.real, v_b.imag))
+    result = simulate(case.replace(initial=start).with_solver(t_end=0.3))
+    if branch.stable:
+        assert result.in_contact_at_end and len(result.episodes) == 1
+        assert abs(analysis.mean_rotating_position(result) - branch.rotor_position) < 1e-4 * abs(
+            branch.rotor_position)
+    else:
+        end = analysis.mean_rotating_position(result)
+        assert abs(end - branch.rotor_position) > 0.1 * sysm.tdb.clearance
