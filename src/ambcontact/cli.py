@@ -34,6 +34,8 @@ class _Parser(argparse.ArgumentParser):
 
 def _add_simulate(sub) -> None:
     p = sub.add_parser("simulate", help="run one case and print or save its results")
+    p.add_argument("scenario", nargs="?", metavar="FILE.toml",
+                   help="scenario file (see 'ambcontact preset'); options override it")
     p.add_argument("--preset", default="paper", choices=sorted(presets.PRESETS),
                    help="shipped parameter set (default: paper)")
     p.add_argument("--case", default="fig4", choices=sorted(presets.PAPER_CASES),
@@ -62,6 +64,20 @@ def _add_simulate(sub) -> None:
     p.add_argument("--plot", metavar="FILE.png", help="draw the orbits (fixed and rotating)")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def _add_preset(sub) -> None:
+    p = sub.add_parser("preset", help="print a shipped case as a commented scenario file")
+    p.add_argument("name", nargs="?", default="paper", choices=sorted(presets.PRESETS))
+    p.add_argument("--case", default="fig4", choices=sorted(presets.PAPER_CASES),
+                   help="case of the preset (default: fig4)")
+
+
+def _run_preset(args: argparse.Namespace) -> int:
+    from .scenario_file import to_toml
+
+    sys.stdout.write(to_toml(presets.PRESETS[args.name](args.case)))
+    return EXIT_OK
 
 
 def _add_paper(sub) -> None:
@@ -169,6 +185,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_simulate(sub)
     _add_paper(sub)
     _add_theory(sub)
+    _add_preset(sub)
     return parser
 
 
@@ -182,7 +199,12 @@ def _amb_of(kind: str | None, current):
 
 def scenario_from_args(args: argparse.Namespace) -> Scenario:
     """The scenario the ``simulate`` options describe (preset case, then overrides)."""
-    sc = presets.PRESETS[args.preset](args.case)
+    if args.scenario:
+        from .scenario_file import load_scenario
+
+        sc = load_scenario(args.scenario)
+    else:
+        sc = presets.PRESETS[args.preset](args.case)
     sysm = sc.system
     rotor = sysm.rotor.replace(**_given(speed=args.speed, unbalance_force=args.unbalance))
     tdb = sysm.tdb.replace(rigid=True) if args.rigid_tdb else sysm.tdb
@@ -269,6 +291,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _run_simulate(args)
         if args.command == "theory":
             return _run_theory(args)
+        if args.command == "preset":
+            return _run_preset(args)
         from .reproduce import run_paper
 
         return run_paper(args.out, quiet=args.quiet)

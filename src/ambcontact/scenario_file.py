@@ -1,0 +1,107 @@
+"""Scenario files: a whole case as commented TOML, and back.
+
+The tables and keys are those of :mod:`ambcontact.serialize`; every key
+is written with a comment giving its meaning and SI unit. Reading accepts
+partial files (missing keys take the paper's values) and names any wrong
+key by its dotted path.
+
+>>> from ambcontact import presets
+>>> text = to_toml(presets.paper("fig5"))
+>>> "[amb_force]" in text and "amplitude = 270.0" in text
+True
+>>> from_toml(text) == presets.paper("fig5")
+True
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import tomllib
+from pathlib import Path
+from typing import Any
+
+from . import __version__
+from .errors import AmbContactError
+from .model import NonlinearAMB, Scenario
+from .serialize import scenario_from_dict, scenario_to_dict
+
+HEADER = """\
+# ambcontact scenario (version {version})
+# SI units; angles in degrees. Positions (x, y) are in the fixed frame.
+# Phases of the synchronous AMB force and of the TDB whirl are measured from
+# the unbalance force; the rotating frame is w = z exp(-i(Omega t + phi_u)).
+"""
+
+
+class ScenarioFileError(AmbContactError):
+    """A scenario file cannot be read (missing, not UTF-8, not TOML)."""
+
+
+def _value(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(value, list):
+        return "[" + ", ".join(_value(v) for v in value) + "]"
+    return repr(value)
+
+
+def _comments(obj: Any) -> dict[str, str]:
+    out = {}
+    for f in dataclasses.fields(obj):
+        doc, unit = f.metadata.get("doc", ""), f.metadata.get("unit", "")
+        out[f.name] = f"{doc} ({unit})" if unit else doc
+    return out
+
+
+def to_toml(scenario: Scenario) -> str:
+    """The scenario as a commented TOML document."""
+    tables = scenario_to_dict(scenario)
+    objects = {**{k: getattr(scenario.system, k) for k in ("rotor", "amb", "tdb", "contact")},
+               **{k: getattr(scenario, k) for k in ("initial", "amb_force", "tdb_whirl",
+                                                     "solver")}}
+    lines = [HEADER.format(version=__version__)]
+    for name, table in tables.items():
+        notes = _comments(objects[name])
+        lines.append(f"[{name}]")
+        if name == "amb":
+            notes["model"] = ('"nonlinear": 8-pole AMB under PID; "linear": '
+                              "-m wn^2 z - 2 xi wn m dz/dt")
+            if isinstance(scenario.system.amb, NonlinearAMB):
+                notes["model"] += " (nonlinear keys below)"
+        width = max(len(f"{k} = {_value(v)}") for k, v in table.items())
+        for key, value in table.items():
+            entry = f"{key} = {_value(value)}"
+            lines.append(f"{entry:<{width}}  # {notes.get(key, '')}".rstrip())
+        lines.append("")
+    return "\n".join(lines)
+
+
+def from_toml(text: str, source: str = "scenario") -> Scenario:
+    """Parse a TOML scenario (errors name the key's dotted path)."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise ScenarioFileError(f"{source}: not valid TOML: {err}") from None
+    return scenario_from_dict(data)
+
+
+def load_scenario(path: str | os.PathLike) -> Scenario:
+    """Read a scenario file."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ScenarioFileError(f"{p}: no such scenario file") from None
+    except (OSError, UnicodeDecodeError) as err:
+        raise ScenarioFileError(f"{p}: cannot be read: {err}") from None
+    return from_toml(text, str(p))
+
+
+def save_scenario(scenario: Scenario, path: str | os.PathLike) -> Path:
+    """Write a scenario file; returns its path."""
+    p = Path(path)
+    p.write_text(to_toml(scenario), encoding="utf-8")
+    return p
