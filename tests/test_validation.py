@@ -107,3 +107,8 @@ def test_replace_validates_again():
 def test_parameters_are_immutable():
     with pytest.raises(AttributeError):
         Rotor().mass = 3.0  # type: ignore[misc]
+
+
+def test_output_size_is_capped():
+    with pytest.raises(ParameterError, match=r"solver\.t_end.*samples_per_revolution"):
+        Scenario(solver=Solver(t_end=1e5))

@@ -80,6 +80,33 @@ def _run_preset(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+PLOT_KINDS = ("orbits", "rotating", "contact-force", "tdb")
+
+
+def _add_plot(sub) -> None:
+    p = sub.add_parser("plot", help="redraw a figure from a results file (no recomputation)")
+    p.add_argument("results", metavar="RESULTS.nc", help="file written by simulate --out")
+    p.add_argument("--kind", choices=PLOT_KINDS, default="orbits",
+                   help="orbits (fixed and rotating frame), rotating, contact-force, tdb")
+    p.add_argument("-o", "--output", metavar="FILE.png", help="default: RESULTS-KIND.png")
+
+
+def _run_plot(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from . import plotting
+    from .io import load_netcdf
+
+    result = load_netcdf(args.results)
+    draw = {"orbits": plotting.orbits,
+            "rotating": lambda r: plotting.rotating_overlay([r], [plotting.describe(r)]),
+            "contact-force": plotting.contact_force_figure,
+            "tdb": plotting.tdb_motion}[args.kind]
+    out = args.output or str(Path(args.results).with_suffix("")) + f"-{args.kind}.png"
+    print(plotting.save(draw(result), out))
+    return EXIT_OK
+
+
 def _add_paper(sub) -> None:
     p = sub.add_parser("paper", help="reproduce every case of the paper on the shipped preset")
     p.add_argument("--out", default="paper-out", metavar="DIR",
@@ -186,6 +213,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_paper(sub)
     _add_theory(sub)
     _add_preset(sub)
+    _add_plot(sub)
     return parser
 
 
@@ -293,6 +321,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _run_theory(args)
         if args.command == "preset":
             return _run_preset(args)
+        if args.command == "plot":
+            return _run_plot(args)
         from .reproduce import run_paper
 
         return run_paper(args.out, quiet=args.quiet)

@@ -302,6 +302,10 @@ class System(Validated):
                                  "(the rotor must land before it reaches a magnet)")
 
 
+#: cap on the samples of one run (each costs about 300 bytes of results in memory)
+MAX_OUTPUT_SAMPLES = 5_000_000
+
+
 @dataclass(frozen=True)
 class Scenario(Validated):
     """One run: the system, its initial state, the control inputs and the solver settings."""
@@ -326,6 +330,13 @@ class Scenario(Validated):
     def _check_consistency(self) -> None:
         _check_types(self, system=System, initial=InitialState, amb_force=SynchronousAMBForce,
                      tdb_whirl=TDBWhirl, solver=Solver)
+        samples = (self.solver.t_end * self.system.rotor.speed / (2.0 * math.pi)
+                   * self.solver.samples_per_revolution)
+        if samples > MAX_OUTPUT_SAMPLES:
+            raise ParameterError(
+                "solver.t_end", self.solver.t_end,
+                f"short enough for at most {MAX_OUTPUT_SAMPLES:.0e} output samples (this run "
+                f"would write {samples:.2e}; lower solver.samples_per_revolution or t_end)")
         initial = self.initial
         if self.system.tdb.rigid:
             for name in ("tdb_offset", "tdb_velocity"):
