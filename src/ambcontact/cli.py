@@ -80,6 +80,22 @@ def _run_preset(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _add_report(sub) -> None:
+    p = sub.add_parser("report", help="one self-contained HTML page from results files")
+    p.add_argument("results", nargs="+", metavar="RESULTS.nc")
+    p.add_argument("-o", "--output", default="report.html", metavar="FILE.html")
+    p.add_argument("--title", default="ambcontact results")
+
+
+def _run_report(args: argparse.Namespace) -> int:
+    from .html_report import results_report, write
+    from .io import load_netcdf
+
+    results = [load_netcdf(path) for path in args.results]
+    print(write(results_report(results, labels=args.results, title=args.title), args.output))
+    return EXIT_OK
+
+
 PLOT_KINDS = ("orbits", "rotating", "contact-force", "tdb")
 
 
@@ -214,6 +230,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_theory(sub)
     _add_preset(sub)
     _add_plot(sub)
+    _add_report(sub)
     return parser
 
 
@@ -323,6 +340,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _run_preset(args)
         if args.command == "plot":
             return _run_plot(args)
+        if args.command == "report":
+            return _run_report(args)
         from .reproduce import run_paper
 
         return run_paper(args.out, quiet=args.quiet)

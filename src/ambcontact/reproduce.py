@@ -1,7 +1,8 @@
 """``ambcontact paper``: every case of the paper on the shipped preset, with a report.
 
 Writes one PNG per figure, ``report.md`` (the paper's quoted numbers beside
-ours) and ``summary.json`` (the same numbers). Phases are measured from
+ours), the same as a self-contained ``report.html``, and ``summary.json``
+(the same numbers). Phases are measured from
 the unbalance force (our convention); the paper does not state its origin,
 so for the TDB actuation we also report the window of phases that
 recovers the rotor in our convention.
@@ -292,7 +293,12 @@ def run_paper(out: str | Path, quiet: bool = False) -> int:
         numbers, results = compute(tick)
     figures = draw(numbers, results, out)
     (out / "summary.json").write_text(json.dumps(numbers, indent=2) + "\n")
-    (out / "report.md").write_text(report_markdown(numbers, figures))
+    markdown = report_markdown(numbers, figures)
+    (out / "report.md").write_text(markdown)
+    from .html_report import from_report_markdown, write
+
+    write(from_report_markdown(markdown, out), out / "report.html")
     if not quiet:
-        print(f"wrote {len(figures)} figures, report.md and summary.json to {out}/")
+        print(f"wrote {len(figures)} figures, report.md, report.html and summary.json "
+              f"to {out}/")
     return 0
