@@ -100,7 +100,8 @@ def test_bad_command_lines_exit_2_without_traceback(args):
 @pytest.mark.parametrize("kind", cli.PLOT_KINDS)
 def test_plot_redraws_from_a_results_file(kind, tmp_path, capsys):
     nc = tmp_path / "run.nc"
-    assert cli.main(["simulate", "--case", "fig5", "--t-end", "0.05", "--quiet",
+    assert cli.main(["simulate", "--case", "fig5", "--t-end", "0.05", "--ramp-start", "0.01",
+                     "--ramp-time", "0.02", "--quiet",
                      "--out", str(nc)]) == 0
     png = tmp_path / f"{kind}.png"
     assert cli.main(["plot", str(nc), "--kind", kind, "-o", str(png)]) == 0

@@ -37,8 +37,9 @@ def linear_run():
 @pytest.fixture(scope="module")
 def nonlinear_run():
     """Nonlinear AMB with a synchronous AMB force ramp (coil currents present)."""
-    s = presets.paper("fig5").with_solver(t_end=0.03)
-    return simulate(s.replace(amb_force=s.amb_force.replace(ramp_start=0.01, ramp_time=0.01)))
+    s = presets.paper("fig5")
+    return simulate(s.replace(amb_force=s.amb_force.replace(ramp_start=0.01, ramp_time=0.01))
+                    .with_solver(t_end=0.03))
 
 
 @pytest.fixture(params=["linear", "nonlinear"])

@@ -31,15 +31,17 @@ def rub():
 @pytest.fixture(scope="module")
 def ramp():
     """Paper Fig. 6b with an early, short ramp of synchronous AMB force."""
-    s = presets.paper("fig6b").with_solver(t_end=0.05)
-    return simulate(s.replace(amb_force=s.amb_force.replace(ramp_start=0.01, ramp_time=0.02)))
+    s = presets.paper("fig6b")
+    return simulate(s.replace(amb_force=s.amb_force.replace(ramp_start=0.01, ramp_time=0.02))
+                    .with_solver(t_end=0.05))
 
 
 @pytest.fixture(scope="module")
 def whirl():
     """Paper Fig. 8 with an early, short ramp of TDB whirl."""
-    s = presets.paper("fig8").with_solver(t_end=0.05)
-    return simulate(s.replace(tdb_whirl=s.tdb_whirl.replace(ramp_start=0.01, ramp_time=0.02)))
+    s = presets.paper("fig8")
+    return simulate(s.replace(tdb_whirl=s.tdb_whirl.replace(ramp_start=0.01, ramp_time=0.02))
+                    .with_solver(t_end=0.05))
 
 
 def clearance_radius(ax: Axes) -> float:

@@ -112,3 +112,11 @@ def test_parameters_are_immutable():
 def test_output_size_is_capped():
     with pytest.raises(ParameterError, match=r"solver\.t_end.*samples_per_revolution"):
         Scenario(solver=Solver(t_end=1e5))
+
+
+def test_ramp_must_end_within_the_run():
+    with pytest.raises(ParameterError, match=r"amb_force\.ramp_time"):
+        Scenario(amb_force=SynchronousAMBForce(amplitude=100.0, ramp_start=0.4, ramp_time=0.2))
+    with pytest.raises(ParameterError, match=r"tdb_whirl\.ramp_time"):
+        Scenario(tdb_whirl=TDBWhirl(radius=1e-4, ramp_start=0.4, ramp_time=0.2))
+    Scenario(amb_force=SynchronousAMBForce(amplitude=0.0, ramp_start=0.4, ramp_time=0.2))

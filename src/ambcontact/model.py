@@ -337,6 +337,15 @@ class Scenario(Validated):
                 "solver.t_end", self.solver.t_end,
                 f"short enough for at most {MAX_OUTPUT_SAMPLES:.0e} output samples (this run "
                 f"would write {samples:.2e}; lower solver.samples_per_revolution or t_end)")
+        t_end = self.solver.t_end
+        for name, size in (("amb_force", self.amb_force.amplitude),
+                           ("tdb_whirl", self.tdb_whirl.radius)):
+            inp = getattr(self, name)
+            if size > 0.0 and inp.ramp_start + inp.ramp_time > t_end:
+                raise ParameterError(
+                    f"{name}.ramp_time", inp.ramp_time,
+                    f"short enough for the ramp to end within the run ({name}.ramp_start + "
+                    f"{name}.ramp_time <= solver.t_end = {t_end} s)")
         initial = self.initial
         if self.system.tdb.rigid:
             for name in ("tdb_offset", "tdb_velocity"):
