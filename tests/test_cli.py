@@ -104,3 +104,14 @@ def test_theory_forms_differ(capsys):
 def test_theory_bad_options(args):
     proc = run(*args)
     assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_library_is_silent_and_verbose_logs():
+    code = ("import ambcontact; from ambcontact import presets, simulate; "
+            "simulate(presets.paper('fig3'))")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=300)
+    assert proc.returncode == 0 and proc.stdout == "" and proc.stderr == ""
+    proc = run("simulate", "--case", "fig3", "--t-end", "0.02", "--quiet", "--verbose")
+    assert proc.returncode == 0
+    assert "ambcontact: reached the end time" in proc.stderr

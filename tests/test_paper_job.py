@@ -22,6 +22,8 @@ def test_writes_every_figure_report_and_summary(paper_out):
         png = paper_out / f"{name}.png"
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
         assert png.stat().st_size > 10_000
+    for case in ("fig1", "fig3", "fig4", "fig5", "fig6a", "fig6b", "fig8"):
+        assert (paper_out / "results" / f"{case}.nc").stat().st_size > 10_000
     report = (paper_out / "report.md").read_text()
     assert "| quantity | paper | ambcontact |" in report
     assert "measured from the unbalance force" in report

@@ -8,6 +8,8 @@ The main calls:
 0.166
 """
 
+import logging
+
 from . import presets
 from .model import (
     TDB,
@@ -26,6 +28,9 @@ from .result import ContactEpisode, Result, Status
 from .simulate import simulate
 
 __version__ = "0.1.0"
+
+# silent as a library: messages only where the application configures logging
+logging.getLogger(__name__).addHandler(logging.NullHandler())
 
 __all__ = [
     "TDB",

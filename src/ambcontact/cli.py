@@ -64,6 +64,7 @@ def _add_simulate(sub) -> None:
     p.add_argument("--plot", metavar="FILE.png", help="draw the orbits (fixed and rotating)")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--verbose", action="store_true", help="log the run's solver statistics")
 
 
 def _add_preset(sub) -> None:
@@ -128,6 +129,7 @@ def _add_paper(sub) -> None:
     p.add_argument("--out", default="paper-out", metavar="DIR",
                    help="output folder (default: paper-out)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--verbose", action="store_true", help="log each run's solver statistics")
 
 
 def _phases(text: str) -> list[float]:
@@ -332,6 +334,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``ambcontact`` console script."""
     try:
         args = build_parser().parse_args(argv)
+        if getattr(args, "verbose", False):
+            import logging
+
+            logging.basicConfig(level=logging.INFO, format="ambcontact: %(message)s",
+                                stream=sys.stderr)
         if args.command == "simulate":
             return _run_simulate(args)
         if args.command == "theory":

@@ -2,7 +2,8 @@
 
 Writes one PNG per figure, ``report.md`` (the paper's quoted numbers beside
 ours), the same as a self-contained ``report.html``, and ``summary.json``
-(the same numbers). Phases are measured from
+(the same numbers), and every case's results as NetCDF in ``results/``
+(redraw them with ``ambcontact plot``). Phases are measured from
 the unbalance force (our convention); the paper does not state its origin,
 so for the TDB actuation we also report the window of phases that
 recovers the rotor in our convention.
@@ -292,6 +293,11 @@ def run_paper(out: str | Path, quiet: bool = False) -> int:
 
         numbers, results = compute(tick)
     figures = draw(numbers, results, out)
+    from .io import save_netcdf
+
+    (out / "results").mkdir(exist_ok=True)
+    for case, result in results.items():
+        save_netcdf(result, out / "results" / f"{case}.nc")
     (out / "summary.json").write_text(json.dumps(numbers, indent=2) + "\n")
     markdown = report_markdown(numbers, figures)
     (out / "report.md").write_text(markdown)

@@ -9,6 +9,7 @@
 
 from __future__ import annotations
 
+import logging
 import math
 import time
 
@@ -20,6 +21,8 @@ from .packing import Packed, pack
 from .physics import layout as L
 from .physics.rhs import diagnostics, penetration_of
 from .result import ContactEpisode, Result, SolverStats, Status
+
+log = logging.getLogger(__name__)
 
 
 def output_times(scenario: Scenario) -> np.ndarray:
@@ -113,7 +116,11 @@ def simulate(scenario: Scenario, *, progress=None) -> Result:
     start = time.perf_counter()
     run = _run_segments(packed, scenario, t_out, progress)
     wall = time.perf_counter() - start
-    return _collect(scenario, packed, t_out, run, wall)
+    result = _collect(scenario, packed, t_out, run, wall)
+    log.info("%s at t = %.6g s: %d steps (%d rejected), %d contact episodes, %.3f s",
+             result.status.value, result.t_final, result.stats.steps,
+             result.stats.rejected_steps, len(result.episodes), wall)
+    return result
 
 
 def _collect(scenario: Scenario, packed: Packed, t_out: np.ndarray, run: dict,
