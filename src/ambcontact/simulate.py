@@ -16,6 +16,7 @@ import time
 import numpy as np
 
 from . import integrator
+from .checkpoint import Checkpoint, continued_run
 from .model import Scenario
 from .packing import Packed, pack
 from .physics import layout as L
@@ -49,24 +50,41 @@ def _episodes(ev_time: np.ndarray, ev_kind: np.ndarray, ev_peak: np.ndarray,
     return tuple(episodes)
 
 
-def _run_segments(packed: Packed, scenario: Scenario, t_out: np.ndarray, progress) -> dict:
-    """Integrate in segments (one per progress tick) and concatenate."""
-    p = packed.p.copy()
+def _fresh_start(packed: Packed, scenario: Scenario) -> dict:
+    """Integrator state at ``t = 0``: the packed initial state, the first trial step."""
     y = packed.y0.copy()
-    t = 0.0
-    in_contact = bool(penetration_of(0.0, y, p, packed.ip) > 0.0)
-    started_in_contact = in_contact
-    peak = 0.0
+    in_contact = bool(penetration_of(0.0, y, packed.p, packed.ip) > 0.0)
+    h = integrator.initial_step(0.0, y, packed.p, packed.ip, scenario.solver.rtol, packed.atol,
+                                packed.max_step)
+    empty = np.empty(0)
+    return dict(status=integrator.ST_SUCCESS, t_final=0.0, y_final=y, step=h,
+                in_contact=in_contact, peak=0.0, started_in_contact=in_contact,
+                y_out=np.empty((0, y.size)), ev_time=empty, ev_kind=np.empty(0, np.int64),
+                ev_peak=empty, totals=np.zeros(3, dtype=np.int64))
+
+
+def _run_segments(packed: Packed, scenario: Scenario, t_out: np.ndarray, progress,
+                  start: dict | None = None) -> dict:
+    """Integrate in segments (one per progress tick) and concatenate.
+
+    ``start`` is the run so far (as returned by this function, stopped at
+    a breakpoint); without it the run starts at ``t = 0``.
+    """
+    start = _fresh_start(packed, scenario) if start is None else start
+    p = packed.p.copy()
+    y = start["y_final"].copy()
+    t, h = start["t_final"], start["step"]
+    in_contact, peak = start["in_contact"], start["peak"]
     rtol = scenario.solver.rtol
-    h = integrator.initial_step(0.0, y, p, packed.ip, rtol, packed.atol, packed.max_step)
+    ys = [start["y_out"]]
+    evs = [(start["ev_time"], start["ev_kind"], start["ev_peak"])]
+    totals = start["totals"].copy()
+    status = start["status"]
     t_end = scenario.solver.t_end
     n_seg = 1 if progress is None else max(1, min(200, int(t_end / (20 * (t_out[1] - t_out[0])))))
-    edges = np.linspace(0.0, t_end, n_seg + 1)
-    ys, evs = [], []
-    totals = np.zeros(3, dtype=np.int64)
-    status = integrator.ST_SUCCESS
-    for k in range(n_seg):
-        lo = np.searchsorted(t_out, edges[k], side="left" if k == 0 else "right")
+    edges = np.linspace(t, t_end, n_seg + 1)
+    for k in range(n_seg if status == integrator.ST_SUCCESS else 0):
+        lo = np.searchsorted(t_out, edges[k], side="left" if k == 0 and t == 0.0 else "right")
         hi = np.searchsorted(t_out, edges[k + 1], side="right")
         steps_left = scenario.solver.max_steps - int(totals[0])
         out = integrator.integrate(t, edges[k + 1], y, h, in_contact, peak, p, packed.ip, rtol,
@@ -87,12 +105,12 @@ def _run_segments(packed: Packed, scenario: Scenario, t_out: np.ndarray, progres
     ev_time = np.concatenate([e[0] for e in evs])
     ev_kind = np.concatenate([e[1] for e in evs])
     ev_peak = np.concatenate([e[2] for e in evs])
-    return dict(status=status, t_final=t, y_final=y, y_out=y_all, in_contact=in_contact,
+    return dict(status=status, t_final=t, y_final=y, step=h, y_out=y_all, in_contact=in_contact,
                 peak=peak, ev_time=ev_time, ev_kind=ev_kind, ev_peak=ev_peak,
-                started_in_contact=started_in_contact, totals=totals)
+                started_in_contact=start["started_in_contact"], totals=totals)
 
 
-def simulate(scenario: Scenario, *, progress=None) -> Result:
+def simulate(scenario: Scenario, *, progress=None, start: Checkpoint | None = None) -> Result:
     """Simulate ``scenario`` and return its :class:`~ambcontact.result.Result`.
 
     Parameters
@@ -102,6 +120,10 @@ def simulate(scenario: Scenario, *, progress=None) -> Result:
     progress : callable, optional
         Called with the fraction done (0 to 1) as the run proceeds; the run
         is then split into segments (same answer to within the tolerance).
+    start : Checkpoint, optional
+        Continue from the end of this scenario's history (see
+        :mod:`ambcontact.checkpoint`) instead of running it again; the
+        result is the same as without it.
 
     Returns
     -------
@@ -113,9 +135,10 @@ def simulate(scenario: Scenario, *, progress=None) -> Result:
         raise TypeError(f"simulate() takes a Scenario, not {type(scenario).__name__}")
     packed = pack(scenario)
     t_out = output_times(scenario)
-    start = time.perf_counter()
-    run = _run_segments(packed, scenario, t_out, progress)
-    wall = time.perf_counter() - start
+    clock = time.perf_counter()
+    begun = None if start is None else continued_run(scenario, start)
+    run = _run_segments(packed, scenario, t_out, progress, begun)
+    wall = time.perf_counter() - clock
     result = _collect(scenario, packed, t_out, run, wall)
     log.info("%s at t = %.6g s: %d steps (%d rejected), %d contact episodes, %.3f s",
              result.status.value, result.t_final, result.stats.steps,

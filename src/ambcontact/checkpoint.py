@@ -1,0 +1,102 @@
+"""Shared histories: run the part of many scenarios that is the same once, continue each.
+
+A study that varies only the control inputs (the AMB force or the TDB
+whirl of a recovery map) repeats the same run up to the moment the inputs
+switch on. :func:`history_of` names that common part: the scenario with
+its inputs removed, ending at the earliest ramp start. :func:`checkpoint`
+runs it once, and ``simulate(case, start=checkpoint)`` continues from
+there. The integrator stops exactly on every input breakpoint and restarts
+its derivative there, so the continued run takes the same steps as a run
+from ``t = 0``: the results are identical, not merely close.
+
+>>> from ambcontact import presets, simulate
+>>> case = presets.paper("fig5").with_solver(t_end=0.25)
+>>> history_of(case).solver.t_end  # the AMB force ramp starts at 0.1 s
+0.1
+>>> whole = simulate(case)
+>>> resumed = simulate(case, start=checkpoint(history_of(case)))
+>>> bool((whole.rotor_position == resumed.rotor_position).all())
+True
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import ParameterError
+from .model import Scenario, SynchronousAMBForce, TDBWhirl
+
+
+@dataclass(frozen=True, eq=False)
+class Checkpoint:
+    """A run stopped at the end of ``history``, ready to be continued.
+
+    Attributes
+    ----------
+    history : Scenario
+        What was run: a scenario with no control inputs, ending where they
+        begin in the scenarios that continue it.
+    run : dict
+        The integrator's state and the output so far (internal layout of
+        :mod:`ambcontact.simulate`).
+    """
+
+    history: Scenario
+    run: dict
+
+    @property
+    def t(self) -> float:
+        """Time the checkpoint was taken (s)."""
+        return float(self.run["t_final"])
+
+
+def split_time(scenario: Scenario) -> float | None:
+    """Earliest ramp start of the control inputs in use, or None if there is none after 0."""
+    starts = [inp.ramp_start for inp, size in ((scenario.amb_force, scenario.amb_force.amplitude),
+                                                (scenario.tdb_whirl, scenario.tdb_whirl.radius))
+              if size > 0.0]
+    t = min(starts, default=0.0)
+    return t if t > 0.0 else None
+
+
+def history_of(scenario: Scenario) -> Scenario | None:
+    """The common part of ``scenario``: no control inputs, ending at :func:`split_time`.
+
+    None when the scenario has no input that starts after ``t = 0``. Two
+    scenarios with equal histories can share one :func:`checkpoint`.
+    """
+    t = split_time(scenario)
+    if t is None:
+        return None
+    return scenario.replace(amb_force=SynchronousAMBForce(),
+                            tdb_whirl=TDBWhirl()).with_solver(t_end=t)
+
+
+def checkpoint(history: Scenario) -> Checkpoint:
+    """Run ``history`` (from :func:`history_of`) and keep where it ended."""
+    from .packing import pack
+    from .simulate import _run_segments, output_times
+
+    if not isinstance(history, Scenario):
+        raise TypeError(f"checkpoint() takes a Scenario, not {type(history).__name__}")
+    if history.amb_force.amplitude > 0.0 or history.tdb_whirl.radius > 0.0:
+        raise ParameterError("history", "a scenario with control inputs",
+                             "a history without them (see history_of)")
+    t_out = output_times(history)
+    t_out = t_out[t_out <= history.solver.t_end]
+    return Checkpoint(history=history, run=_run_segments(pack(history), history, t_out, None))
+
+
+def continued_run(scenario: Scenario, start: Checkpoint) -> dict:
+    """The run state ``simulate(scenario, start=...)`` continues from, after checking it fits."""
+    if not isinstance(start, Checkpoint):
+        raise TypeError(f"start must be a Checkpoint, not {type(start).__name__}")
+    if history_of(scenario) != start.history:
+        raise ParameterError("start", f"a checkpoint at t = {start.t} s",
+                             "the checkpoint of this scenario's own history "
+                             "(history_of(scenario))")
+    run = dict(start.run)
+    run["y_final"] = np.array(run["y_final"])
+    return run
