@@ -12,6 +12,7 @@ from collections.abc import Sequence
 
 from . import __version__, presets
 from .analysis import summary
+from .cli_sweep import add_sweep, run_sweep
 from .errors import AmbContactError, ParameterError
 from .model import LinearAMB, NonlinearAMB, Scenario
 from .simulate import simulate
@@ -233,6 +234,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_preset(sub)
     _add_plot(sub)
     _add_report(sub)
+    add_sweep(sub)
     return parser
 
 
@@ -349,6 +351,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _run_plot(args)
         if args.command == "report":
             return _run_report(args)
+        if args.command == "sweep":
+            return run_sweep(args)
         from .reproduce import run_paper
 
         return run_paper(args.out, quiet=args.quiet)

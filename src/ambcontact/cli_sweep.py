@@ -1,0 +1,195 @@
+"""``ambcontact sweep``: the built-in studies and custom study files on the command line.
+
+Every study writes to ``--out DIR``: the dataset (``STUDY.nc``), its figure
+(``STUDY.png``), ``summary.json``, and the store of finished batches
+(``DIR/store`` unless ``--store`` says otherwise), from which an
+interrupted study continues with ``--resume``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from .errors import ParameterError
+
+STUDIES = ("recovery", "tdb-recovery", "basin", "bistability", "custom")
+
+
+def _range(text: str) -> tuple[float, float, int]:
+    """``START:STOP:NUM`` as numbers."""
+    try:
+        start, stop, num = text.split(":")
+        return float(start), float(stop), int(num)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected START:STOP:NUM, e.g. 0:600:64; got {text!r}") from None
+
+
+def _common(p) -> None:
+    p.add_argument("--out", default=None, metavar="DIR",
+                   help="output folder (default: sweep-STUDY)")
+    p.add_argument("--store", metavar="DIR", help="store of finished batches (default: OUT/store)")
+    p.add_argument("--resume", action="store_true",
+                   help="continue the study in the store; compute only missing cases")
+    p.add_argument("--workers", type=int, metavar="N",
+                   help="local worker processes (default: every core)")
+    p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                   help="run on this Dask distributed scheduler instead")
+    p.add_argument("--batch-size", type=int, metavar="N", help="cases per task")
+    p.add_argument("--n", type=int, metavar="N", help="points per axis (default 32; 24 for "
+                   "bistability)")
+    p.add_argument("--t-end", type=float, metavar="S", help="simulated time per case")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def add_sweep(sub) -> None:
+    """Add ``sweep`` and its studies to the top-level subcommands."""
+    p = sub.add_parser("sweep", help="parameter studies on all cores or a Dask cluster")
+    studies = p.add_subparsers(dest="study", required=True, parser_class=type(p))
+    rec = studies.add_parser("recovery", help="AMB force amplitude x phase from the Fig 4 rub")
+    rec.add_argument("--amplitudes", type=_range, metavar="START:STOP:NUM", help="N")
+    rec.add_argument("--phases", type=int, metavar="NUM", help="phases over 0-360 deg")
+    tdb = studies.add_parser("tdb-recovery", help="TDB whirl radius x phase from the Fig 4 rub")
+    tdb.add_argument("--radii", type=_range, metavar="START:STOP:NUM", help="m")
+    tdb.add_argument("--phases", type=int, metavar="NUM", help="phases over 0-360 deg")
+    bas = studies.add_parser("basin", help="initial kick speed x direction: which starts rub")
+    bas.add_argument("--kick-speeds", type=_range, metavar="START:STOP:NUM", help="m/s")
+    bas.add_argument("--directions", type=int, metavar="NUM", help="directions over 360 deg")
+    bis = studies.add_parser("bistability", help="speed x unbalance against the closed form")
+    bis.add_argument("--speeds", type=_range, metavar="START:STOP:NUM", help="rad/s")
+    bis.add_argument("--unbalances", type=_range, metavar="START:STOP:NUM", help="N")
+    cus = studies.add_parser("custom", help="any parameter grid from a study file")
+    cus.add_argument("--config", required=True, metavar="FILE.toml", help="the study file")
+    for parser in (rec, tdb, bas, bis, cus):
+        _common(parser)
+
+
+def _linspace(spec: tuple[float, float, int] | None):
+    import numpy as np
+
+    if spec is None:
+        return None
+    start, stop, num = spec
+    if num < 1:
+        raise ParameterError("NUM", num, "a whole number >= 1")
+    return np.linspace(start, stop, num)
+
+
+def _circle(num: int | None, start: float):
+    from .sweep.builtin import full_circle
+
+    if num is None:
+        return None
+    if num < 1:
+        raise ParameterError("--phases", num, "a whole number >= 1")
+    return full_circle(num, start)
+
+
+def build_study(args: argparse.Namespace):
+    """The study the options describe."""
+    from .sweep import builtin
+    from .sweep.config import load_study
+
+    size = {} if args.n is None else {"n": args.n}
+    if args.n is not None and args.n < 1:
+        raise ParameterError("--n", args.n, "a whole number >= 1")
+    if args.study == "custom":
+        study = load_study(args.config)
+    elif args.study == "recovery":
+        study = builtin.amb_recovery(_linspace(args.amplitudes), _circle(args.phases, 0.0),
+                                     **size)
+    elif args.study == "tdb-recovery":
+        study = builtin.tdb_recovery(_linspace(args.radii), _circle(args.phases, 0.0), **size)
+    elif args.study == "basin":
+        study = builtin.basin(_linspace(args.kick_speeds), _circle(args.directions, -180.0),
+                              **size)
+    else:
+        study = builtin.bistability(_linspace(args.speeds), _linspace(args.unbalances), **size)
+    if args.t_end is not None:
+        from dataclasses import replace
+
+        study = replace(study, base=study.base.with_solver(t_end=args.t_end))
+    return study
+
+
+def _progress(quiet: bool, name: str):
+    from tqdm import tqdm
+
+    bar = tqdm(total=1, desc=name, unit="case", disable=True if quiet else None,
+               file=sys.stderr, dynamic_ncols=True, smoothing=0.05)
+
+    def tick(done: int, total: int) -> None:
+        if bar.total != total:
+            bar.total = total
+            bar.n = bar.last_print_n = done  # cases from the store do not count in the rate
+            bar.start_t = bar._time()
+            bar.refresh()
+        else:
+            bar.update(done - bar.n)
+
+    return bar, tick
+
+
+def _comparison(study_name: str, ds) -> dict | None:
+    from .sweep import compare
+
+    if study_name.startswith("recovery"):
+        return {f: compare.recovery_agreement(ds, f) for f in ("hardware", "paper")}
+    if study_name == "bistability":
+        return {f: compare.bistability_agreement(ds, f) for f in ("hardware", "paper")}
+    return None
+
+
+def run_sweep(args: argparse.Namespace) -> int:
+    """Run the study, write its files, print the summary."""
+    from .plotting import save
+    from .sweep import make_executor, run_study
+    from .sweep.plots import figure_for
+
+    study = build_study(args)
+    out = Path(args.out or f"sweep-{args.study}")
+    store = Path(args.store) if args.store else out / "store"
+    executor = make_executor(args.workers, args.scheduler)
+    bar, tick = _progress(args.quiet, study.name)
+    try:
+        with bar:
+            run = run_study(study, store=str(store), resume=args.resume, executor=executor,
+                            batch_size=args.batch_size, progress=None if bar.disable else tick)
+    except KeyboardInterrupt:
+        print(f"ambcontact: interrupted; finished batches are kept in {store}: run the same "
+              "command with --resume to compute only the rest", file=sys.stderr)
+        return 130
+    finally:
+        close = getattr(executor, "close", None)
+        if close is not None:
+            close()
+    ds = run.dataset
+    out.mkdir(parents=True, exist_ok=True)
+    ds.to_netcdf(out / f"{study.name}.nc")
+    save(figure_for(ds), out / f"{study.name}.png")
+    info = run.summary()
+    info["files"] = [f"{study.name}.nc", f"{study.name}.png", "summary.json"]
+    info["store"] = str(store)
+    info["closed_form_agreement"] = _comparison(study.name, ds)
+    (out / "summary.json").write_text(json.dumps(info, indent=2))
+    if args.json:
+        print(json.dumps(info, indent=2))
+    else:
+        _print(info, out)
+    return 0
+
+
+def _print(info: dict, out: Path) -> None:
+    statuses = ", ".join(f"{k} {v}" for k, v in info["status"].items())
+    print(f"{info['study']}: {info['cases']} cases ({info['computed_cases']} computed, "
+          f"{info['reused_cases']} from the store) in {info['wall_time_s']:.1f} s, "
+          f"{info['cases_per_s']:.1f} cases/s on {info['workers']} workers ({info['executor']})")
+    print(f"status: {statuses}; persistent contact {info['persistent_contact']}, "
+          f"recovered {info['recovered']}")
+    for form, agree in (info["closed_form_agreement"] or {}).items():
+        print(f"closed form ({form}): agrees at {100 * agree['agreement']:.1f}% of the cases")
+    print(f"wrote {out}/: " + ", ".join(info["files"]))

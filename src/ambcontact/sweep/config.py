@@ -1,0 +1,135 @@
+"""Study files: a custom parameter study described in TOML.
+
+A study file names its base scenario and its cases::
+
+    name = "unbalance-vs-kick"        # optional
+    [base]
+    case = "fig4"                     # a paper case (default fig4), or
+    # file = "machine.toml"           # a scenario file (path relative to this file)
+    [base.solver]                     # then any scenario tables, overriding the base
+    t_end = 0.3
+
+    [grid]                            # every combination of the axes ...
+    "rotor.unbalance_force" = {start = 300.0, stop = 600.0, num = 16}
+    "kick.direction_deg" = [0.0, 90.0, 180.0, 270.0]
+
+    # ... or [sample] with n, seed and [sample.ranges], or [[cases]] tables.
+
+Parameter names are those of :mod:`ambcontact.sweep.parameters`. Every
+error names the key in the file.
+
+>>> study = study_from_toml('''
+... [base]
+... case = "fig1"
+... [base.solver]
+... t_end = 0.1
+... [grid]
+... "kick.speed" = {start = 0.0, stop = 0.3, num = 4}
+... ''')
+>>> study.n_cases, study.base.solver.t_end
+(4, 0.1)
+"""
+
+from __future__ import annotations
+
+import os
+import tomllib
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..errors import ParameterError
+from ..presets import PAPER_CASES, paper
+from ..serialize import scenario_from_dict, scenario_to_dict
+from .spaces import CaseList, Grid, RandomSample
+from .study import Study
+
+_TOP_KEYS = ("name", "base", "grid", "sample", "cases")
+
+
+def _axis_values(name: str, spec: Any) -> Any:
+    if isinstance(spec, Mapping):
+        unknown = set(spec) - {"start", "stop", "num"}
+        if unknown or not {"start", "stop", "num"} <= set(spec):
+            raise ParameterError(f"grid.{name}", dict(spec),
+                                 "a list of values or a table {start, stop, num}")
+        num = spec["num"]
+        if isinstance(num, bool) or not isinstance(num, int) or num < 1:
+            raise ParameterError(f"grid.{name}.num", num, "a whole number >= 1")
+        try:
+            return np.linspace(float(spec["start"]), float(spec["stop"]), num)
+        except (TypeError, ValueError):
+            raise ParameterError(f"grid.{name}", dict(spec), "numbers for start and stop"
+                                 ) from None
+    return spec
+
+
+def _base(table: Any, folder: Path) -> Any:
+    if table is None:
+        return paper("fig4")
+    if not isinstance(table, Mapping):
+        raise ParameterError("base", table, "a table with case or file, and scenario tables")
+    table = dict(table)
+    case, file = table.pop("case", None), table.pop("file", None)
+    if case is not None and file is not None:
+        raise ParameterError("base.file", file, "given alone (not with base.case)")
+    if file is not None:
+        from ..scenario_file import load_scenario
+
+        if not isinstance(file, str):
+            raise ParameterError("base.file", file, "a path to a scenario file")
+        start = load_scenario(folder / file)
+    else:
+        case = "fig4" if case is None else case
+        if case not in PAPER_CASES:
+            raise ParameterError("base.case", case, "one of " + ", ".join(PAPER_CASES))
+        start = paper(case)
+    tables = scenario_to_dict(start)
+    for section, fields in table.items():
+        if not isinstance(fields, Mapping):
+            raise ParameterError(f"base.{section}", fields, "a table of scenario fields")
+        if section == "amb" and "model" in fields and fields["model"] != tables["amb"]["model"]:
+            tables["amb"] = {}
+        tables.setdefault(section, {}).update(fields)
+    return scenario_from_dict(tables)
+
+
+def _space(doc: Mapping[str, Any]) -> Grid | CaseList | RandomSample:
+    given = [k for k in ("grid", "sample", "cases") if k in doc]
+    if len(given) != 1:
+        raise ParameterError("study", given or None,
+                             "exactly one of [grid], [sample] or [[cases]]")
+    kind = given[0]
+    spec = doc[kind]
+    if kind == "grid":
+        if not isinstance(spec, Mapping):
+            raise ParameterError("grid", spec, "a table of parameter = values")
+        return Grid({k: _axis_values(k, v) for k, v in spec.items()})
+    if kind == "cases":
+        return CaseList(spec)
+    if not isinstance(spec, Mapping) or set(spec) - {"n", "seed", "ranges"}:
+        raise ParameterError("sample", spec, "a table with n, seed and [sample.ranges]")
+    return RandomSample(spec.get("ranges"), spec.get("n"), spec.get("seed", 0))
+
+
+def study_from_toml(text: str, folder: str | os.PathLike = ".") -> Study:
+    """The study a TOML study file describes (``folder`` anchors relative paths)."""
+    try:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ParameterError("study file", "not valid TOML", f"valid TOML ({exc})") from None
+    for key in doc:
+        if key not in _TOP_KEYS:
+            raise ParameterError(key, doc[key], "a key of a study file: " + ", ".join(_TOP_KEYS))
+    name = doc.get("name", "custom")
+    if not isinstance(name, str) or not name:
+        raise ParameterError("name", name, "a non-empty string")
+    return Study(name, _base(doc.get("base"), Path(folder)), _space(doc))
+
+
+def load_study(path: str | os.PathLike) -> Study:
+    """Read a study file (see the module notes)."""
+    path = Path(path)
+    return study_from_toml(path.read_text(), path.parent)

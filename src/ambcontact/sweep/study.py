@@ -1,0 +1,267 @@
+"""A parameter study: a base scenario, a space of cases, and the run that maps it.
+
+:func:`run_study` splits the cases into batches, runs them on an executor
+(local processes by default, or Dask), writes every finished batch to the
+store as it arrives, and assembles a labelled :class:`xarray.Dataset`: one
+variable per outcome (:data:`~ambcontact.sweep.outcomes.OUTCOMES`), the
+parameters as coordinates. A resumed study computes only the missing
+batches and gives the same dataset as an uninterrupted one.
+
+>>> from ambcontact import presets
+>>> study = Study("demo", presets.paper("fig3").with_solver(t_end=0.05),
+...               Grid({"rotor.unbalance_force": [100.0, 425.0]}))
+>>> from ambcontact.sweep import InProcess
+>>> run = run_study(study, executor=InProcess())
+>>> run.dataset["persistent_contact"].values.tolist(), run.computed_cases
+([False, False], 2)
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from .. import __version__
+from ..analysis import CONVENTIONS
+from ..errors import ParameterError
+from ..model import Scenario
+from ..serialize import scenario_to_dict
+from .executors import LocalProcesses, Lost
+from .outcomes import OUTCOMES, STATUS_LOST, failed_outcomes
+from .parameters import check_names, with_parameters
+from .spaces import CaseList, Grid, RandomSample
+from .store import StudyStore
+from .worker import BatchResult, BatchTask, Builder, ExtraOutcomes, run_batch
+
+MAX_BATCH = 64
+
+
+@dataclass(frozen=True, eq=False)
+class Study:
+    """What to run: a base scenario varied over a space of parameter values.
+
+    Parameters
+    ----------
+    name : str
+        Short name, kept in the dataset's attributes.
+    base : Scenario
+        The scenario every case starts from.
+    space : Grid, CaseList or RandomSample
+        The cases.
+    builder : callable
+        ``builder(base, values) -> Scenario`` for one case; the default sets
+        parameters by name (:func:`~ambcontact.sweep.parameters.with_parameters`).
+        Must be a module-level function (it is sent to worker processes).
+    extra_outcomes : callable, optional
+        ``extra_outcomes(result) -> {name: number}``: more variables per
+        case (module-level function).
+    attrs : dict
+        More attributes for the dataset (e.g. the theory overlay's inputs).
+    """
+
+    name: str
+    base: Scenario
+    space: Grid | CaseList | RandomSample
+    builder: Builder = with_parameters
+    extra_outcomes: ExtraOutcomes | None = None
+    attrs: dict = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.base, Scenario):
+            raise ParameterError("base", type(self.base).__name__, "a Scenario")
+        if not isinstance(self.space, (Grid, CaseList, RandomSample)):
+            raise ParameterError("space", type(self.space).__name__,
+                                 "a Grid, CaseList or RandomSample")
+        if self.builder is with_parameters:
+            check_names(self.base, self.space.names)
+
+    @property
+    def n_cases(self) -> int:
+        return self.space.n_cases
+
+    def scenario(self, index: int) -> Scenario:
+        """The scenario of case ``index`` (raises ParameterError if it is invalid)."""
+        return self.builder(self.base, self.space.case(index))
+
+    def identity(self) -> dict:
+        """Everything that decides the results (what a store is checked against)."""
+        return {"name": self.name, "base": scenario_to_dict(self.base),
+                "space": self.space.to_dict(), "builder": _qualname(self.builder),
+                "extra_outcomes": _qualname(self.extra_outcomes), "version": __version__}
+
+
+def _qualname(fn: Callable | None) -> str | None:
+    return None if fn is None else f"{fn.__module__}.{fn.__qualname__}"
+
+
+@dataclass(frozen=True, eq=False)
+class StudyRun:
+    """The outcome of :func:`run_study`.
+
+    Attributes
+    ----------
+    dataset : xarray.Dataset
+        One variable per outcome over the study's dimensions.
+    computed_cases, reused_cases : int
+        Cases computed in this call, and read back from the store.
+    wall_time_s : float
+    workers : int
+    executor : str
+    """
+
+    dataset: xr.Dataset
+    computed_cases: int
+    reused_cases: int
+    wall_time_s: float
+    workers: int
+    executor: str
+
+    def status_counts(self) -> dict[str, int]:
+        """How many cases ended with each status."""
+        values, counts = np.unique(self.dataset["status"].values.ravel().astype(str),
+                                   return_counts=True)
+        return {str(v): int(c) for v, c in zip(values, counts, strict=True)}
+
+    def summary(self) -> dict:
+        """Counts and timing, for the command line's JSON and end-of-run lines."""
+        ds = self.dataset
+        total = self.computed_cases + self.reused_cases
+        rate = self.computed_cases / self.wall_time_s if self.wall_time_s > 0 else math.nan
+        out = {"study": ds.attrs.get("study"), "cases": total,
+               "computed_cases": self.computed_cases, "reused_cases": self.reused_cases,
+               "status": self.status_counts(),
+               "persistent_contact": int(ds["persistent_contact"].sum()),
+               "recovered": int(ds["recovered"].sum()),
+               "wall_time_s": self.wall_time_s, "cases_per_s": rate,
+               "workers": self.workers, "executor": self.executor}
+        return out
+
+
+def default_batch_size(n_cases: int, workers: int) -> int:
+    """About eight batches per worker, at most :data:`MAX_BATCH` cases each.
+
+    Small enough to balance the load and lose little to a kill, large
+    enough that the per-task cost (pickling, scheduling, one file write)
+    stays small beside some tens of compiled runs.
+    """
+    return max(1, min(MAX_BATCH, math.ceil(n_cases / (8 * max(1, workers)))))
+
+
+def batch_cases(n_cases: int, batch_size: int) -> list[tuple[int, ...]]:
+    """Case numbers of each batch: every ``n_batches``-th case, not a consecutive run.
+
+    Neighbouring cases of a grid cost about the same (a whole row of a
+    recovery map may rub to the end); spreading each batch across the grid
+    makes the batches cost alike, so the workers finish together.
+
+    >>> batch_cases(5, 2)
+    [(0, 3), (1, 4), (2,)]
+    """
+    n_batches = math.ceil(n_cases / batch_size)
+    return [tuple(range(k, n_cases, n_batches)) for k in range(n_batches)]
+
+
+def _tasks(study: Study, batch_size: int, skip: set[int]) -> list[BatchTask]:
+    tasks = []
+    for index, cases in enumerate(batch_cases(study.n_cases, batch_size)):
+        if index in skip:
+            continue
+        tasks.append(BatchTask(index=index, cases=cases,
+                               values=tuple(study.space.case(i) for i in cases),
+                               base=study.base, builder=study.builder,
+                               extra=study.extra_outcomes))
+    return tasks
+
+
+def _lost_result(lost: Lost) -> BatchResult:
+    task = lost.task
+    records = tuple(failed_outcomes(STATUS_LOST, lost.reason) for _ in task.cases)
+    return BatchResult(task.index, task.cases, records, 0.0, -1)
+
+
+def run_study(study: Study, *, store: str | None = None, resume: bool = False,
+              executor: Any = None, batch_size: int | None = None,
+              progress: Callable[[int, int], None] | None = None) -> StudyRun:
+    """Run ``study`` and return its dataset.
+
+    Parameters
+    ----------
+    study : Study
+    store : path, optional
+        Directory that keeps finished batches (see :mod:`.store`). Without
+        it nothing is kept if the study is interrupted.
+    resume : bool
+        Continue the study already in ``store``: only missing batches run.
+    executor : optional
+        :class:`~.executors.LocalProcesses` (the default, every core),
+        :class:`~.executors.DaskCluster` or :class:`~.executors.InProcess`.
+    batch_size : int, optional
+        Cases per task (default :func:`default_batch_size`; a resumed study
+        keeps the batch size it was started with).
+    progress : callable, optional
+        ``progress(done, total)`` after every batch (cases).
+    """
+    executor = LocalProcesses() if executor is None else executor
+    if batch_size is None:
+        batch_size = default_batch_size(study.n_cases, executor.workers)
+    elif isinstance(batch_size, bool) or not isinstance(batch_size, int) or batch_size < 1:
+        raise ParameterError("batch_size", batch_size, "a whole number >= 1")
+    clock = time.perf_counter()
+    records: dict[int, dict] = {}
+    saved: StudyStore | None = None
+    if store is not None:
+        saved = StudyStore.open(store, study.identity(), batch_size, study.n_cases, resume)
+        batch_size = saved.batch_size
+        records = saved.load_records()
+    reused = len(records)
+    skip = saved.completed() if saved is not None else set()
+    tasks = _tasks(study, batch_size, skip)
+    if progress is not None:
+        progress(reused, study.n_cases)
+    computed = 0
+    for result in executor.map_unordered(run_batch, tasks):
+        if isinstance(result, Lost):
+            result = _lost_result(result)
+        if saved is not None:
+            saved.save(result.index, result.cases, result.records,
+                       {"wall_time_s": result.wall_time_s, "pid": result.pid})
+        records.update(zip(result.cases, result.records, strict=True))
+        computed += len(result.cases)
+        if progress is not None:
+            progress(len(records), study.n_cases)
+    dataset = assemble(study, records)
+    return StudyRun(dataset, computed, reused, time.perf_counter() - clock, executor.workers,
+                    getattr(executor, "name", type(executor).__name__))
+
+
+def assemble(study: Study, records: dict[int, dict]) -> xr.Dataset:
+    """The study's dataset from the outcomes of every case."""
+    n = study.n_cases
+    missing = sorted(set(range(n)) - set(records))
+    if missing:
+        raise RuntimeError(f"{len(missing)} cases have no outcome (first: {missing[0]})")
+    extra = sorted({k for r in records.values() for k in r} - set(OUTCOMES))
+    data = {}
+    space = study.space
+    for name in [*OUTCOMES, *extra]:
+        outcome = OUTCOMES.get(name)
+        fill = math.nan if outcome is None else outcome.missing
+        column = [records[i].get(name, fill) for i in range(n)]
+        dtype = object if outcome is not None and outcome.dtype == "U" else (
+            "float64" if outcome is None else outcome.dtype)
+        values = np.array(column, dtype=dtype).reshape(space.shape)
+        attrs = {} if outcome is None else {"units": outcome.unit,
+                                            "description": outcome.description}
+        data[name] = (space.dims, values, attrs)
+    attrs = {"study": study.name, "n_cases": n, "ambcontact_version": __version__,
+             "base_scenario": json.dumps(scenario_to_dict(study.base)),
+             "space": json.dumps(study.space.to_dict()),
+             **{f"convention_{k}": v for k, v in CONVENTIONS.items()}, **study.attrs}
+    return xr.Dataset(data, coords=space.coords(), attrs=attrs)
