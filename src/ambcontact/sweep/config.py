@@ -106,7 +106,12 @@ def _space(doc: Mapping[str, Any]) -> Grid | CaseList | RandomSample:
     if kind == "grid":
         if not isinstance(spec, Mapping):
             raise ParameterError("grid", spec, "a table of parameter = values")
-        return Grid({k: _axis_values(k, v) for k, v in spec.items()})
+        try:
+            return Grid({k: _axis_values(k, v) for k, v in spec.items()})
+        except ParameterError as exc:
+            if exc.field.startswith("grid"):
+                raise
+            raise ParameterError(f"grid.{exc.field}", exc.value, exc.allowed) from None
     if kind == "cases":
         return CaseList(spec)
     if not isinstance(spec, Mapping) or set(spec) - {"n", "seed", "ranges"}:

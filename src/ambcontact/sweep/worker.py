@@ -76,6 +76,8 @@ def run_case(task: BatchTask, values: Mapping[str, Any]) -> dict:
         scenario = task.builder(task.base, values)
     except ParameterError as exc:
         return failed_outcomes(STATUS_INVALID, str(exc))
+    except Exception as exc:  # a custom builder's bug: recorded like a failed run
+        return failed_outcomes(STATUS_ERROR, _describe(exc))
     try:
         start = _start_for(scenario) if task.share_history else None
         result = simulate(scenario, start=start)
@@ -84,9 +86,13 @@ def run_case(task: BatchTask, values: Mapping[str, Any]) -> dict:
             record.update({k: float(v) for k, v in task.extra(result).items()})
         return record
     except Exception as exc:  # a failing case is recorded, never allowed to stop the study
-        last = traceback.extract_tb(exc.__traceback__)[-1]
-        return failed_outcomes(STATUS_ERROR, f"{type(exc).__name__}: {exc} "
-                               f"({os.path.basename(last.filename)}:{last.lineno})")
+        return failed_outcomes(STATUS_ERROR, _describe(exc))
+
+
+def _describe(exc: Exception) -> str:
+    """``Type: message (file:line)`` of where an exception was raised."""
+    last = traceback.extract_tb(exc.__traceback__)[-1]
+    return f"{type(exc).__name__}: {exc} ({os.path.basename(last.filename)}:{last.lineno})"
 
 
 def run_batch(task: BatchTask) -> BatchResult:
