@@ -23,6 +23,7 @@ their order does not matter.
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import math
 from collections.abc import Mapping
@@ -30,7 +31,7 @@ from typing import Any
 
 from ..errors import ParameterError
 from ..model import Scenario
-from ..serialize import SECTIONS, scenario_from_dict, scenario_to_dict
+from ..serialize import SECTIONS
 
 #: Derived parameter names: (the pair field they set, polar part, unit).
 DERIVED: dict[str, tuple[str, str, str]] = {
@@ -58,19 +59,28 @@ def check_name(name: Any) -> str:
     return name
 
 
+_SYSTEM_PARTS = ("rotor", "amb", "tdb", "contact")
+
+
+def _fields_of(base: Scenario, section: str) -> list[str]:
+    obj = getattr(base.system, section) if section in _SYSTEM_PARTS else getattr(base, section)
+    return [f.name for f in dataclasses.fields(obj)]
+
+
 def check_names(base: Scenario, names: list[str] | tuple[str, ...]) -> None:
     """Raise a :class:`ParameterError` for a name that cannot set a field of ``base``.
 
     Catches a misspelt field once, before a study starts, instead of in
     every case.
     """
-    tables = scenario_to_dict(base)
     for name in names:
         check_name(name)
         if name in DERIVED:
             continue
         section, key = name.split(".", 1)
-        known = [k for k in tables[section] if k != "model"]
+        known = _fields_of(base, section)
+        if key == "model" and section == "amb":
+            raise ParameterError(name, None, "a field; to vary the AMB model run two studies")
         if key not in known:
             close = difflib.get_close_matches(key, known, n=1, cutoff=0.6)
             guess = f"; did you mean '{section}.{close[0]}'?" if close else ""
@@ -78,9 +88,13 @@ def check_names(base: Scenario, names: list[str] | tuple[str, ...]) -> None:
                                  + ", ".join(known) + ")")
 
 
-def _polar_parts(pair: list[float]) -> dict[str, float]:
+def _polar_parts(pair: tuple[float, float]) -> dict[str, float]:
     x, y = pair
     return {"magnitude": math.hypot(x, y), "angle": math.degrees(math.atan2(y, x))}
+
+
+def _plain(value: Any) -> Any:
+    return value.item() if hasattr(value, "item") else value
 
 
 def with_parameters(base: Scenario, values: Mapping[str, Any]) -> Scenario:
@@ -99,25 +113,29 @@ def with_parameters(base: Scenario, values: Mapping[str, Any]) -> Scenario:
         For an unknown name or a value the model does not allow; the
         message names the parameter.
     """
-    tables = scenario_to_dict(base)
+    check_names(base, list(values))
+    changes: dict[str, dict[str, Any]] = {}
     polar: dict[str, dict[str, float]] = {}
     for name, value in values.items():
-        check_name(name)
         if name in DERIVED:
             path, part, _ = DERIVED[name]
             section, key = path.split(".")
-            parts = polar.setdefault(path, _polar_parts(tables[section][key]))
+            parts = polar.setdefault(path, _polar_parts(getattr(getattr(base, section), key)))
             parts[part] = _number(name, value)
             continue
         section, key = name.split(".", 1)
-        if key == "model" and section == "amb":
-            raise ParameterError(name, value, "a field; to vary the AMB model run two studies")
-        tables[section][key] = value.item() if hasattr(value, "item") else value
+        changes.setdefault(section, {})[key] = _plain(value)
     for path, parts in polar.items():
         section, key = path.split(".")
         a = math.radians(parts["angle"])
-        tables[section][key] = [parts["magnitude"] * math.cos(a), parts["magnitude"] * math.sin(a)]
-    return scenario_from_dict(tables)
+        changes.setdefault(section, {})[key] = (parts["magnitude"] * math.cos(a),
+                                                parts["magnitude"] * math.sin(a))
+    # replace only the parts that change: each is validated on its own, then
+    # the scenario once more for the cross-field checks
+    system = {s: getattr(base.system, s).replace(**f) for s, f in changes.items()
+              if s in _SYSTEM_PARTS}
+    run = {s: getattr(base, s).replace(**f) for s, f in changes.items() if s not in _SYSTEM_PARTS}
+    return base.replace(system=base.system.replace(**system) if system else base.system, **run)
 
 
 def _number(name: str, value: Any) -> float:

@@ -43,10 +43,11 @@ def _coord(ds: xr.Dataset | xr.DataArray, dim: str) -> np.ndarray:
     return ds[dim].values * _label_scale(dim)[1]
 
 
-def _class_map(ax, classes: xr.DataArray, x_dim: str, y_dim: str) -> list[Patch]:
+def _class_map(ax, classes: xr.DataArray, x_dim: str, y_dim: str,
+               colours: list[str] = _CLASS_COLOURS) -> list[Patch]:
     meanings = dict(zip(classes.attrs["flag_values"], classes.attrs["flag_meanings"],
                         strict=True))
-    cmap = ListedColormap(_CLASS_COLOURS[:len(meanings)])
+    cmap = ListedColormap(colours[:len(meanings)])
     norm = BoundaryNorm(np.arange(len(meanings) + 1) - 0.5, cmap.N)
     ax.pcolormesh(_coord(classes, x_dim), _coord(classes, y_dim),
                   classes.transpose(y_dim, x_dim).values, cmap=cmap, norm=norm,
@@ -54,8 +55,7 @@ def _class_map(ax, classes: xr.DataArray, x_dim: str, y_dim: str) -> list[Patch]
     ax.set_xlabel(_label_scale(x_dim)[0])
     ax.set_ylabel(_label_scale(y_dim)[0])
     present = set(np.unique(classes.values).tolist())
-    return [Patch(color=_CLASS_COLOURS[k], label=v) for k, v in meanings.items()
-            if k in present]
+    return [Patch(color=colours[k], label=v) for k, v in meanings.items() if k in present]
 
 
 def _value_map(fig, ax, values: xr.DataArray, x_dim: str, y_dim: str, label: str) -> None:
@@ -142,9 +142,13 @@ def bistability_figure(ds: xr.Dataset, form: str = "hardware", title: str | None
     y_dim, x_dim = "rotor.speed", "rotor.unbalance_force"
     fig = Figure(figsize=(14.0, 5.5), layout="constrained")
     ax_s, ax_t = fig.subplots(1, 2, sharey=True)
-    handles = _class_map(ax_s, classes, x_dim, y_dim)
+    # the colours of the matching closed-form regions, so that agreement reads at a glance
+    colours = [_REGION_COLOURS[0], _REGION_COLOURS[1], _REGION_COLOURS[3], _REGION_COLOURS[2],
+               "#636363"]
+    handles = _class_map(ax_s, classes, x_dim, y_dim, colours)
     ax_s.legend(handles=handles, loc="upper left", fontsize="small", framealpha=0.9)
-    ax_s.set_title("simulated: from the contact-free orbit and from a kick")
+    ax_s.set_title("simulated: from the contact-free orbit and from a kick\n"
+                   "(one kick probes the rub's basin: simulated bi-stability is a lower bound)")
     cmap = ListedColormap(_REGION_COLOURS)
     ax_t.pcolormesh(_coord(regions, x_dim), _coord(regions, y_dim),
                     regions.transpose(y_dim, x_dim).values, cmap=cmap,
