@@ -91,3 +91,21 @@ def test_a_killed_local_worker_is_replaced(tmp_path, monkeypatch):
     assert run.status_counts() == {"success": 6}
     plain = Study("kill-worker", base, grid)
     xr.testing.assert_equal(run.dataset, run_study(plain, executor=InProcess()).dataset)
+
+
+def test_ctrl_c_keeps_finished_batches_and_says_how_to_resume(tmp_path):
+    config = tmp_path / "study.toml"
+    config.write_text(STUDY_FILE)
+    out = tmp_path / "out"
+    batches = out / "store" / "batches"
+    proc = subprocess.Popen(_sweep_command(config, out, "--workers", "2"),
+                            start_new_session=True, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and len(list(batches.glob("b*.nc"))) < 2:
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGINT)  # what a terminal sends to the whole group on Ctrl-C
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130
+    assert "--resume" in err and "Traceback" not in err
+    assert len(list(batches.glob("b*.nc"))) >= 2

@@ -11,6 +11,7 @@ import sys
 from collections.abc import Sequence
 
 from . import __version__, presets
+from ._interrupts import interrupt_deferred
 from .analysis import summary
 from .cli_sweep import add_sweep, run_sweep
 from .errors import AmbContactError, ParameterError
@@ -183,7 +184,8 @@ def _write_theory_maps(sysm, form: str, out: str) -> list[str]:
     }
     written = []
     for name, (ds, draw) in maps.items():
-        ds.to_netcdf(folder / f"{name}.nc")
+        with interrupt_deferred():
+            ds.to_netcdf(folder / f"{name}.nc")
         plotting.save(draw(ds), folder / f"{name}.png")
         written += [f"{name}.nc", f"{name}.png"]
     return written

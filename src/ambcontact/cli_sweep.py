@@ -13,6 +13,7 @@ import json
 import sys
 from pathlib import Path
 
+from ._interrupts import interrupt_deferred
 from .errors import ParameterError
 
 STUDIES = ("recovery", "tdb-recovery", "basin", "bistability", "custom")
@@ -169,7 +170,8 @@ def run_sweep(args: argparse.Namespace) -> int:
             close()
     ds = run.dataset
     out.mkdir(parents=True, exist_ok=True)
-    ds.to_netcdf(out / f"{study.name}.nc")
+    with interrupt_deferred():
+        ds.to_netcdf(out / f"{study.name}.nc")
     save(figure_for(ds), out / f"{study.name}.png")
     info = run.summary()
     info["files"] = [f"{study.name}.nc", f"{study.name}.png", "summary.json"]

@@ -32,6 +32,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from ._interrupts import interrupt_deferred
 from .errors import AmbContactError
 from .result import ContactEpisode, Result, SolverStats, Status
 from .serialize import scenario_from_dict, scenario_to_dict
@@ -187,7 +188,8 @@ def save_netcdf(result: Result, path: str | os.PathLike) -> None:
     """
     ds = to_dataset(result)
     try:
-        ds.to_netcdf(Path(path), engine="netcdf4", format="NETCDF4")
+        with interrupt_deferred():
+            ds.to_netcdf(Path(path), engine="netcdf4", format="NETCDF4")
     except OSError as exc:
         raise ResultsFileError(f"cannot write the results file {os.fspath(path)!r}: {exc}") \
             from exc

@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from .._interrupts import interrupt_deferred
 from ..errors import AmbContactError, ParameterError
 
 FORMAT = 1
@@ -111,8 +112,9 @@ class StudyStore:
                         attrs=dict(attrs))
         final = self._batch_path(index)
         tmp = final.with_name(f".{final.name}.tmp{os.getpid()}")
-        ds.to_netcdf(tmp)
-        os.replace(tmp, final)
+        with interrupt_deferred():
+            ds.to_netcdf(tmp)
+            os.replace(tmp, final)
 
     def load_records(self) -> dict[int, dict]:
         """Every stored case's outcomes, by case number."""
