@@ -120,6 +120,8 @@ def build_study(args: argparse.Namespace):
 def _progress(quiet: bool, name: str):
     from tqdm import tqdm
 
+    # no monitor thread: worker processes are forked from this one, best with no threads
+    tqdm.monitor_interval = 0
     bar = tqdm(total=1, desc=name, unit="case", disable=True if quiet else None,
                file=sys.stderr, dynamic_ncols=True, smoothing=0.05)
 
