@@ -52,12 +52,16 @@ class Checkpoint:
         return float(self.run["t_final"])
 
 
+def input_starts(scenario: Scenario) -> list[float]:
+    """Ramp starts of the control inputs in use (AMB force, TDB whirl), in s."""
+    return [inp.ramp_start for inp, size in ((scenario.amb_force, scenario.amb_force.amplitude),
+                                              (scenario.tdb_whirl, scenario.tdb_whirl.radius))
+            if size > 0.0]
+
+
 def split_time(scenario: Scenario) -> float | None:
     """Earliest ramp start of the control inputs in use, or None if there is none after 0."""
-    starts = [inp.ramp_start for inp, size in ((scenario.amb_force, scenario.amb_force.amplitude),
-                                                (scenario.tdb_whirl, scenario.tdb_whirl.radius))
-              if size > 0.0]
-    t = min(starts, default=0.0)
+    t = min(input_starts(scenario), default=0.0)
     return t if t > 0.0 else None
 
 

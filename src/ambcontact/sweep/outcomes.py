@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from ..analysis import angle_deg, final_rotating_position, last_contact_end, mean_contact_force
+from ..checkpoint import input_starts
 from ..result import Result
 
 #: Status of a case whose parameters the model refuses.
@@ -80,10 +81,7 @@ OUTCOMES: dict[str, Outcome] = {
 
 def action_start(result: Result) -> float | None:
     """Start of the earliest control input in use (s), or None if there is none."""
-    s = result.scenario
-    starts = [inp.ramp_start for inp, size in ((s.amb_force, s.amb_force.amplitude),
-                                                (s.tdb_whirl, s.tdb_whirl.radius)) if size > 0.0]
-    return min(starts, default=None)
+    return min(input_starts(result.scenario), default=None)
 
 
 def _in_contact_at(result: Result, t: float) -> bool:
