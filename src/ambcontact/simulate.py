@@ -150,7 +150,9 @@ def _collect(scenario: Scenario, packed: Packed, t_out: np.ndarray, run: dict,
              wall: float) -> Result:
     """Build the Result: state columns, diagnostics, episodes and statistics."""
     y = run["y_out"]
-    diag = diagnostics(t_out, np.nan_to_num(y), packed.p, packed.ip)
+    diag = run.get("diag")  # a supervised run evaluates them with the inputs of each interval
+    if diag is None:
+        diag = diagnostics(t_out, np.nan_to_num(y), packed.p, packed.ip)
     diag[np.isnan(y[:, 0])] = np.nan
     cplx = lambda a, b: diag[:, a] + 1j * diag[:, b]  # noqa: E731
     nonlinear = packed.ip[L.IP_AMB_MODEL] == L.AMB_NONLINEAR

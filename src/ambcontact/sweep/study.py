@@ -34,11 +34,11 @@ from ..errors import ParameterError
 from ..model import Scenario
 from ..serialize import scenario_to_dict
 from .executors import LocalProcesses, Lost
-from .outcomes import OUTCOMES, STATUS_LOST, failed_outcomes
+from .outcomes import OUTCOMES, STATUS_LOST, Outcome, failed_outcomes
 from .parameters import check_names, with_parameters
 from .spaces import CaseList, Grid, RandomSample
 from .store import StudyStore
-from .worker import BatchResult, BatchTask, Builder, ExtraOutcomes, run_batch
+from .worker import BatchResult, BatchTask, Builder, ExtraOutcomes, Runner, run_batch
 
 MAX_BATCH = 64
 
@@ -62,6 +62,10 @@ class Study:
     extra_outcomes : callable, optional
         ``extra_outcomes(result) -> {name: number}``: more variables per
         case (module-level function).
+    runner : callable, optional
+        ``runner(scenario, values) -> {outcome: value}`` in place of
+        :func:`~ambcontact.simulate` and the standard outcomes (e.g. a
+        closed-loop run); outcomes it leaves out are recorded as missing.
     attrs : dict
         More attributes for the dataset (e.g. the theory overlay's inputs).
     """
@@ -72,6 +76,7 @@ class Study:
     builder: Builder = with_parameters
     extra_outcomes: ExtraOutcomes | None = None
     attrs: dict = field(default_factory=dict)
+    runner: Runner | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.base, Scenario):
@@ -94,7 +99,8 @@ class Study:
         """Everything that decides the results (what a store is checked against)."""
         return {"name": self.name, "base": scenario_to_dict(self.base),
                 "space": self.space.to_dict(), "builder": _qualname(self.builder),
-                "extra_outcomes": _qualname(self.extra_outcomes), "version": __version__}
+                "extra_outcomes": _qualname(self.extra_outcomes),
+                "runner": _qualname(self.runner), "version": __version__}
 
 
 def _qualname(fn: Callable | None) -> str | None:
@@ -176,7 +182,7 @@ def _tasks(study: Study, batch_size: int, skip: set[int]) -> list[BatchTask]:
         tasks.append(BatchTask(index=index, cases=cases,
                                values=tuple(study.space.case(i) for i in cases),
                                base=study.base, builder=study.builder,
-                               extra=study.extra_outcomes))
+                               extra=study.extra_outcomes, runner=study.runner))
     return tasks
 
 
@@ -241,6 +247,19 @@ def run_study(study: Study, *, store: str | None = None, resume: bool = False,
                     getattr(executor, "name", type(executor).__name__))
 
 
+def _dtype_of(values: list) -> str:
+    """Dtype of an extra outcome from the values given (None counts as missing)."""
+    present = [v for v in values if v is not None]
+    if present and all(isinstance(v, (bool, np.bool_)) for v in present):
+        return "bool"
+    if present and all(isinstance(v, str) for v in present):
+        return "U"
+    if present and all(isinstance(v, (int, np.integer)) and not isinstance(v, bool)
+                       for v in present):
+        return "int64"
+    return "float64"
+
+
 def assemble(study: Study, records: dict[int, dict]) -> xr.Dataset:
     """The study's dataset from the outcomes of every case."""
     n = study.n_cases
@@ -252,11 +271,12 @@ def assemble(study: Study, records: dict[int, dict]) -> xr.Dataset:
     space = study.space
     for name in [*OUTCOMES, *extra]:
         outcome = OUTCOMES.get(name)
-        fill = math.nan if outcome is None else outcome.missing
+        given = [records[i][name] for i in range(n) if name in records[i]]
+        dtype = _dtype_of(given) if outcome is None else outcome.dtype
+        fill = Outcome(dtype, "", "").missing
         column = [records[i].get(name, fill) for i in range(n)]
-        dtype = object if outcome is not None and outcome.dtype == "U" else (
-            "float64" if outcome is None else outcome.dtype)
-        values = np.array(column, dtype=dtype).reshape(space.shape)
+        column = [fill if v is None else v for v in column]
+        values = np.array(column, dtype=object if dtype == "U" else dtype).reshape(space.shape)
         attrs = {} if outcome is None else {"units": outcome.unit,
                                             "description": outcome.description}
         data[name] = (space.dims, values, attrs)

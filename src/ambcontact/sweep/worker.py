@@ -29,6 +29,8 @@ from .parameters import with_parameters
 Builder = Callable[[Scenario, Mapping[str, Any]], Scenario]
 #: Extra outcomes of a custom study: Result -> {name: float}.
 ExtraOutcomes = Callable[[Any], Mapping[str, float]]
+#: A study's own way to run a case: (scenario, parameter values) -> outcomes.
+Runner = Callable[[Scenario, Mapping[str, Any]], Mapping[str, Any]]
 
 _CACHE_SIZE = 8
 _checkpoints: OrderedDict[Scenario, Checkpoint] = OrderedDict()
@@ -45,6 +47,7 @@ class BatchTask:
     builder: Builder = with_parameters
     extra: ExtraOutcomes | None = None
     share_history: bool = True
+    runner: Runner | None = None
 
 
 @dataclass(frozen=True)
@@ -79,6 +82,8 @@ def run_case(task: BatchTask, values: Mapping[str, Any]) -> dict:
     except Exception as exc:  # a custom builder's bug: recorded like a failed run
         return failed_outcomes(STATUS_ERROR, _describe(exc))
     try:
+        if task.runner is not None:
+            return dict(task.runner(scenario, values))
         start = _start_for(scenario) if task.share_history else None
         result = simulate(scenario, start=start)
         record = case_outcomes(result)

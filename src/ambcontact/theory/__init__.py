@@ -26,6 +26,7 @@ from .orbit import contact_free_orbit, dynamic_stiffness, step_response_rotating
 from .recovery import (
     amb_force_recovers,
     amb_recovery_min_force,
+    tdb_best_phase_deg,
     tdb_recovery_phase_window,
     tdb_whirl_recovers,
 )
@@ -60,6 +61,7 @@ __all__ = [
     "rub_stiffness",
     "step_response_rotating",
     "summary",
+    "tdb_best_phase_deg",
     "tdb_recovery_map",
     "tdb_recovery_phase_window",
     "tdb_whirl_recovers",

@@ -63,6 +63,22 @@ def _tdb_disc(system: System, form: str) -> tuple[complex, float]:
     return system.rotor.unbalance_force / gain, rub_threshold(model) / abs(gain)
 
 
+def tdb_best_phase_deg(system: System, form: str = "paper") -> float:
+    """TDB whirl phase (deg, from the unbalance force) that needs the smallest radius.
+
+    The direction of the centre of the disc of recovering base positions;
+    it depends on the machine, not on the unbalance's size.
+
+    Examples
+    --------
+    >>> from ambcontact.model import LinearAMB, System
+    >>> round(tdb_best_phase_deg(System(amb=LinearAMB())), 1)
+    -169.5
+    """
+    centre, _ = _tdb_disc(system.replace(rotor=system.rotor.replace(unbalance_force=1.0)), form)
+    return math.degrees(cmath.phase(centre))
+
+
 def tdb_whirl_recovers(system: System, radius: float, phase_deg: float,
                        form: str = "paper") -> bool:
     """Whether a synchronous TDB base whirl leaves no steady rub."""

@@ -1,0 +1,27 @@
+"""Contact detection and recovery supervisors, verified in closed loop.
+
+The supervisor sees only what an AMB controller sees (sampled, noisy
+displacements, its AMB force, the rotor's key-mark angle), detects
+persistent contact, applies a recovery action and hands back to normal
+levitation. Phases here are measured from the rotor's key mark (angle
+``Omega t``), not from the unbalance force, which the supervisor does not
+know.
+"""
+
+from .closed_loop import SupervisedRun, recovery_summary, simulate_supervised
+from .detector import ContactDetector, ContactState
+from .estimator import MachineModel
+from .policies import (
+    POLICIES,
+    RecoveryPolicy,
+    amb_phase_choosing,
+    open_loop_baseline,
+    tdb_phase_choosing,
+)
+from .sensors import Measurement, Sensors
+from .supervisor import Command, Mode, Supervisor
+
+__all__ = ["POLICIES", "Command", "ContactDetector", "ContactState", "MachineModel",
+           "Measurement", "Mode", "RecoveryPolicy", "Sensors", "SupervisedRun", "Supervisor",
+           "amb_phase_choosing", "open_loop_baseline", "recovery_summary",
+           "simulate_supervised", "tdb_phase_choosing"]

@@ -1,0 +1,239 @@
+"""Closed-loop simulation: the supervisor runs inside the simulation at its own sample rate.
+
+The run is integrated from sample to sample. At each sample the sensors
+measure the state, the supervisor steps, and its commands (synchronous AMB
+force amplitude and phase, TDB whirl radius and phase, key frame) are held
+until the next sample: a zero-order hold on amplitude and phase, while the
+synchronous waveform itself turns with the rotor (the AMB controller's
+signal generator). Each sample is a restart of the integrator (its
+derivative is evaluated afresh), so no Runge-Kutta step straddles a change
+of command. Works for both AMB models.
+
+>>> from ambcontact import presets
+>>> from ambcontact.control import amb_phase_choosing
+>>> run = simulate_supervised(presets.paper("fig4").with_solver(t_end=0.6),
+...                           amb_phase_choosing())
+>>> run.summary["recovered"], run.summary["recontacts_after_handback"]
+(True, 0)
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import xarray as xr
+
+from .. import integrator
+from ..errors import ParameterError
+from ..model import Scenario
+from ..packing import pack
+from ..physics import layout as L
+from ..physics.rhs import diagnostics
+from ..result import Result
+from ..simulate import _collect, _fresh_start, output_times
+from .detector import ContactDetector
+from .estimator import MachineModel
+from .policies import RecoveryPolicy
+from .sensors import Sensors
+from .supervisor import Command, Supervisor
+
+
+@dataclass(frozen=True, eq=False)
+class SupervisedRun:
+    """A closed-loop run.
+
+    Attributes
+    ----------
+    result : Result
+        The simulated motion (the scenario has no inputs of its own).
+    timeline : xarray.Dataset
+        Per supervisor sample: detector state, supervisor mode, commanded
+        amplitudes and key-frame phase, the contact-force estimate.
+    events : tuple of (float, str)
+        What the supervisor did and when.
+    summary : dict
+        Detection and recovery numbers (see :func:`recovery_summary`).
+    """
+
+    result: Result
+    timeline: xr.Dataset
+    events: tuple[tuple[float, str], ...]
+    summary: dict
+
+
+def _apply(p: np.ndarray, cmd: Command) -> None:
+    """Commands into the packed inputs (stepped, on from the segment start)."""
+    p[L.P_AMBF_AMP] = cmd.amb_amplitude
+    a = math.radians(cmd.amb_phase_deg)
+    p[L.P_AMBF_COS], p[L.P_AMBF_SIN] = math.cos(a), math.sin(a)
+    p[L.P_WHIRL_RADIUS] = cmd.tdb_radius
+    a = math.radians(cmd.tdb_phase_deg)
+    p[L.P_WHIRL_COS], p[L.P_WHIRL_SIN] = math.cos(a), math.sin(a)
+
+
+def _check(scenario: Scenario) -> None:
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"expected a Scenario, not {type(scenario).__name__}")
+    if scenario.amb_force.amplitude > 0.0 or scenario.tdb_whirl.radius > 0.0:
+        raise ParameterError("amb_force / tdb_whirl", "set in the scenario",
+                             "left at zero: the supervisor commands them")
+
+
+def simulate_supervised(scenario: Scenario, policy: RecoveryPolicy, sensors: Sensors | None = None,
+                        detector: ContactDetector | None = None,
+                        model: MachineModel | None = None) -> SupervisedRun:
+    """Simulate ``scenario`` with a supervisor running ``policy`` in the loop.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Machine, initial state and solver settings, with no AMB force or TDB
+        whirl of its own.
+    policy : RecoveryPolicy
+    sensors : Sensors, optional
+        Default: 5 kHz, 1 um rms noise, no offset.
+    detector : ContactDetector, optional
+    model : MachineModel, optional
+        What the supervisor knows; default the simulated machine itself.
+    """
+    _check(scenario)
+    sensors = Sensors() if sensors is None else sensors
+    model = MachineModel.from_system(scenario.system) if model is None else model
+    supervisor = Supervisor(model, policy, detector)
+    clock = time.perf_counter()
+    run, timeline = _loop(scenario, sensors, supervisor)
+    wall = time.perf_counter() - clock
+    packed = pack(scenario)
+    result = _collect(scenario, packed, output_times(scenario), run, wall)
+    timeline_ds = _timeline(timeline, policy)
+    return SupervisedRun(result, timeline_ds, tuple(supervisor.events),
+                         recovery_summary(result, supervisor))
+
+
+def _loop(scenario: Scenario, sensors: Sensors, supervisor: Supervisor) -> tuple[dict, dict]:
+    packed = pack(scenario)
+    p = packed.p.copy()
+    p[L.P_AMBF_START] = p[L.P_AMBF_TIME] = p[L.P_WHIRL_START] = p[L.P_WHIRL_TIME] = 0.0
+    _apply(p, Command())
+    ip, atol, rtol = packed.ip, packed.atol, scenario.solver.rtol
+    t_end = scenario.solver.t_end
+    t_out = output_times(scenario)
+    n = max(1, math.ceil(t_end / sensors.interval - 1e-9))
+    samples = np.minimum(np.arange(1, n + 1) * sensors.interval, t_end)
+    start = _fresh_start(packed, scenario)
+    y, h = start["y_final"].copy(), start["step"]
+    in_contact, peak, t = start["in_contact"], 0.0, 0.0
+    ys, diags, evs = [], [], []
+    totals = np.zeros(3, dtype=np.int64)
+    status = integrator.ST_SUCCESS
+    columns = {k: np.full(n, np.nan) for k in ("t", "state", "mode", "amplitude", "phase",
+                                               "force_estimate")}
+    lo = 0
+    speed = scenario.system.rotor.speed
+    for k, t_next in enumerate(samples):
+        hi = int(np.searchsorted(t_out, t_next, side="right"))
+        out = integrator.integrate(t, t_next, y, h, in_contact, peak, p, ip, rtol, atol,
+                                   packed.max_step, scenario.solver.max_steps - int(totals[0]),
+                                   t_out[lo:hi], packed.breakpoints)
+        (status, t, y, h, in_contact, peak, y_out, _, ev_t, ev_k, ev_p, _,
+         n_steps, n_rej, n_rhs) = out
+        ys.append(y_out)
+        diags.append(diagnostics(t_out[lo:hi], np.nan_to_num(y_out), p, ip))
+        evs.append((ev_t, ev_k, ev_p))
+        totals += (n_steps, n_rej, n_rhs)
+        lo = hi
+        if status != integrator.ST_SUCCESS:
+            break
+        now = diagnostics(np.array([t]), y[None, :], p, ip)[0]
+        m = sensors.measure(t, y[L.X], y[L.Y], (now[L.D_AMB_FX], now[L.D_AMB_FY]), speed)
+        cmd = supervisor.step(m)
+        _apply(p, cmd)
+        for name, value in (("t", t), ("state", int(supervisor.detector.state)),
+                            ("mode", int(supervisor.mode)), ("amplitude", supervisor.amplitude),
+                            ("phase", supervisor.phase_deg),
+                            ("force_estimate", supervisor.force_estimate)):
+            columns[name][k] = value
+    y_all = np.full((t_out.size, packed.n_states), np.nan)
+    done = np.concatenate(ys)
+    y_all[: done.shape[0]] = done
+    diag = np.full((t_out.size, L.N_DIAGNOSTICS), np.nan)
+    d = np.concatenate(diags)
+    diag[: d.shape[0]] = d
+    run = dict(status=status, t_final=t, y_final=y, step=h, y_out=y_all, diag=diag,
+               in_contact=in_contact, peak=peak,
+               ev_time=np.concatenate([e[0] for e in evs]),
+               ev_kind=np.concatenate([e[1] for e in evs]),
+               ev_peak=np.concatenate([e[2] for e in evs]),
+               started_in_contact=start["started_in_contact"], totals=totals)
+    return run, columns
+
+
+def _timeline(columns: dict, policy: RecoveryPolicy) -> xr.Dataset:
+    keep = np.isfinite(columns["t"])
+    unit = "N" if policy.actuator == "amb" else "m"
+    return xr.Dataset(
+        {"contact_state": ("t", columns["state"][keep].astype(np.int8),
+                           {"flag_values": [0, 1, 2],
+                            "flag_meanings": ["free", "touching", "persistent"]}),
+         "mode": ("t", columns["mode"][keep].astype(np.int8),
+                  {"flag_values": [0, 1, 2, 3, 4, 5], "flag_meanings":
+                   ["monitor", "ramp_up", "hold", "ramp_down", "withdraw", "stopped"]}),
+         "amplitude": ("t", columns["amplitude"][keep],
+                       {"units": unit, "long_name": f"commanded {policy.actuator} amplitude"}),
+         "phase_deg": ("t", columns["phase"][keep],
+                       {"units": "deg", "long_name": "commanded phase from the key mark"}),
+         "contact_force_estimate_N": ("t", columns["force_estimate"][keep],
+                                      {"units": "N", "long_name": "supervisor's estimate"})},
+        coords={"t": ("t", columns["t"][keep], {"units": "s"})},
+        attrs={"policy": policy.name, "actuator": policy.actuator,
+               "frame": "phases from the rotor's key mark (angle Omega t)"})
+
+
+def recovery_summary(result: Result, supervisor: Supervisor) -> dict:
+    """Detection and recovery numbers of a closed-loop run (times in s, forces in N).
+
+    ``rubbed``: persistent contact was detected; ``detection_delay_s``: from
+    the start of that contact episode to the detection; ``recovered``:
+    handed back and contact-free at the end; ``time_to_recover_s``: action
+    start to the true loss of contact; ``peak_contact_force_during_recovery_N``;
+    ``recontacts_after_handback``: contact episodes that began after it.
+    """
+    det = supervisor.detector
+    episodes = result.episodes
+    t_det, t_act, t_back = det.persistent_time, supervisor.action_start, supervisor.handback_time
+    delay = math.nan
+    if t_det is not None:
+        spanning = [e for e in episodes if e.start <= t_det and (e.end is None or e.end >= t_det)]
+        if spanning:
+            delay = t_det - spanning[0].start
+    loss = math.nan
+    peak = math.nan
+    if t_act is not None:
+        during = [e for e in episodes if e.end is not None and e.end >= t_act]
+        if during:
+            loss = during[0].end
+        until = loss if math.isfinite(loss) else result.t_final
+        window = (result.t >= t_act) & (result.t <= until)
+        peak = float(np.nanmax(result.normal_force[window], initial=0.0))
+    recontacts = 0 if t_back is None else sum(e.start > t_back for e in episodes)
+    return {
+        "policy": supervisor.policy.name,
+        "status": result.status.name.lower(),
+        "rubbed": t_det is not None,
+        "contact_onset_detected_s": det.onset_time,
+        "persistent_contact_detected_s": t_det,
+        "detection_delay_s": delay,
+        "action_start_s": t_act,
+        "handback_s": t_back,
+        "recovered": t_back is not None and not result.in_contact_at_end,
+        "time_to_recover_s": loss - t_act if t_act is not None else math.nan,
+        "peak_contact_force_during_recovery_N": peak,
+        "recontacts_after_handback": int(recontacts),
+        "attempts": supervisor.attempts,
+        "withdrawals": supervisor.withdrawals,
+        "gave_up": supervisor.gave_up,
+        "in_contact_at_end": result.in_contact_at_end,
+    }
