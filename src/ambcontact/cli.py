@@ -13,6 +13,7 @@ from collections.abc import Sequence
 from . import __version__, presets
 from ._interrupts import interrupt_deferred
 from .analysis import summary
+from .cli_supervise import add_supervise, run_supervise
 from .cli_sweep import add_sweep, run_sweep
 from .errors import AmbContactError, ParameterError
 from .model import LinearAMB, NonlinearAMB, Scenario
@@ -237,6 +238,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_plot(sub)
     _add_report(sub)
     add_sweep(sub)
+    add_supervise(sub)
     return parser
 
 
@@ -355,6 +357,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _run_report(args)
         if args.command == "sweep":
             return run_sweep(args)
+        if args.command == "supervise":
+            return run_supervise(args)
         from .reproduce import run_paper
 
         return run_paper(args.out, quiet=args.quiet)

@@ -98,20 +98,25 @@ class ContactDetector:
         self._sum_f = 0j
         self._max_r = 0.0
 
-    def update(self, m: Measurement) -> ContactState:
-        """Take one sample; return the state after it."""
+    def update(self, m: Measurement, tdb_centre: complex = 0j) -> ContactState:
+        """Take one sample; return the state after it.
+
+        ``tdb_centre`` is where the supervisor has moved the TDB (its
+        commanded base whirl, fixed frame): radii are measured from it,
+        since the clearance circle moves with the TDB.
+        """
         rev = math.floor(m.rotor_angle / (2.0 * math.pi))
         if self._rev_index is None:
             self._rev_index = rev
         elif rev != self._rev_index:
             self._close_revolution(m.t)
             self._rev_index = rev
-        radius = abs(m.z - self.offset)
+        radius = abs(m.z - self.offset - tdb_centre)
         touching = radius > self.threshold
         phasor = complex(math.cos(m.rotor_angle), -math.sin(m.rotor_angle))
         self._n += 1
         self._touching += touching
-        self._sum_z += m.z
+        self._sum_z += m.z - tdb_centre
         self._sum_w += m.z * phasor
         self._sum_f += m.amb_force * phasor
         self._max_r = max(self._max_r, radius)

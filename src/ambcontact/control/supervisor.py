@@ -100,7 +100,11 @@ class Supervisor:
         dt = 0.0 if self._t_last is None else m.t - self._t_last
         self._t_last = m.t
         revs_before = self.detector.revolution_count
-        state = self.detector.update(m)
+        centre = 0j  # the commanded TDB base position, fixed frame, held since the last sample
+        if self.policy.actuator == "tdb" and self.amplitude > 0.0:
+            angle = m.rotor_angle + math.radians(self.phase_deg)
+            centre = self.amplitude * complex(math.cos(angle), math.sin(angle))
+        state = self.detector.update(m, centre)
         new_rev = self.detector.revolution_count != revs_before
         if new_rev:
             self._update_force_estimate()

@@ -1,0 +1,166 @@
+"""``ambcontact supervise``: one closed-loop case, or the Monte Carlo evaluation of policies."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+from ._interrupts import interrupt_deferred
+from .errors import ParameterError
+
+
+def _json_safe(value):
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _json_safe(v) for k, v in value.items()}
+    return value
+
+
+def add_supervise(sub) -> None:
+    """Add ``supervise run`` and ``supervise evaluate``."""
+    from .control.policies import POLICIES
+    from .presets import PAPER_CASES
+
+    p = sub.add_parser("supervise", help="contact detection and recovery supervisor, closed loop")
+    cmds = p.add_subparsers(dest="supervise", required=True, parser_class=type(p))
+    run = cmds.add_parser("run", help="one closed-loop case with plots")
+    run.add_argument("--case", default="fig4", choices=sorted(PAPER_CASES),
+                     help="paper case to start from, without its inputs (default fig4)")
+    run.add_argument("--amb", choices=["linear", "nonlinear"], help="AMB model")
+    run.add_argument("--policy", default="amb", choices=sorted(POLICIES))
+    run.add_argument("--baseline-phase", type=float, default=180.0, metavar="DEG",
+                     help="phase of the baseline from the key mark (default 180)")
+    run.add_argument("--unbalance", type=float, metavar="N")
+    run.add_argument("--unbalance-phase", type=float, metavar="DEG",
+                     help="where the unbalance sits, from the key mark")
+    run.add_argument("--speed", type=float, metavar="RAD_S")
+    run.add_argument("--kick", type=float, nargs=2, metavar=("VX", "VY"))
+    run.add_argument("--noise", type=float, default=1e-6, metavar="M",
+                     help="displacement noise, rms per axis (default 1e-6 m)")
+    run.add_argument("--offset", type=float, nargs=2, default=(0.0, 0.0), metavar=("X", "Y"),
+                     help="sensor offset (m)")
+    run.add_argument("--sample-rate", type=float, default=5000.0, metavar="HZ")
+    run.add_argument("--t-end", type=float, default=0.7, metavar="S")
+    run.add_argument("--out", metavar="DIR", help="write orbits, timeline, results and summary")
+    run.add_argument("--json", action="store_true", help="print the summary as JSON")
+    ev = cmds.add_parser("evaluate", help="Monte Carlo success rates of the policies")
+    ev.add_argument("--draws", type=int, default=60, help="random machine states (default 60)")
+    ev.add_argument("--seed", type=int, default=0)
+    ev.add_argument("--policies", default=",".join(POLICIES), metavar="NAME,...")
+    ev.add_argument("--noise", type=float, default=1e-6, metavar="M")
+    ev.add_argument("--t-end", type=float, default=0.7, metavar="S")
+    ev.add_argument("--out", default="supervise-evaluate", metavar="DIR")
+    ev.add_argument("--store", metavar="DIR", help="store of finished batches (default OUT/store)")
+    ev.add_argument("--resume", action="store_true")
+    ev.add_argument("--workers", type=int, metavar="N")
+    ev.add_argument("--scheduler", metavar="tcp://HOST:PORT")
+    ev.add_argument("--batch-size", type=int, metavar="N")
+    ev.add_argument("--json", action="store_true")
+    ev.add_argument("--quiet", action="store_true")
+
+
+def _scenario(args: argparse.Namespace):
+    from .cli import _amb_of, _given
+    from .model import SynchronousAMBForce, TDBWhirl
+    from .presets import paper
+
+    sc = paper(args.case).replace(amb_force=SynchronousAMBForce(), tdb_whirl=TDBWhirl())
+    rotor = sc.system.rotor.replace(**_given(unbalance_force=args.unbalance,
+                                             unbalance_phase_deg=args.unbalance_phase,
+                                             speed=args.speed))
+    system = sc.system.replace(rotor=rotor, amb=_amb_of(args.amb, sc.system.amb))
+    initial = sc.initial if args.kick is None else sc.initial.replace(
+        rotor_velocity=tuple(args.kick))
+    return sc.replace(system=system, initial=initial).with_solver(t_end=args.t_end)
+
+
+def _run(args: argparse.Namespace) -> int:
+    from . import plotting
+    from .control import POLICIES, Sensors, simulate_supervised
+    from .control.plots import timeline_figure
+    from .io import save_netcdf
+
+    policy = (POLICIES["baseline"](args.baseline_phase) if args.policy == "baseline"
+              else POLICIES[args.policy]())
+    sensors = Sensors(sample_rate_hz=args.sample_rate, noise_m=args.noise,
+                      offset_m=tuple(args.offset))
+    run = simulate_supervised(_scenario(args), policy, sensors)
+    info = {**run.summary, "events": [[t, text] for t, text in run.events]}
+    if args.out:
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        plotting.save(plotting.orbits(run.result), out / "orbits.png")
+        plotting.save(timeline_figure(run), out / "timeline.png")
+        save_netcdf(run.result, out / "results.nc")
+        with interrupt_deferred():
+            run.timeline.to_netcdf(out / "timeline.nc")
+        info["files"] = ["orbits.png", "timeline.png", "results.nc", "timeline.nc",
+                         "summary.json"]
+        (out / "summary.json").write_text(json.dumps(_json_safe(info), indent=2))
+    if args.json:
+        print(json.dumps(_json_safe(info), indent=2))
+    else:
+        for t, text in run.events:
+            print(f"{t:8.4f} s  {text}")
+        s = run.summary
+        print(f"recovered: {s['recovered']}; detection delay "
+              f"{1e3 * s['detection_delay_s']:.1f} ms; re-contacts after hand-back "
+              f"{s['recontacts_after_handback']}")
+    return 0 if run.result.status.ok else 3
+
+
+def _evaluate(args: argparse.Namespace) -> int:
+    from .cli_sweep import _progress
+    from .control.campaign import campaign_study, policy_report
+    from .control.plots import campaign_figure
+    from .plotting import save
+    from .sweep import make_executor, run_study
+
+    if not (args.noise >= 0.0):
+        raise ParameterError("--noise", args.noise, "a number >= 0 (m)")
+    study = campaign_study(draws=args.draws, seed=args.seed,
+                           policies=[p for p in args.policies.split(",") if p],
+                           noise_m=args.noise, t_end=args.t_end)
+    out = Path(args.out)
+    store = Path(args.store) if args.store else out / "store"
+    executor = make_executor(args.workers, args.scheduler)
+    bar, tick = _progress(args.quiet, "supervise evaluate")
+    try:
+        with bar:
+            run = run_study(study, store=str(store), resume=args.resume, executor=executor,
+                            batch_size=args.batch_size, progress=None if bar.disable else tick)
+    except KeyboardInterrupt:
+        print(f"ambcontact: interrupted; finished batches are kept in {store}: run the same "
+              "command with --resume to compute only the rest", file=sys.stderr)
+        return 130
+    finally:
+        close = getattr(executor, "close", None)
+        if close is not None:
+            close()
+    report = policy_report(run.dataset)
+    out.mkdir(parents=True, exist_ok=True)
+    with interrupt_deferred():
+        run.dataset.to_netcdf(out / "campaign.nc")
+    save(campaign_figure(run.dataset, report), out / "campaign.png")
+    info = {"policies": report, "run": run.summary(), "draws": args.draws, "seed": args.seed,
+            "files": ["campaign.nc", "campaign.png", "summary.json"]}
+    (out / "summary.json").write_text(json.dumps(_json_safe(info), indent=2))
+    if args.json:
+        print(json.dumps(_json_safe(info), indent=2))
+    else:
+        for name, r in report.items():
+            print(f"{name}: recovered {r['recovered']} of {r['draws_with_persistent_rub']} "
+                  f"draws in persistent rub ({100 * r['success_rate']:.0f}%), median "
+                  f"{1e3 * r['time_to_recover_s_median']:.0f} ms, re-contacts "
+                  f"{r['recontacts_after_handback']}, withdrawals {r['withdrawals']}")
+        print(f"wrote {out}/: " + ", ".join(info["files"]))
+    return 0
+
+
+def run_supervise(args: argparse.Namespace) -> int:
+    """Dispatch ``supervise run`` / ``supervise evaluate``."""
+    return _run(args) if args.supervise == "run" else _evaluate(args)
