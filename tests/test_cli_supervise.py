@@ -55,3 +55,11 @@ def test_bad_supervise_options_exit_2_with_one_line(tmp_path, capsys, argv):
     assert main(argv) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("ambcontact: error:")
+
+
+def test_supervise_detector_table(capsys):
+    assert main(["supervise", "detector", "--revolutions", "12", "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    assert info["detection"]["fig4"]["detection_delay_revs"] > 7.0
+    assert all(row["false_persistent"] == 0 for row in info["false_alarms"])
+    assert main(["supervise", "detector", "--revolutions", "2"]) == 2

@@ -47,6 +47,10 @@ def add_supervise(sub) -> None:
     run.add_argument("--t-end", type=float, default=0.7, metavar="S")
     run.add_argument("--out", metavar="DIR", help="write orbits, timeline, results and summary")
     run.add_argument("--json", action="store_true", help="print the summary as JSON")
+    det = cmds.add_parser("detector", help="detection delay and false-alarm table")
+    det.add_argument("--revolutions", type=int, default=300,
+                     help="length of each contact-free run (default 300)")
+    det.add_argument("--json", action="store_true")
     ev = cmds.add_parser("evaluate", help="Monte Carlo success rates of the policies")
     ev.add_argument("--draws", type=int, default=60, help="random machine states (default 60)")
     ev.add_argument("--seed", type=int, default=0)
@@ -161,6 +165,25 @@ def _evaluate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _detector(args: argparse.Namespace) -> int:
+    from .control.rates import report
+
+    if args.revolutions < 10:
+        raise ParameterError("--revolutions", args.revolutions, "a whole number >= 10")
+    info = report(revolutions=args.revolutions)
+    if args.json:
+        print(json.dumps(info, indent=2))
+        return 0
+    for case, d in info["detection"].items():
+        print(f"{case}: persistent contact declared {d['detection_delay_ms']:.1f} ms "
+              f"({d['detection_delay_revs']:.1f} revolutions) after the rub began")
+    print("orbit (mm)  noise (um)  false onsets / 1000 revs  false persistent")
+    for row in info["false_alarms"]:
+        print(f"{row['orbit_radius_mm']:9.3f}  {row['noise_um']:10.1f}  "
+              f"{row['false_onsets_per_1000_revs']:24.1f}  {row['false_persistent']:16d}")
+    return 0
+
+
 def run_supervise(args: argparse.Namespace) -> int:
-    """Dispatch ``supervise run`` / ``supervise evaluate``."""
-    return _run(args) if args.supervise == "run" else _evaluate(args)
+    """Dispatch ``supervise run`` / ``evaluate`` / ``detector``."""
+    return {"run": _run, "evaluate": _evaluate, "detector": _detector}[args.supervise](args)
