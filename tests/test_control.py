@@ -57,6 +57,18 @@ def test_recovers_the_paper_rub_and_hands_back_without_recontact(paper_case, pol
     assert 7 * revolution < s["detection_delay_s"] < 10 * revolution
 
 
+def test_sensor_offset_and_noise_do_not_upset_detection_or_recovery():
+    sensors = Sensors(offset_m=(2e-5, -1e-5), noise_m=3e-6, seed=2)
+    run = simulate_supervised(presets.paper("fig4").with_solver(t_end=T_END),
+                              tdb_phase_choosing(), sensors)
+    assert run.summary["recovered"] and run.summary["recontacts_after_handback"] == 0
+
+
+def test_measurements_carry_the_coil_currents():
+    m = Sensors(noise_m=0.0).measure(0.0, 0.0, 0.0, (0.0, 0.0), 1000.0, (2.0, 2.0, 2.0, 2.0))
+    assert m.coil_currents == (2.0, 2.0, 2.0, 2.0)
+
+
 def test_the_baseline_at_the_right_phase_also_recovers(paper_case):
     # the unbalance sits at the key mark in the paper case: 180 deg is opposite it
     assert simulate_supervised(paper_case, open_loop_baseline(180.0)).summary["recovered"]

@@ -133,6 +133,7 @@ def _loop(scenario: Scenario, sensors: Sensors, supervisor: Supervisor) -> tuple
                                                "force_estimate")}
     lo = 0
     speed = scenario.system.rotor.speed
+    nonlinear = ip[L.IP_AMB_MODEL] == L.AMB_NONLINEAR
     for k, t_next in enumerate(samples):
         hi = int(np.searchsorted(t_out, t_next, side="right"))
         out = integrator.integrate(t, t_next, y, h, in_contact, peak, p, ip, rtol, atol,
@@ -148,7 +149,9 @@ def _loop(scenario: Scenario, sensors: Sensors, supervisor: Supervisor) -> tuple
         if status != integrator.ST_SUCCESS:
             break
         now = diagnostics(np.array([t]), y[None, :], p, ip)[0]
-        m = sensors.measure(t, y[L.X], y[L.Y], (now[L.D_AMB_FX], now[L.D_AMB_FY]), speed)
+        currents = now[L.D_CURRENT_XP:L.D_CURRENT_YM + 1] if nonlinear else None
+        m = sensors.measure(t, y[L.X], y[L.Y], (now[L.D_AMB_FX], now[L.D_AMB_FY]), speed,
+                            currents)
         cmd = supervisor.step(m)
         _apply(p, cmd)
         for name, value in (("t", t), ("state", int(supervisor.detector.state)),

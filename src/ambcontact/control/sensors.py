@@ -25,12 +25,17 @@ from .._validation import Validated, between, nonnegative, param, point, positiv
 
 @dataclass(frozen=True)
 class Measurement:
-    """One sample: time, measured displacement and AMB force (complex), rotor angle."""
+    """One sample: time, measured displacement and AMB force (complex), rotor angle.
+
+    ``coil_currents`` are the four magnets' currents (+x, -x, +y, -y; A)
+    of the nonlinear AMB, None for the linearised one.
+    """
 
     t: float
     z: complex
     amb_force: complex
     rotor_angle: float
+    coil_currents: tuple[float, float, float, float] | None = None
 
 
 @dataclass(frozen=True)
@@ -57,11 +62,13 @@ class Sensors(Validated):
         return 1.0 / self.sample_rate_hz
 
     def measure(self, t: float, x: float, y: float, amb_force: tuple[float, float],
-                speed: float) -> Measurement:
+                speed: float, coil_currents: tuple[float, ...] | None = None) -> Measurement:
         """A noisy sample of the true displacement ``(x, y)`` and AMB force at ``t``."""
         nx, ny, fx, fy = self._rng.standard_normal(4)  # type: ignore[attr-defined]
         z = complex(x + self.offset_m[0] + self.noise_m * nx,
                     y + self.offset_m[1] + self.noise_m * ny)
         force = complex(amb_force[0] + self.force_noise_n * fx,
                         amb_force[1] + self.force_noise_n * fy)
-        return Measurement(t=t, z=z, amb_force=force, rotor_angle=speed * t)
+        currents = None if coil_currents is None else tuple(float(i) for i in coil_currents)
+        return Measurement(t=t, z=z, amb_force=force, rotor_angle=speed * t,
+                           coil_currents=currents)
