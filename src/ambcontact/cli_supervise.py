@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import sys
 from pathlib import Path
 
 from ._interrupts import interrupt_deferred
@@ -118,11 +117,10 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _evaluate(args: argparse.Namespace) -> int:
-    from .cli_sweep import _progress
+    from .cli_sweep import run_cli_study
     from .control.campaign import campaign_study, policy_report
     from .control.plots import campaign_figure
     from .plotting import save
-    from .sweep import make_executor, run_study
 
     if not (args.noise >= 0.0):
         raise ParameterError("--noise", args.noise, "a number >= 0 (m)")
@@ -130,21 +128,9 @@ def _evaluate(args: argparse.Namespace) -> int:
                            policies=[p for p in args.policies.split(",") if p],
                            noise_m=args.noise, t_end=args.t_end)
     out = Path(args.out)
-    store = Path(args.store) if args.store else out / "store"
-    executor = make_executor(args.workers, args.scheduler)
-    bar, tick = _progress(args.quiet, "supervise evaluate")
-    try:
-        with bar:
-            run = run_study(study, store=str(store), resume=args.resume, executor=executor,
-                            batch_size=args.batch_size, progress=None if bar.disable else tick)
-    except KeyboardInterrupt:
-        print(f"ambcontact: interrupted; finished batches are kept in {store}: run the same "
-              "command with --resume to compute only the rest", file=sys.stderr)
+    run = run_cli_study(study, args, out)
+    if run is None:
         return 130
-    finally:
-        close = getattr(executor, "close", None)
-        if close is not None:
-            close()
     report = policy_report(run.dataset)
     out.mkdir(parents=True, exist_ok=True)
     with interrupt_deferred():

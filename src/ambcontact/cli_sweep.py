@@ -147,29 +147,42 @@ def _comparison(study_name: str, ds) -> dict | None:
     return None
 
 
-def run_sweep(args: argparse.Namespace) -> int:
-    """Run the study, write its files, print the summary."""
-    from .plotting import save
-    from .sweep import make_executor, run_study
-    from .sweep.plots import figure_for
+def run_cli_study(study, args: argparse.Namespace, out: Path):
+    """Run ``study`` as the options say (executor, store, progress bar).
 
-    study = build_study(args)
-    out = Path(args.out or f"sweep-{args.study}")
+    Returns the :class:`~ambcontact.sweep.StudyRun`, or None when the user
+    interrupted it (after saying how to resume).
+    """
+    from .sweep import make_executor, run_study
+
     store = Path(args.store) if args.store else out / "store"
     executor = make_executor(args.workers, args.scheduler)
     bar, tick = _progress(args.quiet, study.name)
     try:
         with bar:
-            run = run_study(study, store=str(store), resume=args.resume, executor=executor,
-                            batch_size=args.batch_size, progress=None if bar.disable else tick)
+            return run_study(study, store=str(store), resume=args.resume, executor=executor,
+                             batch_size=args.batch_size, progress=None if bar.disable else tick)
     except KeyboardInterrupt:
         print(f"ambcontact: interrupted; finished batches are kept in {store}: run the same "
               "command with --resume to compute only the rest", file=sys.stderr)
-        return 130
+        return None
     finally:
         close = getattr(executor, "close", None)
         if close is not None:
             close()
+
+
+def run_sweep(args: argparse.Namespace) -> int:
+    """Run the study, write its files, print the summary."""
+    from .plotting import save
+    from .sweep.plots import figure_for
+
+    study = build_study(args)
+    out = Path(args.out or f"sweep-{args.study}")
+    run = run_cli_study(study, args, out)
+    if run is None:
+        return 130
+    store = Path(args.store) if args.store else out / "store"
     ds = run.dataset
     out.mkdir(parents=True, exist_ok=True)
     with interrupt_deferred():
