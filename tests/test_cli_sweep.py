@@ -64,3 +64,19 @@ def test_bad_sweep_options_exit_2_with_one_line(tmp_path, capsys, argv):
     assert main([*argv, "--out", str(tmp_path / "x")] if len(argv) > 1 else argv) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("ambcontact: error:")
+
+
+@pytest.mark.parametrize("space", [
+    '[grid]\n"contact.law" = ["linear", "hertz"]\n"kick.speed" = [0.0, 0.3]\n',
+    '[grid]\n"contact.law" = ["linear", "hertz"]\n',
+    '[[cases]]\n"contact.law" = "linear"\n"kick.speed" = 0.1\n'
+    '[[cases]]\n"contact.law" = "hertz"\n"kick.speed" = 0.3\n',
+    '[sample]\nn = 3\nseed = 2\n[sample.ranges]\n"kick.speed" = [0.0, 0.5]\n',
+])
+def test_custom_studies_of_every_shape_draw_a_figure(tmp_path, space):
+    config = tmp_path / "s.toml"
+    config.write_text('[base]\ncase = "fig1"\n[base.solver]\nt_end = 0.03\n' + space)
+    out = tmp_path / "o"
+    assert main(["sweep", "custom", "--config", str(config), "--out", str(out), "--quiet",
+                 "--workers", "1"]) == 0
+    assert (out / "custom.png").stat().st_size > 10_000

@@ -39,8 +39,22 @@ def _label_scale(dim: str) -> tuple[str, float]:
     return _LABELS.get(dim, (dim, 1.0))
 
 
+def _categorical(ds: xr.Dataset | xr.DataArray, dim: str) -> bool:
+    return ds[dim].dtype.kind in "USO"
+
+
 def _coord(ds: xr.Dataset | xr.DataArray, dim: str) -> np.ndarray:
+    """Axis positions: scaled values, or 0, 1, ... for named categories (e.g. contact laws)."""
+    if _categorical(ds, dim):
+        return np.arange(ds[dim].size, dtype=float)
     return ds[dim].values * _label_scale(dim)[1]
+
+
+def _category_ticks(ax, ds: xr.Dataset | xr.DataArray, x_dim: str, y_dim: str | None) -> None:
+    if _categorical(ds, x_dim):
+        ax.set_xticks(_coord(ds, x_dim), ds[x_dim].values.astype(str))
+    if y_dim is not None and _categorical(ds, y_dim):
+        ax.set_yticks(_coord(ds, y_dim), ds[y_dim].values.astype(str))
 
 
 def _class_map(ax, classes: xr.DataArray, x_dim: str, y_dim: str,
@@ -65,6 +79,7 @@ def _value_map(fig, ax, values: xr.DataArray, x_dim: str, y_dim: str, label: str
     fig.colorbar(mesh, ax=ax, label=label)
     ax.set_xlabel(_label_scale(x_dim)[0])
     ax.set_ylabel(_label_scale(y_dim)[0])
+    _category_ticks(ax, values, x_dim, y_dim)
 
 
 def _theory_contour(ax, verdict: xr.DataArray, x_dim: str, y_dim: str, form: str
@@ -187,6 +202,7 @@ def generic_figure(ds: xr.Dataset, title: str | None = None) -> Figure:
         ax_f.set_ylabel("peak contact force (N)")
         for ax in (ax_c, ax_f):
             ax.set_xlabel(_label_scale(dims[0])[0])
+            _category_ticks(ax, ds, dims[0], None)
     else:
         y_dim, x_dim = dims[0], dims[1]
         rest = {d: 0 for d in dims[2:]}
