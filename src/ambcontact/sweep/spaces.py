@@ -38,7 +38,10 @@ def _check_label(name: object) -> str:
 
 def _axis(name: str, values: Any, unique: bool = True) -> np.ndarray:
     """One grid axis (or list column) as a 1-D array of finite numbers or strings."""
-    arr = np.asarray(values)
+    try:
+        arr = np.asarray(values)
+    except (TypeError, ValueError):  # ragged or mixed nesting
+        raise ParameterError(name, values, "a flat list of numbers or of names") from None
     if arr.ndim != 1 or arr.size == 0:
         raise ParameterError(name, values, "a non-empty list of values")
     if arr.dtype.kind in "US":
