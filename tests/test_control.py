@@ -159,3 +159,16 @@ def test_bad_inputs():
     with pytest.raises(TypeError):
         simulate_supervised("fig4", amb_phase_choosing())
     assert MachineModel.from_system(presets.paper("fig4").system).clearance == 0.4e-3
+
+
+def test_campaign_draws_lie_inside_the_bistable_band():
+    """Closed form (hardware form, linearised AMB): rub and contact-free orbit both exist."""
+    from ambcontact import theory
+    from ambcontact.control.campaign import RANGES, campaign_base
+
+    system = campaign_base().system
+    lo, hi = RANGES["rotor.unbalance_force"]
+    for speed in RANGES["rotor.speed"]:
+        s = system.replace(rotor=system.rotor.replace(speed=speed))
+        assert theory.rub_min_unbalance(s, "hardware") < lo
+        assert hi < theory.contact_free_max_unbalance(s)

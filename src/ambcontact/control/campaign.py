@@ -33,7 +33,8 @@ from .closed_loop import simulate_supervised
 from .policies import POLICIES
 from .sensors import Sensors
 
-#: Default ranges of a draw (the unbalance inside the bi-stable band of the paper data).
+#: Default ranges of a draw: over 900-1100 rad/s the closed form (hardware form) puts the
+#: bi-stable band of the paper machine at 290-705 N or wider, so 300-600 N lies inside it.
 RANGES = {"rotor.unbalance_force": [300.0, 600.0], "rotor.unbalance_phase_deg": [-180.0, 180.0],
           "rotor.speed": [900.0, 1100.0], "kick.direction_deg": [-180.0, 180.0]}
 #: Speed of the kick (m/s) and simulated time of a case (s).
