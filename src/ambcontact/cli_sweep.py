@@ -52,17 +52,24 @@ def add_sweep(sub) -> None:
     p = sub.add_parser("sweep", help="parameter studies on all cores or a Dask cluster")
     studies = p.add_subparsers(dest="study", required=True, parser_class=type(p))
     rec = studies.add_parser("recovery", help="AMB force amplitude x phase from the Fig 4 rub")
-    rec.add_argument("--amplitudes", type=_range, metavar="START:STOP:NUM", help="N")
-    rec.add_argument("--phases", type=int, metavar="NUM", help="phases over 0-360 deg")
+    rec.add_argument("--amplitudes", type=_range, metavar="START:STOP:NUM",
+                     help="AMB force amplitudes in N, e.g. 0:600:64")
+    rec.add_argument("--phases", type=int, metavar="NUM",
+                     help="phases from the unbalance force over 0-360 deg")
     tdb = studies.add_parser("tdb-recovery", help="TDB whirl radius x phase from the Fig 4 rub")
-    tdb.add_argument("--radii", type=_range, metavar="START:STOP:NUM", help="m")
-    tdb.add_argument("--phases", type=int, metavar="NUM", help="phases over 0-360 deg")
+    tdb.add_argument("--radii", type=_range, metavar="START:STOP:NUM",
+                     help="TDB whirl radii in m, e.g. 0:2e-4:32")
+    tdb.add_argument("--phases", type=int, metavar="NUM",
+                     help="phases from the unbalance force over 0-360 deg")
     bas = studies.add_parser("basin", help="initial kick speed x direction: which starts rub")
-    bas.add_argument("--kick-speeds", type=_range, metavar="START:STOP:NUM", help="m/s")
+    bas.add_argument("--kick-speeds", type=_range, metavar="START:STOP:NUM",
+                     help="initial kick speeds in m/s, e.g. 0:0.6:32")
     bas.add_argument("--directions", type=int, metavar="NUM", help="directions over 360 deg")
     bis = studies.add_parser("bistability", help="speed x unbalance against the closed form")
-    bis.add_argument("--speeds", type=_range, metavar="START:STOP:NUM", help="rad/s")
-    bis.add_argument("--unbalances", type=_range, metavar="START:STOP:NUM", help="N")
+    bis.add_argument("--speeds", type=_range, metavar="START:STOP:NUM",
+                     help="spin speeds in rad/s, e.g. 600:1400:24")
+    bis.add_argument("--unbalances", type=_range, metavar="START:STOP:NUM",
+                     help="unbalance forces in N, e.g. 50:1500:24")
     cus = studies.add_parser("custom", help="any parameter grid from a study file")
     cus.add_argument("--config", required=True, metavar="FILE.toml", help="the study file")
     for parser in (rec, tdb, bas, bis, cus):
