@@ -24,6 +24,14 @@ False alarms need the noise to carry a contact-free orbit of radius ``r``
 past ``(1 - margin) c_r`` on half the samples of ``persist_revs``
 revolutions running; for noise well below ``margin c_r - (c_r - r)`` this
 does not happen (measured in the tests and README).
+
+>>> import cmath
+>>> det = ContactDetector(clearance=0.4e-3)
+>>> for k in range(1, 400):  # 5 kHz samples of a rotor riding on the clearance circle
+...     t = k / 5000.0
+...     state = det.update(Measurement(t, 0.401e-3 * cmath.exp(1j * 1000.0 * t), 0j, 1000.0 * t))
+>>> state.name, round(det.persistent_time, 4)  # 8 whole revolutions of 6.3 ms
+('PERSISTENT', 0.0504)
 """
 
 from __future__ import annotations

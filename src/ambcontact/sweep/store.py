@@ -10,6 +10,13 @@ A batch file is written under a temporary name and renamed into place
 leaves only whole batches behind. :meth:`StudyStore.open` with
 ``resume=True`` refuses a store made for a different study, and the study
 then computes only the batches that are missing.
+
+>>> import tempfile
+>>> folder = tempfile.mkdtemp()
+>>> store = StudyStore.open(folder, {"name": "demo"}, batch_size=2, n_cases=4, resume=False)
+>>> store.save(0, (0, 2), ({"steps": 10}, {"steps": 12}), {})
+>>> store.completed(), store.load_records()[2]
+({0}, {'steps': 12})
 """
 
 from __future__ import annotations
