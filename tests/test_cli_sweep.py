@@ -80,3 +80,42 @@ def test_custom_studies_of_every_shape_draw_a_figure(tmp_path, space):
     assert main(["sweep", "custom", "--config", str(config), "--out", str(out), "--quiet",
                  "--workers", "1"]) == 0
     assert (out / "custom.png").stat().st_size > 10_000
+
+
+def _run_in_terminal(argv: list[str], cwd) -> str:
+    """Run a command on a pseudo-terminal of 120 columns; return what it drew."""
+    import fcntl
+    import os
+    import pty
+    import struct
+    import subprocess
+    import sys
+    import termios
+
+    master, slave = pty.openpty()
+    fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 40, 120, 0, 0))
+    proc = subprocess.Popen([sys.executable, "-m", "ambcontact.cli", *argv], stdin=slave,
+                            stdout=slave, stderr=slave, cwd=cwd, close_fds=True)
+    os.close(slave)
+    chunks = []
+    while True:
+        try:
+            data = os.read(master, 4096)
+        except OSError:  # the terminal closed with the process
+            break
+        if not data:
+            break
+        chunks.append(data)
+    proc.wait(timeout=120)
+    os.close(master)
+    assert proc.returncode == 0
+    return b"".join(chunks).decode(errors="replace")
+
+
+def test_progress_bar_on_a_terminal(tmp_path):
+    text = _run_in_terminal(["sweep", "recovery", "--amplitudes", "0:500:4", "--phases", "4",
+                             "--t-end", "0.25", "--out", str(tmp_path / "o"), "--workers", "1",
+                             "--batch-size", "2"], tmp_path)
+    frames = text.split("\r")
+    assert any("16/16" in f and "case/s" in f and "100%" in f for f in frames)
+    assert any("<" in f and "/16" in f for f in frames)  # elapsed < remaining shown while running
