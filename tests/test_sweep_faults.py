@@ -95,7 +95,8 @@ def test_a_killed_local_worker_is_replaced(tmp_path, monkeypatch):
 
 def test_ctrl_c_keeps_finished_batches_and_says_how_to_resume(tmp_path):
     config = tmp_path / "study.toml"
-    config.write_text(STUDY_FILE)
+    # a longer study than the others here, so that it is still running when Ctrl-C comes
+    config.write_text(STUDY_FILE.replace("num = 6}", "num = 30}"))
     out = tmp_path / "out"
     batches = out / "store" / "batches"
     proc = subprocess.Popen(_sweep_command(config, out, "--workers", "2"),
@@ -108,4 +109,4 @@ def test_ctrl_c_keeps_finished_batches_and_says_how_to_resume(tmp_path):
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130
     assert "--resume" in err and "Traceback" not in err
-    assert len(list(batches.glob("b*.nc"))) >= 2
+    assert 2 <= len(list(batches.glob("b*.nc"))) < 30 * 6 // BATCH
