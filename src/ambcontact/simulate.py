@@ -99,15 +99,33 @@ def _run_segments(packed: Packed, scenario: Scenario, t_out: np.ndarray, progres
             progress(t / t_end)
         if status != integrator.ST_SUCCESS:
             break
-    y_all = np.full((t_out.size, packed.n_states), np.nan)
-    done = np.concatenate(ys) if ys else np.empty((0, packed.n_states))
-    y_all[: done.shape[0]] = done
-    ev_time = np.concatenate([e[0] for e in evs])
-    ev_kind = np.concatenate([e[1] for e in evs])
-    ev_peak = np.concatenate([e[2] for e in evs])
-    return dict(status=status, t_final=t, y_final=y, step=h, y_out=y_all, in_contact=in_contact,
-                peak=peak, ev_time=ev_time, ev_kind=ev_kind, ev_peak=ev_peak,
-                started_in_contact=start["started_in_contact"], totals=totals)
+    return finish_run(t_out.size, ys, evs, status=status, t_final=t, y_final=y, step=h,
+                      in_contact=in_contact, peak=peak,
+                      started_in_contact=start["started_in_contact"], totals=totals)
+
+
+def _padded(parts: list[np.ndarray], rows: int, columns: int) -> np.ndarray:
+    """The pieces stacked, NaN below them up to ``rows`` (the samples a failed run missed)."""
+    out = np.full((rows, columns), np.nan)
+    done = np.concatenate(parts)
+    out[: done.shape[0]] = done
+    return out
+
+
+def finish_run(n_out: int, ys: list[np.ndarray], evs: list[tuple], diags=None, **state) -> dict:
+    """The run dict :func:`_collect` reads, from the pieces of a segmented integration.
+
+    ``ys`` (and ``diags``, diagnostics evaluated per segment) are the
+    sampled pieces, ``evs`` the ``(time, kind, peak)`` event arrays of
+    each segment; ``state`` the integrator's final state and counters.
+    """
+    run = dict(state, y_out=_padded(ys, n_out, ys[0].shape[1]),
+               ev_time=np.concatenate([e[0] for e in evs]),
+               ev_kind=np.concatenate([e[1] for e in evs]),
+               ev_peak=np.concatenate([e[2] for e in evs]))
+    if diags is not None:
+        run["diag"] = _padded(diags, n_out, L.N_DIAGNOSTICS)
+    return run
 
 
 def simulate(scenario: Scenario, *, progress=None, start: Checkpoint | None = None) -> Result:

@@ -29,11 +29,11 @@ import xarray as xr
 from .. import integrator
 from ..errors import ParameterError
 from ..model import Scenario
-from ..packing import pack
+from ..packing import Packed, pack
 from ..physics import layout as L
 from ..physics.rhs import diagnostics
 from ..result import Result
-from ..simulate import _collect, _fresh_start, output_times
+from ..simulate import _collect, _fresh_start, finish_run, output_times
 from .detector import ContactDetector
 from .estimator import MachineModel
 from .policies import RecoveryPolicy
@@ -103,18 +103,18 @@ def simulate_supervised(scenario: Scenario, policy: RecoveryPolicy, sensors: Sen
     sensors = Sensors() if sensors is None else sensors
     model = MachineModel.from_system(scenario.system) if model is None else model
     supervisor = Supervisor(model, policy, detector)
-    clock = time.perf_counter()
-    run, timeline = _loop(scenario, sensors, supervisor)
-    wall = time.perf_counter() - clock
     packed = pack(scenario)
+    clock = time.perf_counter()
+    run, timeline = _loop(scenario, packed, sensors, supervisor)
+    wall = time.perf_counter() - clock
     result = _collect(scenario, packed, output_times(scenario), run, wall)
     timeline_ds = _timeline(timeline, policy)
     return SupervisedRun(result, timeline_ds, tuple(supervisor.events),
                          recovery_summary(result, supervisor))
 
 
-def _loop(scenario: Scenario, sensors: Sensors, supervisor: Supervisor) -> tuple[dict, dict]:
-    packed = pack(scenario)
+def _loop(scenario: Scenario, packed: Packed, sensors: Sensors, supervisor: Supervisor
+          ) -> tuple[dict, dict]:
     p = packed.p.copy()
     p[L.P_AMBF_START] = p[L.P_AMBF_TIME] = p[L.P_WHIRL_START] = p[L.P_WHIRL_TIME] = 0.0
     _apply(p, Command())
@@ -159,18 +159,9 @@ def _loop(scenario: Scenario, sensors: Sensors, supervisor: Supervisor) -> tuple
                             ("phase", supervisor.phase_deg),
                             ("force_estimate", supervisor.force_estimate)):
             columns[name][k] = value
-    y_all = np.full((t_out.size, packed.n_states), np.nan)
-    done = np.concatenate(ys)
-    y_all[: done.shape[0]] = done
-    diag = np.full((t_out.size, L.N_DIAGNOSTICS), np.nan)
-    d = np.concatenate(diags)
-    diag[: d.shape[0]] = d
-    run = dict(status=status, t_final=t, y_final=y, step=h, y_out=y_all, diag=diag,
-               in_contact=in_contact, peak=peak,
-               ev_time=np.concatenate([e[0] for e in evs]),
-               ev_kind=np.concatenate([e[1] for e in evs]),
-               ev_peak=np.concatenate([e[2] for e in evs]),
-               started_in_contact=start["started_in_contact"], totals=totals)
+    run = finish_run(t_out.size, ys, evs, diags, status=status, t_final=t, y_final=y, step=h,
+                     in_contact=in_contact, peak=peak,
+                     started_in_contact=start["started_in_contact"], totals=totals)
     return run, columns
 
 
