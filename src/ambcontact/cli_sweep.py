@@ -154,6 +154,11 @@ def _comparison(study_name: str, ds) -> dict | None:
     return None
 
 
+def store_of(args: argparse.Namespace, out: Path) -> Path:
+    """The store folder: ``--store``, else ``OUT/store``."""
+    return Path(args.store) if args.store else out / "store"
+
+
 def run_cli_study(study, args: argparse.Namespace, out: Path):
     """Run ``study`` as the options say (executor, store, progress bar).
 
@@ -162,7 +167,7 @@ def run_cli_study(study, args: argparse.Namespace, out: Path):
     """
     from .sweep import make_executor, run_study
 
-    store = Path(args.store) if args.store else out / "store"
+    store = store_of(args, out)
     executor = make_executor(args.workers, args.scheduler)
     bar, tick = _progress(args.quiet, study.name)
     try:
@@ -189,7 +194,6 @@ def run_sweep(args: argparse.Namespace) -> int:
     run = run_cli_study(study, args, out)
     if run is None:
         return 130
-    store = Path(args.store) if args.store else out / "store"
     ds = run.dataset
     out.mkdir(parents=True, exist_ok=True)
     with interrupt_deferred():
@@ -197,7 +201,7 @@ def run_sweep(args: argparse.Namespace) -> int:
     save(figure_for(ds), out / f"{study.name}.png")
     info = run.summary()
     info["files"] = [f"{study.name}.nc", f"{study.name}.png", "summary.json"]
-    info["store"] = str(store)
+    info["store"] = str(store_of(args, out))
     info["closed_form_agreement"] = _comparison(study.name, ds)
     (out / "summary.json").write_text(json.dumps(info, indent=2))
     if args.json:

@@ -84,6 +84,10 @@ class Supervisor:
         self._release_rate = 0.0
         self._hold_from = 0
         self._t_last: float | None = None
+        # what each mode does with a sample (built once: step runs at the sample rate)
+        self._handlers = {Mode.MONITOR: self._monitor, Mode.RAMP_UP: self._ramp_up,
+                          Mode.HOLD: self._hold, Mode.RAMP_DOWN: self._ramp_down,
+                          Mode.WITHDRAW: self._ramp_down, Mode.STOPPED: lambda *_: None}
 
     def _log(self, t: float, text: str) -> None:
         self.events.append((t, text))
@@ -114,10 +118,7 @@ class Supervisor:
         new_rev = self.detector.revolution_count != revs_before
         if new_rev:
             self._update_force_estimate()
-        handler = {Mode.MONITOR: self._monitor, Mode.RAMP_UP: self._ramp_up,
-                   Mode.HOLD: self._hold, Mode.RAMP_DOWN: self._ramp_down,
-                   Mode.WITHDRAW: self._ramp_down, Mode.STOPPED: lambda *_: None}[self.mode]
-        handler(m.t, dt, state, new_rev)
+        self._handlers[self.mode](m.t, dt, state, new_rev)
         return self.command()
 
     def _update_force_estimate(self) -> None:

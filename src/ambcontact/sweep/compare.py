@@ -18,6 +18,7 @@ from ..model import Scenario
 from ..serialize import scenario_from_dict
 from ..theory.maps import amb_recovery_map, bistability_map, tdb_recovery_map
 
+BASIN_CLASSES = {0: "contact-free at the end", 1: "persistent rub", 2: "failed"}
 RECOVERY_CLASSES = {0: "recovered", 1: "persistent rub",
                     2: "free at the end, no rub when the action began", 3: "failed"}
 BISTABILITY_CLASSES = {0: "contact-free from both starts", 1: "bi-stable (orbit free, kick rubs)",
@@ -43,6 +44,13 @@ def recovery_classes(ds: xr.Dataset) -> xr.DataArray:
     codes = xr.where(ds["recovered"], 0, xr.where(ds["persistent_contact"], 1, 2))
     codes = xr.where(ok, codes, 3).astype(np.int8)
     return _flags(codes.values, codes.dims, codes.coords, RECOVERY_CLASSES, "outcome_class")
+
+
+def basin_classes(ds: xr.Dataset) -> xr.DataArray:
+    """Class of every start of a basin study (codes in :data:`BASIN_CLASSES`)."""
+    codes = xr.where(ds["status"] != "success", 2, xr.where(ds["persistent_contact"], 1, 0))
+    codes = codes.astype(np.int8)
+    return _flags(codes.values, codes.dims, codes.coords, BASIN_CLASSES, "outcome_class")
 
 
 def _recovery_axes(ds: xr.Dataset) -> tuple[str, str, str]:

@@ -124,20 +124,9 @@ def basin_figure(ds: xr.Dataset, title: str | None = None) -> Figure:
     y_dim, x_dim = "kick.speed", "kick.direction_deg"
     fig = Figure(figsize=(12.0, 5.2), layout="constrained")
     ax_c, ax_f = fig.subplots(1, 2)
-    persistent = ds["persistent_contact"].where(ds["status"] == "success")
-    codes = xr.where(persistent.isnull(), 2, xr.where(persistent == 1, 1, 0)).astype(np.int8)
-    codes.attrs.update(flag_values=[0, 1, 2], flag_meanings=["contact-free at the end",
-                                                             "persistent rub", "failed"])
-    cmap = ListedColormap(["#9ecae1", "#de2d26", "#636363"])
-    ax_c.pcolormesh(_coord(ds, x_dim), _coord(ds, y_dim), codes.transpose(y_dim, x_dim).values,
-                    cmap=cmap, norm=BoundaryNorm([-0.5, 0.5, 1.5, 2.5], 3), shading="nearest")
-    present = set(np.unique(codes.values).tolist())
-    ax_c.legend(handles=[Patch(color=cmap(k), label=m) for k, m in
-                         zip(codes.attrs["flag_values"], codes.attrs["flag_meanings"],
-                             strict=True) if k in present],
-                loc="upper left", fontsize="small", framealpha=0.9)
-    ax_c.set_xlabel(_label_scale(x_dim)[0])
-    ax_c.set_ylabel(_label_scale(y_dim)[0])
+    handles = _class_map(ax_c, compare.basin_classes(ds), x_dim, y_dim,
+                         ["#9ecae1", "#de2d26", "#636363"])
+    ax_c.legend(handles=handles, loc="upper left", fontsize="small", framealpha=0.9)
     ax_c.set_title("basin of the persistent rub")
     _value_map(fig, ax_f, ds["mean_contact_force_last_10_revs_N"], x_dim, y_dim,
                "mean contact force, last 10 revolutions (N)")
