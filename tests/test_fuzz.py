@@ -1,4 +1,4 @@
-"""Fuzzing: malformed or extreme scenario files and command lines never give a traceback.
+"""Fuzzing: malformed scenario files, study files and command lines never give a traceback.
 
 Every input either parses to a valid Scenario or raises one of our typed
 errors (which the command line turns into one line and exit code 2).
@@ -19,6 +19,8 @@ from ambcontact.errors import AmbContactError
 from ambcontact.model import Scenario
 from ambcontact.scenario_file import from_toml
 from ambcontact.serialize import SECTIONS
+from ambcontact.sweep import Study
+from ambcontact.sweep.config import study_from_toml
 
 KEYS = ["mass", "speed", "unbalance_force", "natural_frequency", "damping_ratio", "model",
         "nominal_gap", "max_current", "mount_stiffness", "clearance", "inner_radius", "rigid",
@@ -106,3 +108,50 @@ def test_plot_redraws_from_a_results_file(kind, tmp_path, capsys):
     png = tmp_path / f"{kind}.png"
     assert cli.main(["plot", str(nc), "--kind", kind, "-o", str(png)]) == 0
     assert png.read_bytes()[:4] == b"\x89PNG"
+
+
+# Study files: every malformed one raises one of our errors (a ParameterError naming the key).
+
+PARAMETERS = ["rotor.speed", "amb_force.amplitude", "kick.speed", "kick.direction_deg",
+              "start.radius", "solver.t_end", "rotor.sped", "amb.model", "bogus", "tdb.rigid",
+              "contact.law", ""]
+axis = st.one_of(st.lists(scalars, max_size=4), scalars,
+                 st.fixed_dictionaries({"start": scalars, "stop": scalars, "num": scalars}))
+
+
+def _inline(v) -> str:
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{k} = {_inline(x)}" for k, x in v.items()) + "}"
+    if isinstance(v, list):
+        return "[" + ", ".join(_inline(x) for x in v) + "]"
+    return _toml_value(v)
+
+
+grids = st.dictionaries(st.sampled_from(PARAMETERS), axis, max_size=3)
+heads = st.fixed_dictionaries({}, optional={
+    "name": scalars, "case": st.sampled_from(["fig1", "fig4", "fig9", ""]),
+    "table": st.sampled_from(["grid", "sample", "cases", "gird"])})
+
+
+@settings(max_examples=800, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(head=heads, grid=grids, n=scalars, seed=scalars)
+def test_study_files_parse_or_raise_our_error(head, grid, n, seed):
+    lines = []
+    if "name" in head:
+        lines.append(f"name = {_toml_value(head['name'])}")
+    if "case" in head:
+        lines += ["[base]", f'case = "{head["case"]}"']
+    table = head.get("table", "grid")
+    if table == "sample":
+        lines += ["[sample]", f"n = {_toml_value(n)}", f"seed = {_toml_value(seed)}",
+                  "[sample.ranges]"]
+    elif table == "cases":
+        lines.append("[[cases]]")
+    else:
+        lines.append(f"[{table}]")
+    lines += [f'"{k}" = {_inline(v)}' for k, v in grid.items()]
+    try:
+        study = study_from_toml("\n".join(lines))
+    except AmbContactError:
+        return
+    assert isinstance(study, Study) and study.n_cases >= 1
