@@ -34,7 +34,8 @@ def test_options_reach_the_scenario():
         ["simulate", "--amb", "linear", "--contact-stiffness", "2e9", "--rigid-tdb",
          "--speed", "900", "--unbalance", "300", "--kick", "0.1", "0.2", "--t-end", "0.3",
          "--amb-force", "100", "--amb-phase", "170", "--ramp-start", "0.05",
-         "--ramp-time", "0.02", "--tdb-whirl", "5e-5", "--tdb-phase", "30", "--rtol", "1e-7"])
+         "--ramp-time", "0.02", "--tdb-whirl", "5e-5", "--tdb-phase", "30", "--rtol", "1e-7",
+         "--frame", "fixed"])
     sc = cli.scenario_from_args(args)
     assert sc.system.amb.kind == "linear"
     assert sc.system.contact.stiffness == 2e9 and sc.system.tdb.rigid
@@ -43,7 +44,21 @@ def test_options_reach_the_scenario():
     assert (sc.amb_force.amplitude, sc.amb_force.phase_deg) == (100, 170)
     assert (sc.tdb_whirl.radius, sc.tdb_whirl.phase_deg) == (5e-5, 30)
     assert sc.amb_force.ramp_start == sc.tdb_whirl.ramp_start == 0.05
-    assert sc.solver.t_end == 0.3 and sc.solver.rtol == 1e-7
+    assert sc.solver.t_end == 0.3 and sc.solver.rtol == 1e-7 and sc.solver.frame == "fixed"
+
+
+def test_frame_option_changes_the_work_not_the_answer(capsys):
+    """--frame: the JSON names the frame; the rub agrees to the tolerance, the steps do not."""
+    info = {}
+    for frame in ("rotating", "fixed"):
+        assert cli.main(["simulate", "--amb", "linear", "--t-end", "0.2", "--json", "--quiet",
+                         "--frame", frame]) == 0
+        info[frame] = json.loads(capsys.readouterr().out)
+        assert info[frame]["integration_frame"] == frame
+    rot, fix = info["rotating"], info["fixed"]
+    assert rot["rotating_frame_final"]["radius_mm"] == pytest.approx(
+        fix["rotating_frame_final"]["radius_mm"], abs=1e-8 * 0.4)
+    assert 2 * rot["steps"] < fix["steps"]
 
 
 @pytest.mark.parametrize("args", [
@@ -54,6 +69,7 @@ def test_options_reach_the_scenario():
     ["simulate", "--kick", "nan", "0"],
     ["simulate", "--amb", "magnetic"],
     ["simulate", "--rtol", "5"],
+    ["simulate", "--frame", "inertial"],
     ["simulate", "--contact-stiffness", "0"],
     ["simulate", "--ramp-time", "-1"],
     ["simulate", "--out", "/nonexistent-dir/x.nc", "--t-end", "0.01"],

@@ -47,11 +47,13 @@ T_END = 0.03
 # Bounds on the engine-vs-reference difference, in units of RTOL x natural size.
 # Both integrators keep local errors at RTOL; what they assert is the global
 # error after several contact onsets and losses.
-# fig1 (linear AMB): measured 0.08 (final state) and 0.8 (trajectory): bound 20.
-# fig4 (nonlinear AMB): measured 72 and 132. The coil currents are clipped at
-# 0 for about a fifth of the run (physics/amb.py coil_currents), a kink of the
-# right-hand side that neither integrator locates (only contact is an event),
-# so the error no longer scales with the tolerance: the engine at 1e-9,
+# fig1 (linear AMB): measured 0.08 (final state) and 0.8 (trajectory) with the
+# engine in the fixed frame, 0.04 and 3.1 in the rotating frame: bound 20.
+# fig4 (nonlinear AMB): measured 70 and 121 (fixed), 88 and 110 (rotating). The
+# coil currents are clipped at 0 for about a fifth of the run (physics/amb.py
+# coil_currents), a kink of the right-hand side that neither integrator
+# locates (only contact is an event), so the error no longer scales with the
+# tolerance: the engine at 1e-9,
 # 1e-10 and 1e-11 all differ from the engine at 1e-12 by 1.5e-9 to 2.6e-9 in
 # the final state. Bound 1000.
 BOUNDS = {"fig1": 20.0, "fig4": 1000.0}
@@ -63,12 +65,25 @@ def _short(case: str) -> Scenario:
 
 
 @pytest.fixture(scope="module", params=["fig1", "fig4"])
-def pair(request):
-    """The engine's Result and the reference solution of one short contact run."""
+def reference_run(request):
+    """A short contact run and its reference solution (fixed frame, the plain equations)."""
     case = request.param
     scenario = _short(case)
-    result = simulate(scenario)
-    ref = solve_reference(scenario, method="DOP853", rtol=RTOL, t_eval=result.t)
+    ref = solve_reference(scenario, method="DOP853", rtol=RTOL,
+                          t_eval=simulate(scenario).t)
+    return case, scenario, ref
+
+
+@pytest.fixture(scope="module", params=["rotating", "fixed"])
+def pair(request, reference_run):
+    """The engine's Result (in either integration frame) and the reference of one run.
+
+    The reference always integrates the fixed-frame equations, so the
+    rotating-frame engine is checked against a model that makes no change
+    of variables.
+    """
+    case, scenario, ref = reference_run
+    result = simulate(scenario.with_solver(frame=request.param))
     return case, scenario, result, ref
 
 
@@ -138,6 +153,21 @@ def test_contact_times_agree(pair):
         speeds.append(abs((d.conjugate() * dv).real / abs(d)))
     bound = BOUNDS[case] * RTOL * c_r / np.array(speeds) + 1e-12
     assert np.all(np.abs(np.array(times) - ref.event_times) <= bound)
+
+
+def test_rotating_frame_reference_takes_the_engines_steps():
+    """solve_ivp DOP853 on the rotating-frame reference (numpy change of variables) vs the engine.
+
+    The same scheme on the same equations in the same coordinates: the step
+    counts agree to 10 % (measured 2,423 and 2,342 over 0.1 s of Fig 4's
+    kick and rub) and the final states to ``BOUNDS`` (fig1).
+    """
+    scenario = presets.paper("fig1").with_solver(t_end=0.1, rtol=RTOL)
+    ref = solve_reference(scenario, rtol=RTOL, frame="rotating")
+    result = simulate(scenario)
+    assert ref.success and result.stats.steps == pytest.approx(ref.n_steps, rel=0.1)
+    err = np.abs(result.final_state - ref.y_final) / (pack(scenario).atol / RTOL)
+    assert np.max(err) <= BOUNDS["fig1"] * RTOL
 
 
 # --- the right-hand side itself -------------------------------------------------------

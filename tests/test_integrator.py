@@ -1,14 +1,16 @@
 """The compiled integrator: failure statuses, event location, breakpoints, order.
 
 References: the exact solution of a harmonic oscillator (order of
-accuracy); the penetration function itself (events).
+accuracy); the penetration function itself (events); the same run in the
+other integration frame.
 """
 
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
-from ambcontact import Status, presets, simulate
+from ambcontact import Status, analysis, presets, simulate
 from ambcontact import integrator as I
 from ambcontact.packing import pack
 from ambcontact.physics import layout as L
@@ -93,3 +95,56 @@ def test_eighth_order_convergence_on_free_decay():
     assert errs[0] > errs[1] > errs[2]
     assert all(e < 50 * rtol * 0.4e-3 for e, rtol in zip(errs, (1e-8, 1e-10, 1e-12),
                                                           strict=True))
+
+
+# --- the integration frame ----------------------------------------------------------
+# Reference: the same run integrated in the other frame (a change of variables
+# must not change the answer), and the step counts of the two.
+
+
+def _fig1(frame: str, **solver):
+    return presets.paper("fig1").with_solver(frame=frame, **solver)
+
+
+def test_rotating_and_fixed_frames_give_the_same_rub():
+    """Fig 4 kick into persistent rub: both frames, to the tolerance (0.5 s, 10 episodes).
+
+    The settled rub is attracting, so the final rotating-frame position
+    agrees far below ``rtol c_r``; the episodes agree in number and, to
+    within 1e-6 s, in start time (the bouncing transient is sensitive).
+    """
+    rot, fix = simulate(_fig1("rotating")), simulate(_fig1("fixed"))
+    c_r = rot.scenario.system.tdb.clearance
+    assert rot.in_contact_at_end and fix.in_contact_at_end
+    assert abs(rot.rotating_position[-1] - fix.rotating_position[-1]) < 1e-9 * c_r
+    assert len(rot.episodes) == len(fix.episodes) == 10
+    starts = np.array([[a.start, b.start] for a, b in zip(rot.episodes, fix.episodes,
+                                                          strict=True)])
+    assert np.max(np.abs(starts[:, 0] - starts[:, 1])) < 1e-6
+    # sampled forces come from the dense output: a penetration error of rtol c_r
+    # is a force error of k_c rtol c_r (4e-3 N here; measured 2e-4 N)
+    mean_force = [analysis.mean_contact_force(r) for r in (rot, fix)]
+    k_c = rot.scenario.system.contact.stiffness
+    assert mean_force[0] == pytest.approx(mean_force[1], abs=k_c * 1e-8 * c_r)
+
+
+def test_rotating_frame_takes_far_fewer_steps_on_a_settled_rub():
+    """The settled rub is constant in the rotating frame: measured 7,599 against 46,640 steps.
+
+    In the fixed frame the step is held near 1.06e-5 s by the TDB's
+    contact mode (78,000 rad/s) acting on a solution turning at Omega;
+    asserted: at least 4x fewer steps in the rotating frame.
+    """
+    rot, fix = simulate(_fig1("rotating")), simulate(_fig1("fixed"))
+    assert 4 * rot.stats.steps < fix.stats.steps
+
+
+def test_both_frames_converge_to_one_answer():
+    """Tighter tolerances bring the two frames together (rtol 1e-7 to 1e-10, final state)."""
+    gaps = []
+    for rtol in (1e-7, 1e-10):
+        a = simulate(_fig1("rotating", rtol=rtol, t_end=0.05))
+        b = simulate(_fig1("fixed", rtol=rtol, t_end=0.05))
+        gaps.append(np.max(np.abs(a.rotor_position - b.rotor_position)))
+    assert gaps[1] < gaps[0] / 30
+    assert gaps[1] < 1e-9 * 0.4e-3

@@ -118,5 +118,6 @@ def summary(result: Result, n_revs: int = 10) -> dict:
         "rejected_steps": result.stats.rejected_steps,
         "rhs_evaluations": result.stats.rhs_evaluations,
         "wall_time_s": result.stats.wall_time_s,
+        "integration_frame": result.scenario.solver.frame,
         "conventions": CONVENTIONS,
     }

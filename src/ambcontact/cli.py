@@ -62,6 +62,9 @@ def _add_simulate(sub) -> None:
                    help="phase of the TDB whirl from the unbalance force")
     p.add_argument("--rtol", type=float, help="relative tolerance")
     p.add_argument("--max-steps", type=int, help="step limit of the run")
+    p.add_argument("--frame", choices=("rotating", "fixed"),
+                   help="coordinates the integrator works in (default rotating: synchronous "
+                        "motion is constant there; results are in the fixed frame either way)")
     p.add_argument("--out", metavar="FILE.nc", help="write the results as NetCDF")
     p.add_argument("--csv", metavar="FILE.csv", help="write the time histories as CSV")
     p.add_argument("--plot", metavar="FILE.png", help="draw the orbits (fixed and rotating)")
@@ -272,7 +275,7 @@ def scenario_from_args(args: argparse.Namespace) -> Scenario:
     if args.kick is not None:
         initial = initial.replace(rotor_velocity=tuple(args.kick))
     solver = sc.solver.replace(**_given(t_end=args.t_end, rtol=args.rtol,
-                                        max_steps=args.max_steps))
+                                        max_steps=args.max_steps, frame=args.frame))
     return sc.replace(system=sysm, amb_force=force, tdb_whirl=whirl, initial=initial,
                       solver=solver)
 

@@ -19,7 +19,16 @@ Beyond a textbook integrator it
 * stops exactly on breakpoints (input steps and ramp ends) and restarts
   the right-hand side in the new segment;
 * reports failure (step limit, step-size underflow, non-finite state) as
-  a status code with the time it happened, instead of raising or looping.
+  a status code with the time it happened, instead of raising or looping;
+* works, by default, in the synchronously rotating frame: every ``(x, y)``
+  pair of the state is integrated as ``Y = y e^{-i Omega t}`` (see
+  :func:`_frame_evaluate`). A settled orbit or a steady rub is then a
+  constant, and the step is no longer held small by the stiff contact
+  mode of the TDB acting on a solution that turns at ``Omega`` (explicit
+  Runge-Kutta stages have stage order 1, so their error there scales with
+  powers of ``h lambda`` times ``h^2 Omega^2``). Measured on the Fig 4
+  rub: 7x fewer steps once the rub has settled, at equal accuracy.
+  Inputs and outputs of :func:`integrate` stay in the fixed frame.
 """
 
 from __future__ import annotations
@@ -31,7 +40,7 @@ from numba import njit
 from scipy.integrate._ivp import dop853_coefficients as _dop
 
 from .physics import layout as L
-from .physics.rhs import evaluate, rhs, rhs_at, spin_phasor
+from .physics.rhs import evaluate, rhs, spin_phasor
 
 N_STAGES = _dop.N_STAGES  # 12
 A = np.ascontiguousarray(_dop.A[:N_STAGES, :N_STAGES])
@@ -73,7 +82,59 @@ EV_LOSS = -1
 
 
 @njit(inline="always", **_JIT)
-def _stage(K, s, t, c0, s0, y, h, a, c, p, ip, ystage, kbuf):
+def _rotate_pairs(v, c, s):
+    """Rotate every ``(x, y)`` pair of ``v`` in place by the angle with ``cos, sin = c, s``."""
+    for j in range(0, v.size, 2):
+        x, y = v[j], v[j + 1]
+        v[j] = c * x - s * y
+        v[j + 1] = s * x + c * y
+
+
+@njit(inline="always", **_JIT)
+def _to_fixed(t, y, p, ip):
+    """State ``y`` at time ``t`` from the integrator's frame to the fixed frame, in place."""
+    if ip[L.IP_FRAME] == L.FRAME_ROTATING:
+        angle = p[L.P_SPEED] * t
+        _rotate_pairs(y, math.cos(angle), math.sin(angle))
+
+
+@njit(inline="always", **_JIT)
+def _to_frame(t, y, p, ip):
+    """State ``y`` at time ``t`` from the fixed frame to the integrator's frame, in place."""
+    if ip[L.IP_FRAME] == L.FRAME_ROTATING:
+        angle = p[L.P_SPEED] * t
+        _rotate_pairs(y, math.cos(angle), -math.sin(angle))
+
+
+@njit(inline="always", **_JIT)
+def _frame_evaluate(t, c, s, y, p, ip, dydt, yfix):
+    """Derivative of a state in the integrator's frame; returns ``(penetration, normal force)``.
+
+    ``c, s = cos, sin(Omega t)``. In the rotating frame ``Y = y e^{-i
+    Omega t}`` pair by pair, so ``dY/dt = e^{-i Omega t} f(t, y) - i Omega
+    Y``: the state is turned to the fixed frame (into the scratch array
+    ``yfix``), the model is evaluated there as written (the nonlinear
+    AMB is not rotationally symmetric), and its derivative is turned
+    back. In the fixed frame the rotations are by exactly zero (``c, s =
+    1, 0``), which leaves every number unchanged.
+    """
+    w = p[L.P_SPEED]
+    cf, sf = c, s
+    if ip[L.IP_FRAME] != L.FRAME_ROTATING:
+        w, cf, sf = 0.0, 1.0, 0.0
+    for j in range(y.size):
+        yfix[j] = y[j]
+    _rotate_pairs(yfix, cf, sf)
+    v = evaluate(t, c, s, yfix, p, ip, dydt)
+    for j in range(0, y.size, 2):
+        dx, dy = dydt[j], dydt[j + 1]
+        dydt[j] = cf * dx + sf * dy + w * y[j + 1]
+        dydt[j + 1] = cf * dy - sf * dx - w * y[j]
+    return v[L.D_PENETRATION], v[L.D_NORMAL_FORCE]
+
+
+@njit(inline="always", **_JIT)
+def _stage(K, s, t, c0, s0, y, h, a, c, p, ip, ystage, kbuf, yfix):
     """Stage ``s``: ``K[s] = f(t + c h, y + h sum_k a[k] K[k])``; returns its penetration.
 
     ``c0, s0 = cos, sin(Omega t)`` at the start of the step.
@@ -88,14 +149,14 @@ def _stage(K, s, t, c0, s0, y, h, a, c, p, ip, ystage, kbuf):
             for j in range(n):
                 ystage[j] += ak * K[k, j]
     cs, ss = spin_phasor(c0, s0, p[L.P_SPEED] * c * h)
-    delta = rhs_at(t + c * h, cs, ss, ystage, p, ip, kbuf)
+    delta = _frame_evaluate(t + c * h, cs, ss, ystage, p, ip, kbuf, yfix)[0]
     for j in range(n):
         K[s, j] = kbuf[j]
     return delta
 
 
 @njit(inline="always", **_JIT)
-def _rk_step(t, y, f, h, p, ip, K, y_new, ystage, kbuf, in_contact):
+def _rk_step(t, y, f, h, p, ip, K, y_new, ystage, kbuf, yfix, in_contact):
     """One DOP853 step of size ``h``; fills ``K`` and ``y_new``.
 
     Returns ``(other_side, penetration, normal_force)``: whether an
@@ -108,7 +169,7 @@ def _rk_step(t, y, f, h, p, ip, K, y_new, ystage, kbuf, in_contact):
     other_side = False
     c0, s0 = math.cos(p[L.P_SPEED] * t), math.sin(p[L.P_SPEED] * t)
     for s in range(1, N_STAGES):
-        delta = _stage(K, s, t, c0, s0, y, h, A[s], C[s], p, ip, ystage, kbuf)
+        delta = _stage(K, s, t, c0, s0, y, h, A[s], C[s], p, ip, ystage, kbuf, yfix)
         if (delta > 0.0) != in_contact:
             other_side = True
     for j in range(n):
@@ -119,10 +180,10 @@ def _rk_step(t, y, f, h, p, ip, K, y_new, ystage, kbuf, in_contact):
             for j in range(n):
                 y_new[j] += bk * K[k, j]
     cs, ss = spin_phasor(c0, s0, p[L.P_SPEED] * h)
-    end = evaluate(t + h, cs, ss, y_new, p, ip, kbuf)
+    delta, fn = _frame_evaluate(t + h, cs, ss, y_new, p, ip, kbuf, yfix)
     for j in range(n):
         K[N_STAGES, j] = kbuf[j]
-    return other_side, end[L.D_PENETRATION], end[L.D_NORMAL_FORCE]
+    return other_side, delta, fn
 
 
 # The same step as a separate function, for the event search: the hot loop
@@ -159,13 +220,13 @@ def _error_norm(K, h, y, y_new, rtol, atol, e5, e3):
 
 
 @njit(**_CORE)
-def _dense_coefficients(t, y, y_new, h, p, ip, K, F, ystage, kbuf):
+def _dense_coefficients(t, y, y_new, h, p, ip, K, F, ystage, kbuf, yfix):
     """The 7 coefficient rows of the dense output of the step just taken."""
     n = y.size
     c0, s0 = math.cos(p[L.P_SPEED] * t), math.sin(p[L.P_SPEED] * t)
     for s in range(N_STAGES + 1, N_EXT):
         i = s - N_STAGES - 1
-        _stage(K, s, t, c0, s0, y, h, A_EXTRA[i], C_EXTRA[i], p, ip, ystage, kbuf)
+        _stage(K, s, t, c0, s0, y, h, A_EXTRA[i], C_EXTRA[i], p, ip, ystage, kbuf, yfix)
     for j in range(n):
         dy = y_new[j] - y[j]
         F[0, j] = dy
@@ -194,7 +255,7 @@ def _dense_eval(F, y, x, out, row):
 
 
 @njit(**_CORE)
-def _locate_event(t, y, f, h, p, ip, K, y_new, ystage, kbuf, in_contact, q_start, q_end,
+def _locate_event(t, y, f, h, p, ip, K, y_new, ystage, kbuf, yfix, in_contact, q_start, q_end,
                   event_tol):
     """Shorten the step to the contact boundary; returns ``(h, penetration, normal force)``.
 
@@ -212,7 +273,8 @@ def _locate_event(t, y, f, h, p, ip, K, y_new, ystage, kbuf, in_contact, q_start
         hm = (a * qb - b * qa) / (qb - qa)
         if not (a < hm < b):
             hm = 0.5 * (a + b)
-        qm = sign * _rk_step_call(t, y, f, hm, p, ip, K, y_new, ystage, kbuf, in_contact)[1]
+        qm = sign * _rk_step_call(t, y, f, hm, p, ip, K, y_new, ystage, kbuf, yfix,
+                                    in_contact)[1]
         if qm > 0.0:
             b, qb = hm, qm
             if side == 1:
@@ -223,7 +285,7 @@ def _locate_event(t, y, f, h, p, ip, K, y_new, ystage, kbuf, in_contact, q_start
             if side == -1:
                 qb *= 0.5
             side = -1
-    _, delta, fn = _rk_step_call(t, y, f, b, p, ip, K, y_new, ystage, kbuf, in_contact)
+    _, delta, fn = _rk_step_call(t, y, f, b, p, ip, K, y_new, ystage, kbuf, yfix, in_contact)
     return b, delta, fn
 
 
@@ -273,14 +335,24 @@ def initial_step(t, y, p, ip, rtol, atol, max_step):
     return min(100.0 * h0, h1, max_step)
 
 
+@njit(inline="always", **_JIT)
+def _restart(t, y, f, p, ip, yfix):
+    """Begin a smooth segment at ``t``: turn ``y`` (fixed frame) into the integrator's frame
+    in place and write its derivative into ``f``; returns the penetration."""
+    _to_frame(t, y, p, ip)
+    angle = p[L.P_SPEED] * t
+    return _frame_evaluate(t, math.cos(angle), math.sin(angle), y, p, ip, f, yfix)[0]
+
+
 @njit(**_CORE)
 def _march(t, t_end, y, f, delta, h, in_contact, peak, p, ip, rtol, atol, max_step, max_steps,
            t_out, i_out, y_out, breakpoints, i_bp, ev_time, ev_kind, ev_peak, n_events,
-           K, F, y_new, ystage, kbuf, counters):
+           K, F, y_new, ystage, kbuf, yfix, counters):
     """The stepping loop: advance ``(t, y, f)`` in place until ``t_end`` or a stop.
 
     Compiled without numba's reference counting (nothing here allocates),
-    which keeps array views out of the hot loop. Returns ``(status, t,
+    which keeps array views out of the hot loop. ``y`` and ``f`` are in
+    the integrator's frame (:func:`_to_frame`). Returns ``(status, t,
     penetration, h, in_contact, peak, i_out, i_bp, n_events)``; ``ST_EVENTS_FULL`` asks
     the caller for larger event arrays. ``counters`` accumulates
     ``[steps, rejected, rhs evaluations]``.
@@ -312,13 +384,13 @@ def _march(t, t_end, y, f, delta, h, in_contact, peak, p, ip, rtol, atol, max_st
             h_try = min(h, t_stop - t)
             to_stop = h_try == t_stop - t
             other, delta_new, fn_new = _rk_step(t, y, f, h_try, p, ip, K, y_new, ystage, kbuf,
-                                                in_contact)
+                                                yfix, in_contact)
             counters[2] += N_STAGES
             q_end = sign * delta_new
             event = q_end > 0.0
             if event:
                 h_try, delta_new, fn_new = _locate_event(t, y, f, h_try, p, ip, K, y_new, ystage,
-                                                         kbuf, in_contact, q_start, q_end,
+                                                         kbuf, yfix, in_contact, q_start, q_end,
                                                          event_tol)
                 to_stop = False
                 counters[2] += 2 * N_STAGES
@@ -354,10 +426,11 @@ def _march(t, t_end, y, f, delta, h, in_contact, peak, p, ip, rtol, atol, max_st
         t_new = t_stop if to_stop else t + h_try
         # dense output for the samples inside this step
         if i_out < t_out.size and t_out[i_out] <= t_new:
-            _dense_coefficients(t, y, y_new, h_try, p, ip, K, F, ystage, kbuf)
+            _dense_coefficients(t, y, y_new, h_try, p, ip, K, F, ystage, kbuf, yfix)
             counters[2] += N_EXT - N_STAGES - 1
             while i_out < t_out.size and t_out[i_out] <= t_new:
                 _dense_eval(F, y, (t_out[i_out] - t) / h_try, y_out, i_out)
+                _to_fixed(t_out[i_out], y_out[i_out], p, ip)
                 i_out += 1
         t = t_new
         delta = delta_new
@@ -378,7 +451,9 @@ def _march(t, t_end, y, f, delta, h, in_contact, peak, p, ip, rtol, atol, max_st
             while i_bp < breakpoints.size and breakpoints[i_bp] <= t:
                 i_bp += 1
             p[L.P_SEGMENT_START] = t
-            delta = rhs(t, y, p, ip, f)
+            # through the fixed frame, exactly as a run split here passes the state on
+            _to_fixed(t, y, p, ip)
+            delta = _restart(t, y, f, p, ip, yfix)
             counters[2] += 1
         h = min(h_next, max_step)
     return status, t, delta, h, in_contact, peak, i_out, i_bp, n_events
@@ -433,6 +508,7 @@ def integrate(t0, t_end, y0, h, in_contact, peak, p, ip, rtol, atol, max_step, m
     y_new = np.empty(n)
     ystage = np.empty(n)
     kbuf = np.empty(n)
+    yfix = np.empty(n)
     y_out = np.full((t_out.size, n), np.nan)
     ev_time = np.empty(64)
     ev_kind = np.empty(64, dtype=np.int64)
@@ -446,7 +522,7 @@ def integrate(t0, t_end, y0, h, in_contact, peak, p, ip, rtol, atol, max_step, m
     while i_bp < breakpoints.size and breakpoints[i_bp] <= t0:
         i_bp += 1
     p[L.P_SEGMENT_START] = t0
-    delta = rhs(t0, y, p, ip, f)
+    delta = _restart(t0, y, f, p, ip, yfix)
     counters[2] += 1
     t = t0
     h = min(h, max_step)
@@ -455,12 +531,13 @@ def integrate(t0, t_end, y0, h, in_contact, peak, p, ip, rtol, atol, max_step, m
         status, t, delta, h, in_contact, peak, i_out, i_bp, n_events = _march(
             t, t_end, y, f, delta, h, in_contact, peak, p, ip, rtol, atol, max_step, max_steps,
             t_out, i_out, y_out, breakpoints, i_bp, ev_time, ev_kind, ev_peak, n_events,
-            K, F, y_new, ystage, kbuf, counters)
+            K, F, y_new, ystage, kbuf, yfix, counters)
         if status != ST_EVENTS_FULL:
             break
         ev_time = _grow(ev_time)
         ev_kind = _grow(ev_kind)
         ev_peak = _grow(ev_peak)
+    _to_fixed(t, y, p, ip)
     return (status, t, y, h, in_contact, peak, y_out, i_out, ev_time[:n_events],
             ev_kind[:n_events], ev_peak[:n_events], n_events, counters[0], counters[1],
             counters[2])

@@ -274,6 +274,9 @@ class Solver(Validated):
     rtol: float = param(1e-8, between(1e-13, 1e-2), "relative tolerance", "")
     samples_per_revolution: int = param(64, between(4, 4096), "output samples per revolution", "")
     max_steps: int = param(5_000_000, between(100, 1e9), "step limit", "")
+    frame: str = param("rotating", one_of("rotating", "fixed"),
+                       "integrator coordinates: rotating (state times e^{-i Omega t}, "
+                       "synchronous motion is constant) or fixed; results are in the fixed frame")
 
     def _check_consistency(self) -> None:
         for name in ("samples_per_revolution", "max_steps"):

@@ -98,6 +98,7 @@ def pack_params(scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
     ip[L.IP_AMB_MODEL] = L.AMB_NONLINEAR if isinstance(sysm.amb, NonlinearAMB) else L.AMB_LINEAR
     ip[L.IP_CONTACT_LAW] = _LAWS[contact.law]
     ip[L.IP_TDB], ip[L.IP_PID], ip[L.IP_FILTER], ip[L.IP_N_STATES] = _offsets(scenario)
+    ip[L.IP_FRAME] = L.FRAME_ROTATING if scenario.solver.frame == "rotating" else L.FRAME_FIXED
     return p, ip
 
 

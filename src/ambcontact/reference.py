@@ -59,6 +59,7 @@ __all__ = [
     "pid_gains",
     "reference_penetration",
     "reference_rhs",
+    "rotating_frame",
     "solve_reference",
     "state_layout",
 ]
@@ -382,9 +383,44 @@ def _event(penetration: Callable[[float, np.ndarray], float], direction: float
     return event
 
 
+def _turned(y: np.ndarray, angle: float | np.ndarray) -> np.ndarray:
+    """Every ``(x, y)`` pair of ``y`` (of each row, for 2-d ``y``) times ``e^{i angle}``."""
+    z = (y[..., 0::2] + 1j * y[..., 1::2]) * np.exp(1j * np.asarray(angle))
+    out = np.empty_like(y)
+    out[..., 0::2], out[..., 1::2] = z.real, z.imag
+    return out
+
+
+def rotating_frame(fun: Callable[[float, np.ndarray], np.ndarray], speed: float
+                   ) -> Callable[[float, np.ndarray], np.ndarray]:
+    """The right-hand side ``fun`` (fixed frame) rewritten for ``Y = y e^{-i speed t}``.
+
+    Each ``(x, y)`` pair of the state is one complex number; ``dY/dt =
+    e^{-i speed t} fun(t, y) - i speed Y``. This is the change of
+    variables the engine makes with ``solver.frame = "rotating"``, written
+    again in numpy.
+
+    Examples
+    --------
+    >>> spin = rotating_frame(lambda t, y: np.array([-y[1], y[0]]), 1.0)
+    >>> rate = spin(0.3, np.array([1.0, 0.0]))  # a point turning with the frame stands still
+    >>> bool(np.allclose(rate, 0.0, atol=1e-15))
+    True
+    """
+
+    def rotating(t: float, y: np.ndarray) -> np.ndarray:
+        dy = _turned(np.asarray(fun(t, _turned(y, speed * t))), -speed * t)
+        dy[0::2] += speed * y[1::2]
+        dy[1::2] -= speed * y[0::2]
+        return dy
+
+    return rotating
+
+
 def solve_reference(scenario: Scenario, method: str = "DOP853", rtol: float | None = None,
                     t_eval: np.ndarray | None = None, events: bool = True,
-                    max_wall_time: float | None = None) -> ReferenceSolution:
+                    max_wall_time: float | None = None, frame: str = "fixed"
+                    ) -> ReferenceSolution:
     """Integrate ``scenario`` with :func:`scipy.integrate.solve_ivp` on :func:`reference_rhs`.
 
     The run is split at the breakpoints of :func:`ambcontact.packing.pack`
@@ -411,12 +447,18 @@ def solve_reference(scenario: Scenario, method: str = "DOP853", rtol: float | No
     max_wall_time : float, optional
         Give up after this many seconds (``success`` is then False and
         ``message`` says so).
+    frame : {"fixed", "rotating"}
+        Coordinates ``solve_ivp`` works in (:func:`rotating_frame`); the
+        solution is returned in the fixed frame either way.
 
     Returns
     -------
     ReferenceSolution
     """
     rtol = scenario.solver.rtol if rtol is None else float(rtol)
+    if frame not in ("fixed", "rotating"):
+        raise ValueError(f"frame must be 'fixed' or 'rotating', not {frame!r}")
+    speed = scenario.system.rotor.speed if frame == "rotating" else 0.0
     lay = state_layout(scenario)
     packed = pack(scenario.replace(solver=scenario.solver.replace(rtol=rtol)))
     if packed.n_states != lay.n_states:
@@ -424,7 +466,11 @@ def solve_reference(scenario: Scenario, method: str = "DOP853", rtol: float | No
                            f"packing has {packed.n_states}")
     t_end = scenario.solver.t_end
     edges = [0.0, *(float(b) for b in packed.breakpoints), t_end]
-    pen = reference_penetration(scenario)
+    fixed_pen = reference_penetration(scenario)
+
+    def pen(t: float, y: np.ndarray) -> float:
+        return fixed_pen(t, _turned(y, speed * t))
+
     t_eval = None if t_eval is None else np.asarray(t_eval, dtype=float)
     deadline = None if max_wall_time is None else time.perf_counter() + max_wall_time
     ts, ys, ev_t, ev_k = [], [], [], []
@@ -436,7 +482,7 @@ def solve_reference(scenario: Scenario, method: str = "DOP853", rtol: float | No
     start = time.perf_counter()
     for seg in range(len(edges) - 1):
         t_seg_end = edges[seg + 1]
-        base_rhs = reference_rhs(scenario, segment_start=edges[seg])
+        base_rhs = rotating_frame(reference_rhs(scenario, segment_start=edges[seg]), speed)
         fun = base_rhs if deadline is None else _capped(base_rhs, deadline)
         while t < t_seg_end:
             event = None
@@ -493,10 +539,12 @@ def solve_reference(scenario: Scenario, method: str = "DOP853", rtol: float | No
             break
     wall = time.perf_counter() - start
     n = lay.n_states
+    t_all = np.concatenate(ts) if ts else np.empty(0)
+    y_all = np.concatenate(ys) if ys else np.empty((0, n))
     return ReferenceSolution(
-        t=np.concatenate(ts) if ts else np.empty(0),
-        y=np.concatenate(ys) if ys else np.empty((0, n)),
-        t_final=t, y_final=y, event_times=np.array(ev_t), event_kinds=np.array(ev_k),
+        t=t_all, y=_turned(y_all, speed * t_all[:, None]),
+        t_final=t, y_final=_turned(y, speed * t), event_times=np.array(ev_t),
+        event_kinds=np.array(ev_k),
         nfev=nfev, njev=njev, nlu=nlu, n_steps=n_steps if t_eval is None else -1,
         n_calls=n_calls, wall_time_s=wall, success=success, message=message)
 

@@ -76,17 +76,26 @@ def _free_decay_case(x0: float = 0.1e-3) -> Scenario:
     )
 
 
-def test_free_decay_matches_damped_natural_frequency():
-    """Free decay of the linearised AMB: x(t) of a damped oscillator with wn, xi."""
+@pytest.mark.parametrize("frame", ["fixed", "rotating"])
+def test_free_decay_matches_damped_natural_frequency(frame):
+    """Free decay of the linearised AMB: x(t) of a damped oscillator with wn, xi.
+
+    In the fixed frame the motion stays exactly on the x axis; the
+    rotating frame mixes x and y, so there y is zero to the tolerance.
+    """
     case = _free_decay_case()
-    result = simulate(case)
+    result = simulate(case.with_solver(frame=frame))
     wn, xi = case.system.amb.natural_frequency, case.system.amb.damping_ratio
     wd = wn * math.sqrt(1 - xi**2)
     t = result.t
     x0 = case.initial.rotor_position[0]
     exact = x0 * np.exp(-xi * wn * t) * (np.cos(wd * t) + xi * wn / wd * np.sin(wd * t))
     assert np.max(np.abs(result.rotor_position.real - exact)) < 20 * 1e-9 * 0.4e-3
-    assert np.max(np.abs(result.rotor_position.imag)) == 0.0
+    off_axis = np.max(np.abs(result.rotor_position.imag))
+    if frame == "fixed":
+        assert off_axis == 0.0
+    else:
+        assert off_axis < 20 * 1e-9 * 0.4e-3
 
 
 def test_free_decay_energy_balance():

@@ -7,7 +7,9 @@ numba, so these names cost nothing at run time.
 State vector (fixed frame, SI): rotor ``x, y, vx, vy`` always first; then,
 at offsets stored in ``ip``, the TDB ``xB, yB, vxB, vyB`` (absent for a
 rigid TDB), the PID integral states ``int x, int y`` and the derivative
-filter states (nonlinear AMB only). A model with more stations adds its
+filter states (nonlinear AMB only). Every block is a run of ``(x, y)``
+pairs at even offsets: the integrator's rotating frame rotates the state
+pair by pair. A model with more stations adds its
 own blocks and offsets; the integrator sees only a vector of length
 ``ip[IP_N_STATES]``.
 """
@@ -61,10 +63,17 @@ IP_N_STATES = 2
 IP_TDB = 3  # offset of the TDB block, -1 for a rigid TDB
 IP_PID = 4  # offset of the PID integral block, -1 without
 IP_FILTER = 5  # offset of the derivative filter block, -1 without
-N_IPARAMS = 6
+IP_FRAME = 6  # FRAME_ROTATING or FRAME_FIXED: the coordinates the integrator works in
+N_IPARAMS = 7
 
 AMB_LINEAR = 0
 AMB_NONLINEAR = 1
+
+# The integrator's coordinates. FRAME_ROTATING integrates every (x, y) pair
+# of the state multiplied by e^{-i Omega t}, in which synchronous motion
+# (a settled orbit, a steady rub) is constant.
+FRAME_FIXED = 0
+FRAME_ROTATING = 1
 
 LAW_LINEAR = 0
 LAW_HERTZ = 1
