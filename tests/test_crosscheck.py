@@ -48,7 +48,7 @@ T_END = 0.03
 # Both integrators keep local errors at RTOL; what they assert is the global
 # error after several contact onsets and losses.
 # fig1 (linear AMB): measured 0.08 (final state) and 0.8 (trajectory) with the
-# engine in the fixed frame, 0.04 and 3.1 in the rotating frame: bound 20.
+# engine in the fixed frame, 0.04 and 1.5 in the rotating frame: bound 20.
 # fig4 (nonlinear AMB): measured 70 and 121 (fixed), 88 and 110 (rotating). The
 # coil currents are clipped at 0 for about a fifth of the run (physics/amb.py
 # coil_currents), a kink of the right-hand side that neither integrator

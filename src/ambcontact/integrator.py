@@ -255,6 +255,42 @@ def _dense_eval(F, y, x, out, row):
 
 
 @njit(**_CORE)
+def _sample_by_steps(t, t_new, y, f, p, ip, K, y_new, ystage, kbuf, yfix, in_contact, t_out,
+                     i_out, y_out, keep, counters):
+    """Samples in ``(t, t_new]`` by Runge-Kutta steps from ``t``; returns the next ``i_out``.
+
+    Used in the rotating frame, whose steps (up to the stability limit of
+    the TDB's contact mode) are too long for the dense output: its
+    interpolant amplifies the small remnant of that mode up to 100-fold
+    between step ends (measured 2e-6 c_r in the TDB position at rtol
+    1e-8, against 1e-10 at the step ends). A step to each sample is as
+    accurate as an accepted step, for 12 evaluations a sample. ``keep``
+    (two spare rows) holds the accepted step's end state and derivative,
+    which ``K`` and ``y_new`` carry again on return.
+    """
+    n = y.size
+    for j in range(n):
+        keep[0, j] = y_new[j]
+        keep[1, j] = K[N_STAGES, j]
+    while i_out < t_out.size and t_out[i_out] <= t_new:
+        if t_out[i_out] == t_new:
+            for j in range(n):
+                y_out[i_out, j] = keep[0, j]
+        else:
+            _rk_step_call(t, y, f, t_out[i_out] - t, p, ip, K, y_new, ystage, kbuf, yfix,
+                          in_contact)
+            counters[2] += N_STAGES
+            for j in range(n):
+                y_out[i_out, j] = y_new[j]
+        _to_fixed(t_out[i_out], y_out[i_out], p, ip)
+        i_out += 1
+    for j in range(n):
+        y_new[j] = keep[0, j]
+        K[N_STAGES, j] = keep[1, j]
+    return i_out
+
+
+@njit(**_CORE)
 def _locate_event(t, y, f, h, p, ip, K, y_new, ystage, kbuf, yfix, in_contact, q_start, q_end,
                   event_tol):
     """Shorten the step to the contact boundary; returns ``(h, penetration, normal force)``.
@@ -424,14 +460,17 @@ def _march(t, t_end, y, f, delta, h, in_contact, peak, p, ip, rtol, atol, max_st
             break
         counters[0] += 1
         t_new = t_stop if to_stop else t + h_try
-        # dense output for the samples inside this step
+        # the samples inside this step
         if i_out < t_out.size and t_out[i_out] <= t_new:
-            _dense_coefficients(t, y, y_new, h_try, p, ip, K, F, ystage, kbuf, yfix)
-            counters[2] += N_EXT - N_STAGES - 1
-            while i_out < t_out.size and t_out[i_out] <= t_new:
-                _dense_eval(F, y, (t_out[i_out] - t) / h_try, y_out, i_out)
-                _to_fixed(t_out[i_out], y_out[i_out], p, ip)
-                i_out += 1
+            if ip[L.IP_FRAME] == L.FRAME_ROTATING:
+                i_out = _sample_by_steps(t, t_new, y, f, p, ip, K, y_new, ystage, kbuf, yfix,
+                                         in_contact, t_out, i_out, y_out, F, counters)
+            else:
+                _dense_coefficients(t, y, y_new, h_try, p, ip, K, F, ystage, kbuf, yfix)
+                counters[2] += N_EXT - N_STAGES - 1
+                while i_out < t_out.size and t_out[i_out] <= t_new:
+                    _dense_eval(F, y, (t_out[i_out] - t) / h_try, y_out, i_out)
+                    i_out += 1
         t = t_new
         delta = delta_new
         for j in range(n):
