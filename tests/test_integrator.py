@@ -148,3 +148,17 @@ def test_both_frames_converge_to_one_answer():
         gaps.append(np.max(np.abs(a.rotor_position - b.rotor_position)))
     assert gaps[1] < gaps[0] / 30
     assert gaps[1] < 1e-9 * 0.4e-3
+
+
+def test_rotating_frame_samples_are_accurate_between_step_ends():
+    """Every sample of the rotor and the TDB, 0.1 s of Fig 4: within 20 rtol c_r of a converged run.
+
+    Reference: the fixed frame at rtol 1e-12. Measured 3.5e-8 c_r (3.5
+    rtol); the dense output of the long rotating-frame steps gave 1.8e-6.
+    """
+    for spr in (64, 256):
+        run = simulate(_fig1("rotating", t_end=0.1, samples_per_revolution=spr))
+        fine = simulate(_fig1("fixed", rtol=1e-12, t_end=0.1, samples_per_revolution=spr))
+        err = max(np.max(np.abs(run.rotor_position - fine.rotor_position)),
+                  np.max(np.abs(run.tdb_position - fine.tdb_position)))
+        assert err < 20 * 1e-8 * 0.4e-3
