@@ -113,8 +113,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--quick", action="store_true", help="0.1 s run for smoke testing")
     parser.add_argument("--repeats", type=int, default=None,
                         help="engine timing repeats (default 15, 5 with --quick)")
-    parser.add_argument("--lsoda-cap", type=float, default=300.0,
-                        help="wall-time cap of the LSODA run (s)")
+    parser.add_argument("--cap", type=float, default=300.0,
+                        help="wall-time cap of each solve_ivp method and its retries (s)")
     parser.add_argument("--output", type=Path, default=None,
                         help=f"results file (default {RESULTS.name}, "
                              "bench_fig4_quick.json with --quick)")
@@ -181,44 +181,46 @@ def main(argv: list[str] | None = None) -> int:
         floor = rtol * 1e-3
         return max(row["trajectory_error"], floor) / max(base["trajectory_error"], floor)
 
-    def lsoda_at_equal_accuracy(frame: str, budget: float) -> tuple[dict, dict]:
-        """LSODA at the engine's rtol, then tightened or loosened until its error matches."""
-        first = lsoda = run("LSODA", frame, rtol, budget)
-        budget -= lsoda["wall_s"]
+    def at_equal_accuracy(method: str, frame: str, base: dict, budget: float
+                          ) -> tuple[dict, dict]:
+        """``method`` at ``base``'s rtol, then tightened or loosened until its error matches."""
+        first = row = run(method, frame, rtol, budget)
+        budget -= row["wall_s"]
         rt = rtol
-        while lsoda["success"] and budget > 0:
-            factor = error_factor(lsoda, engine)
+        while row["success"] and budget > 0:
+            factor = error_factor(row, base)
             if factor > ACCURACY_FACTOR and rt > 1e-12:
                 rt /= 10.0
             elif factor < 1.0 / ACCURACY_FACTOR and rt < 1e-4:
                 rt *= 10.0  # more accurate than the engine: let it be as cheap as it can
             else:
                 break
-            lsoda = run("LSODA", frame, rt, budget)
-            budget -= lsoda["wall_s"]
-        return first, lsoda
+            row = run(method, frame, rt, budget)
+            budget -= row["wall_s"]
+        return first, row
 
     # (key, label, solve_ivp row, engine row it is timed against). The headline pairs
     # one scheme on one set of equations in one frame: the engine against solve_ivp
-    # running the same change of variables in Python.
-    dop853 = run("DOP853", "rotating", rtol, None)
-    dop853_fixed = run("DOP853", "fixed", rtol, None)
-    comparisons = [
-        ("vs_dop853", "DOP853, rotating frame, same rtol", dop853, engine),
-        ("fixed_frame_vs_dop853_fixed_frame",
-         "DOP853, fixed frame, same rtol (engine fixed)", dop853_fixed, engine_fixed),
-        ("vs_dop853_fixed_frame", "DOP853, fixed frame, same rtol", dop853_fixed, engine),
-    ]
-    lsoda = {}
-    for frame in ("rotating", "fixed"):
-        first, equal = lsoda_at_equal_accuracy(frame, args.lsoda_cap)
-        lsoda[frame] = equal
-        comparisons.append((f"vs_lsoda_{frame}_same_rtol", f"LSODA, {frame} frame, same rtol",
-                            first, engine))
+    # running the same change of variables in Python, at equal accuracy.
+    comparisons = []
+
+    def compare(key: str, method: str, frame: str, base: dict) -> dict:
+        first, equal = at_equal_accuracy(method, frame, base, args.cap)
+        label = f"{method}, {frame} frame"
+        if base is not engine:
+            label += f" (engine {base['frame']})"
         if equal is not first:
-            comparisons.append((f"vs_lsoda_{frame}_equal_accuracy",
-                                f"LSODA, {frame}, rtol {equal['rtol']:g} (equal accuracy)",
-                                equal, engine))
+            comparisons.append((f"{key}_same_rtol", f"{label}, same rtol", first, base))
+        comparisons.append((key, f"{label}, rtol {equal['rtol']:g}", equal, base))
+        return first, equal
+
+    compare("vs_dop853", "DOP853", "rotating", engine)
+    plain, _ = compare("fixed_frame_vs_dop853_fixed_frame", "DOP853", "fixed", engine_fixed)
+    # what a user gets against writing the model as is for solve_ivp
+    comparisons.append(("vs_dop853_fixed_frame", "DOP853, fixed frame, same rtol", plain,
+                        engine))
+    lsoda = {frame: compare(f"vs_lsoda_{frame}", "LSODA", frame, engine)[1]
+             for frame in ("rotating", "fixed")}
     # LSODA's target is checked against its faster frame, at equal accuracy
     best = min(lsoda.values(), key=lambda row: row["wall_s"] if row["success"] else math.inf)
     comparisons.append(("vs_lsoda", f"LSODA, faster frame ({best['frame']}), "
@@ -264,6 +266,7 @@ def main(argv: list[str] | None = None) -> int:
           f"{'met' if ms < TARGETS['engine_ms'] else 'MISSED'})")
     accuracy_ok = all(verdicts[key]["equal_accuracy"] or verdicts[key]["lower_bound"]
                       for key in ("vs_dop853", "fixed_frame_vs_dop853_fixed_frame", "vs_lsoda"))
+    # equal-rtol rows are listed for reference; only the equal-accuracy ones carry targets
     if not accuracy_ok:
         print("ACCURACY CHECK FAILED: no equal-accuracy comparison for every method")
 
