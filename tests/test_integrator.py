@@ -162,3 +162,14 @@ def test_rotating_frame_samples_are_accurate_between_step_ends():
         err = max(np.max(np.abs(run.rotor_position - fine.rotor_position)),
                   np.max(np.abs(run.tdb_position - fine.tdb_position)))
         assert err < 20 * 1e-8 * 0.4e-3
+
+
+def test_contact_free_orbit_is_sampled_by_interpolation():
+    """Fig 3 (no contact): every step resolves the motion, so no sample costs a step.
+
+    Measured 277 steps and 4,156 evaluations (15 a step: 12 stages and
+    the dense output); stepping to each of the 5,000 samples would cost
+    about 28,000.
+    """
+    run = simulate(presets.paper("fig3"))
+    assert run.stats.rhs_evaluations < 20 * run.stats.steps

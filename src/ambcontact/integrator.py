@@ -28,7 +28,10 @@ Beyond a textbook integrator it
   Runge-Kutta stages have stage order 1, so their error there scales with
   powers of ``h lambda`` times ``h^2 Omega^2``). Measured on the Fig 4
   rub: 7x fewer steps once the rub has settled, at equal accuracy.
-  Inputs and outputs of :func:`integrate` stay in the fixed frame.
+  Inputs and outputs of :func:`integrate` stay in the fixed frame;
+* samples the output by the 7th-order dense output where the step
+  resolves the fastest active mode, and by a Runge-Kutta step to the
+  sample where it does not (:func:`_sample_by_steps`).
 """
 
 from __future__ import annotations
@@ -68,6 +71,11 @@ MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
 ERROR_EXPONENT = -1.0 / 8.0
 MAX_GRAZING_REJECTIONS = 30
+# The dense output serves steps with |h lambda| up to this (Hairer's stiffness
+# estimate, _stiffness); longer ones are sampled by steps (_sample_by_steps).
+# Fixed-frame rubs run at about 0.8, rotating-frame rubs at 4-6, contact-free
+# orbits well below 1.
+DENSE_LIMIT = 2.0
 
 # status codes (see ambcontact.result.Status)
 ST_SUCCESS = 0
@@ -192,6 +200,24 @@ _rk_step_call = njit(**_CORE)(_rk_step.py_func)
 
 
 @njit(inline="always", **_JIT)
+def _stiffness(K, y_new, ystage, h):
+    """Hairer's estimate of ``|h lambda|`` for the step just taken (DOP853's stiffness test).
+
+    Stage 12 and the FSAL evaluation are both at ``t + h``; their
+    difference over the difference of their arguments is the largest
+    eigenvalue of the Jacobian along that direction.
+    """
+    num = 0.0
+    den = 0.0
+    for j in range(y_new.size):
+        num += (K[N_STAGES, j] - K[N_STAGES - 1, j]) ** 2
+        den += (y_new[j] - ystage[j]) ** 2
+    if den == 0.0:
+        return 0.0
+    return abs(h) * math.sqrt(num / den)
+
+
+@njit(inline="always", **_JIT)
 def _error_norm(K, h, y, y_new, rtol, atol, e5, e3):
     """DOP853's combined 5th/3rd-order error norm (scipy's formula).
 
@@ -259,12 +285,13 @@ def _sample_by_steps(t, t_new, y, f, p, ip, K, y_new, ystage, kbuf, yfix, in_con
                      i_out, y_out, keep, counters):
     """Samples in ``(t, t_new]`` by Runge-Kutta steps from ``t``; returns the next ``i_out``.
 
-    Used in the rotating frame, whose steps (up to the stability limit of
-    the TDB's contact mode) are too long for the dense output: its
-    interpolant amplifies the small remnant of that mode up to 100-fold
-    between step ends (measured 2e-6 c_r in the TDB position at rtol
-    1e-8, against 1e-10 at the step ends). A step to each sample is as
-    accurate as an accepted step, for 12 evaluations a sample. ``keep``
+    Used for steps too long for the dense output (``|h lambda| >
+    DENSE_LIMIT``): in the rotating frame the steps of a settled rub go
+    up to the stability limit of the TDB's contact mode, and the 7th-order
+    interpolant amplifies that mode's small remnant up to 100-fold between
+    step ends (measured 2e-6 c_r in the TDB position at rtol 1e-8, against
+    1e-10 at the step ends). A step to each sample is as accurate as an
+    accepted step, for 12 evaluations a sample. ``keep``
     (two spare rows) holds the accepted step's end state and derivative,
     which ``K`` and ``y_new`` carry again on return.
     """
@@ -410,6 +437,7 @@ def _march(t, t_end, y, f, delta, h, in_contact, peak, p, ip, rtol, atol, max_st
         sign = -1.0 if in_contact else 1.0
         q_start = min(sign * delta, 0.0)
         grazing = 0
+        h_lambda = 0.0
         rejected = False
         non_finite = False
         h_next = h
@@ -442,6 +470,7 @@ def _march(t, t_end, y, f, delta, h, in_contact, peak, p, ip, rtol, atol, max_st
                 rejected = True
                 h = 0.25 * h_try
                 continue
+            h_lambda = _stiffness(K, y_new, ystage, h_try)
             err = _error_norm(K, h_try, y, y_new, rtol, atol, ystage, kbuf)
             if err < 1.0:
                 factor = MAX_FACTOR if err == 0.0 else min(MAX_FACTOR,
@@ -460,9 +489,10 @@ def _march(t, t_end, y, f, delta, h, in_contact, peak, p, ip, rtol, atol, max_st
             break
         counters[0] += 1
         t_new = t_stop if to_stop else t + h_try
-        # the samples inside this step
+        # the samples inside this step: interpolated, or stepped to where the step
+        # is too long for the interpolant
         if i_out < t_out.size and t_out[i_out] <= t_new:
-            if ip[L.IP_FRAME] == L.FRAME_ROTATING:
+            if h_lambda > DENSE_LIMIT:
                 i_out = _sample_by_steps(t, t_new, y, f, p, ip, K, y_new, ystage, kbuf, yfix,
                                          in_contact, t_out, i_out, y_out, F, counters)
             else:
@@ -470,6 +500,7 @@ def _march(t, t_end, y, f, delta, h, in_contact, peak, p, ip, rtol, atol, max_st
                 counters[2] += N_EXT - N_STAGES - 1
                 while i_out < t_out.size and t_out[i_out] <= t_new:
                     _dense_eval(F, y, (t_out[i_out] - t) / h_try, y_out, i_out)
+                    _to_fixed(t_out[i_out], y_out[i_out], p, ip)
                     i_out += 1
         t = t_new
         delta = delta_new
