@@ -23,9 +23,11 @@ is the largest rotor or TDB position error over them, over the clearance
 ``c_r``; the final-state errors are reported too (velocities over ``c_r
 max(Omega, wn)``), but they do not measure a run that ends on an attracting
 rub. The timings are comparable only if the errors of the engine and of
-each solve_ivp method are within ``ACCURACY_FACTOR`` of each other (LSODA is
-tightened or loosened until they are); the script says so and exits with
-status 2 when they are not.
+each solve_ivp method are within ``ACCURACY_FACTOR`` of each other (each
+method is tightened or loosened until they are); the script says so and
+exits with status 2 when they are not. A method that is then still more
+than ``BRACKET_FACTOR`` less accurate than the engine is also run one
+decade tighter, which brackets its time at the engine's accuracy.
 
 Run ``python benchmarks/bench_fig4.py`` (``--quick`` for a 0.1 s smoke
 run). Results go to ``benchmarks/results/bench_fig4.json``
@@ -54,6 +56,7 @@ from ambcontact.reference import solve_reference, state_layout
 
 TARGETS = {"vs_dop853": 100.0, "vs_lsoda": 30.0, "engine_ms": 40.0}
 ACCURACY_FACTOR = 10.0
+BRACKET_FACTOR = 1.5  # a solve_ivp run less accurate than this also gets one tighter run
 RESULTS = Path(__file__).resolve().parent / "results" / "bench_fig4.json"
 
 
@@ -204,7 +207,7 @@ def main(argv: list[str] | None = None) -> int:
     # running the same change of variables in Python, at equal accuracy.
     comparisons = []
 
-    def compare(key: str, method: str, frame: str, base: dict) -> dict:
+    def compare(key: str, method: str, frame: str, base: dict) -> tuple[dict, dict]:
         first, equal = at_equal_accuracy(method, frame, base, args.cap)
         label = f"{method}, {frame} frame"
         if base is not engine:
@@ -212,6 +215,13 @@ def main(argv: list[str] | None = None) -> int:
         if equal is not first:
             comparisons.append((f"{key}_same_rtol", f"{label}, same rtol", first, base))
         comparisons.append((key, f"{label}, rtol {equal['rtol']:g}", equal, base))
+        factor = error_factor(equal, base)
+        if factor is not None and factor > BRACKET_FACTOR and equal["rtol"] > 1e-12:
+            # within ACCURACY_FACTOR but still less accurate than the engine: one run
+            # tighter brackets the time solve_ivp needs for the engine's accuracy
+            tighter = run(method, frame, equal["rtol"] / 10.0, args.cap)
+            comparisons.append((f"{key}_tighter", f"{label}, rtol {tighter['rtol']:g}",
+                                tighter, base))
         return first, equal
 
     compare("vs_dop853", "DOP853", "rotating", engine)
