@@ -400,8 +400,11 @@ def initial_step(t, y, p, ip, rtol, atol, max_step):
 
 @njit(inline="always", **_JIT)
 def _restart(t, y, f, p, ip, yfix):
-    """Begin a smooth segment at ``t``: turn ``y`` (fixed frame) into the integrator's frame
-    in place and write its derivative into ``f``; returns the penetration."""
+    """Begin a smooth segment at ``t``; returns the penetration.
+
+    Turns ``y`` (fixed frame) into the integrator's frame in place and
+    writes its derivative into ``f``.
+    """
     _to_frame(t, y, p, ip)
     angle = p[L.P_SPEED] * t
     return _frame_evaluate(t, math.cos(angle), math.sin(angle), y, p, ip, f, yfix)[0]
@@ -493,6 +496,7 @@ def _march(t, t_end, y, f, delta, h, in_contact, peak, p, ip, rtol, atol, max_st
         # is too long for the interpolant
         if i_out < t_out.size and t_out[i_out] <= t_new:
             if h_lambda > DENSE_LIMIT:
+                # F (the dense output's rows) is free here: it keeps the step's end
                 i_out = _sample_by_steps(t, t_new, y, f, p, ip, K, y_new, ystage, kbuf, yfix,
                                          in_contact, t_out, i_out, y_out, F, counters)
             else:
