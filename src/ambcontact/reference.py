@@ -458,7 +458,8 @@ def solve_reference(scenario: Scenario, method: str = "DOP853", rtol: float | No
     rtol = scenario.solver.rtol if rtol is None else float(rtol)
     if frame not in ("fixed", "rotating"):
         raise ValueError(f"frame must be 'fixed' or 'rotating', not {frame!r}")
-    speed = scenario.system.rotor.speed if frame == "rotating" else 0.0
+    rotating = frame == "rotating"
+    speed = scenario.system.rotor.speed if rotating else 0.0
     lay = state_layout(scenario)
     packed = pack(scenario.replace(solver=scenario.solver.replace(rtol=rtol)))
     if packed.n_states != lay.n_states:
@@ -468,8 +469,11 @@ def solve_reference(scenario: Scenario, method: str = "DOP853", rtol: float | No
     edges = [0.0, *(float(b) for b in packed.breakpoints), t_end]
     fixed_pen = reference_penetration(scenario)
 
-    def pen(t: float, y: np.ndarray) -> float:
+    def rotating_pen(t: float, y: np.ndarray) -> float:
         return fixed_pen(t, _turned(y, speed * t))
+
+    # the fixed frame calls the plain functions: no rotation by zero on every call
+    pen = rotating_pen if rotating else fixed_pen
 
     t_eval = None if t_eval is None else np.asarray(t_eval, dtype=float)
     deadline = None if max_wall_time is None else time.perf_counter() + max_wall_time
@@ -482,7 +486,9 @@ def solve_reference(scenario: Scenario, method: str = "DOP853", rtol: float | No
     start = time.perf_counter()
     for seg in range(len(edges) - 1):
         t_seg_end = edges[seg + 1]
-        base_rhs = rotating_frame(reference_rhs(scenario, segment_start=edges[seg]), speed)
+        base_rhs = reference_rhs(scenario, segment_start=edges[seg])
+        if rotating:
+            base_rhs = rotating_frame(base_rhs, speed)
         fun = base_rhs if deadline is None else _capped(base_rhs, deadline)
         while t < t_seg_end:
             event = None
@@ -542,8 +548,8 @@ def solve_reference(scenario: Scenario, method: str = "DOP853", rtol: float | No
     t_all = np.concatenate(ts) if ts else np.empty(0)
     y_all = np.concatenate(ys) if ys else np.empty((0, n))
     return ReferenceSolution(
-        t=t_all, y=_turned(y_all, speed * t_all[:, None]),
-        t_final=t, y_final=_turned(y, speed * t), event_times=np.array(ev_t),
+        t=t_all, y=_turned(y_all, speed * t_all[:, None]) if rotating else y_all,
+        t_final=t, y_final=_turned(y, speed * t) if rotating else y, event_times=np.array(ev_t),
         event_kinds=np.array(ev_k),
         nfev=nfev, njev=njev, nlu=nlu, n_steps=n_steps if t_eval is None else -1,
         n_calls=n_calls, wall_time_s=wall, success=success, message=message)
