@@ -85,7 +85,7 @@ def checkpoint(history: Scenario) -> Checkpoint:
 
     if not isinstance(history, Scenario):
         raise TypeError(f"checkpoint() takes a Scenario, not {type(history).__name__}")
-    if history.amb_force.amplitude > 0.0 or history.tdb_whirl.radius > 0.0:
+    if history.has_control_inputs:
         raise ParameterError("history", "a scenario with control inputs",
                              "a history without them (see history_of)")
     t_out = output_times(history)

@@ -320,6 +320,17 @@ class Scenario(Validated):
     tdb_whirl: TDBWhirl = field(default_factory=TDBWhirl)
     solver: Solver = field(default_factory=Solver)
 
+    @property
+    def has_control_inputs(self) -> bool:
+        """Whether a synchronous AMB force or a TDB whirl is set.
+
+        Examples
+        --------
+        >>> Scenario().has_control_inputs
+        False
+        """
+        return self.amb_force.amplitude > 0.0 or self.tdb_whirl.radius > 0.0
+
     def with_solver(self, **changes) -> Scenario:
         """A copy with solver settings changed (``t_end``, ``rtol``, ...).
 

@@ -77,7 +77,7 @@ def _apply(p: np.ndarray, cmd: Command) -> None:
 def _check(scenario: Scenario) -> None:
     if not isinstance(scenario, Scenario):
         raise TypeError(f"expected a Scenario, not {type(scenario).__name__}")
-    if scenario.amb_force.amplitude > 0.0 or scenario.tdb_whirl.radius > 0.0:
+    if scenario.has_control_inputs:
         raise ParameterError("amb_force / tdb_whirl", "set in the scenario",
                              "left at zero: the supervisor commands them")
 
