@@ -3,15 +3,15 @@
 The case is ``presets.paper("fig1")``: linearised AMB, linear contact,
 0.3 m/s kick along +x into persistent forward rub, 0.5 s, rtol 1e-8 (the
 paper's Fig 4 kick with the linear AMB). Every integrator gets the same
-``rtol`` and the same ``atol`` vector (:func:`ambcontact.packing.pack`);
-solve_ivp runs :func:`ambcontact.reference.reference_rhs` (plain Python)
+``rtol`` and the same ``atol`` vector (:func:`ambcontact.engine.packing.pack`);
+solve_ivp runs :func:`ambcontact.crosscheck.reference.reference_rhs` (plain Python)
 segment by segment with contact onset and loss as terminal events
-(:func:`ambcontact.reference.solve_reference`).
+(:func:`ambcontact.crosscheck.reference.solve_reference`).
 
 The engine integrates in the synchronously rotating frame by default
 (``solver.frame``), where the settled rub is constant. So that the headline
 ratio measures compilation and not the change of variables, solve_ivp runs
-the same change of variables (:func:`ambcontact.reference.rotating_frame`);
+the same change of variables (:func:`ambcontact.crosscheck.reference.rotating_frame`);
 the fixed-frame runs of both are reported beside it. The LSODA target is
 checked against LSODA's faster frame.
 
@@ -51,8 +51,8 @@ import numpy as np
 import scipy
 
 from ambcontact import presets, simulate
-from ambcontact.packing import pack
-from ambcontact.reference import solve_reference, state_layout
+from ambcontact.crosscheck.reference import solve_reference, state_layout
+from ambcontact.engine.packing import pack
 
 TARGETS = {"vs_dop853": 100.0, "vs_lsoda": 30.0, "engine_ms": 40.0}
 ACCURACY_FACTOR = 10.0

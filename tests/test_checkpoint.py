@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from ambcontact import presets, simulate
-from ambcontact.checkpoint import checkpoint, history_of, split_time
+from ambcontact.engine.checkpoint import checkpoint, history_of, split_time
+from ambcontact.engine.model import SynchronousAMBForce, TDBWhirl
 from ambcontact.errors import ParameterError
-from ambcontact.model import SynchronousAMBForce, TDBWhirl
 
 FIELDS = ("rotor_position", "rotor_velocity", "tdb_position", "normal_force", "amb_force",
           "penetration")

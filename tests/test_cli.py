@@ -8,7 +8,7 @@ import sys
 
 import pytest
 
-from ambcontact import cli
+from ambcontact.cli import commands as cli
 
 
 def run(*args: str) -> subprocess.CompletedProcess:

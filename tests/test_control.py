@@ -25,8 +25,8 @@ from ambcontact.control import (
     tdb_phase_choosing,
 )
 from ambcontact.control.campaign import campaign_study, policy_report
+from ambcontact.engine.model import InitialState
 from ambcontact.errors import ParameterError
-from ambcontact.model import InitialState
 from ambcontact.sweep import LocalProcesses, run_study
 from ambcontact.theory import contact_free_orbit
 

@@ -7,7 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ambcontact import analysis, presets, simulate
+from ambcontact import presets, simulate
+from ambcontact.engine import analysis
 
 RUB_ACCURACY = 1e-6  # stated accuracy of the steady rub position, as a fraction of clearance
 

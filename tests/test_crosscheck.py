@@ -1,6 +1,6 @@
 """Cross-checks of the compiled engine against the independent reference model.
 
-The reference is :mod:`ambcontact.reference`: the equations of DESIGN.md
+The reference is :mod:`ambcontact.crosscheck.reference`: the equations of DESIGN.md
 ("The model") written again in plain Python with complex arithmetic and
 integrated with :func:`scipy.integrate.solve_ivp` (DOP853). It shares no
 force code with :mod:`ambcontact.physics`, so agreement checks both the
@@ -20,7 +20,14 @@ import numpy as np
 import pytest
 
 from ambcontact import presets, simulate
-from ambcontact.model import (
+from ambcontact.crosscheck.reference import (
+    pid_gains,
+    reference_penetration,
+    reference_rhs,
+    solve_reference,
+    state_layout,
+)
+from ambcontact.engine.model import (
     Contact,
     LinearAMB,
     NonlinearAMB,
@@ -30,16 +37,9 @@ from ambcontact.model import (
     System,
     TDBWhirl,
 )
-from ambcontact.packing import pack, pack_params
+from ambcontact.engine.packing import pack, pack_params
 from ambcontact.physics import layout as L
 from ambcontact.physics.rhs import rhs as compiled_rhs
-from ambcontact.reference import (
-    pid_gains,
-    reference_penetration,
-    reference_rhs,
-    solve_reference,
-    state_layout,
-)
 
 RTOL = 1e-9
 T_END = 0.03
@@ -244,7 +244,7 @@ def _random_states(scenario: Scenario, t: float, rng: np.random.Generator, n: in
 def test_rhs_matches_compiled(law, amb_name, rigid):
     """reference_rhs (plain Python, complex) vs the compiled physics.rhs.rhs at random states.
 
-    Reference: :func:`ambcontact.reference.reference_rhs`, written from
+    Reference: :func:`ambcontact.crosscheck.reference.reference_rhs`, written from
     DESIGN.md. 40 states per input time, in and out of contact, near zero
     slip, with coils clipped at 0 and at i_max, under a ramped and a stepped
     synchronous AMB force and TDB base whirl. Agreement to rounding:

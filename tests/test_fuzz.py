@@ -14,11 +14,11 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from ambcontact import cli
+from ambcontact.cli import commands as cli
+from ambcontact.engine.model import Scenario
 from ambcontact.errors import AmbContactError
-from ambcontact.model import Scenario
-from ambcontact.scenario_file import from_toml
-from ambcontact.serialize import SECTIONS
+from ambcontact.files.scenario_file import from_toml
+from ambcontact.files.serialize import SECTIONS
 from ambcontact.sweep import Study
 from ambcontact.sweep.config import study_from_toml
 

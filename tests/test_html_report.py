@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-from ambcontact import cli
+from ambcontact.cli import commands as cli
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 pytestmark = pytest.mark.skipif(

@@ -10,9 +10,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ambcontact import Status, analysis, presets, simulate
-from ambcontact import integrator as I
-from ambcontact.packing import pack
+from ambcontact import Status, presets, simulate
+from ambcontact.engine import analysis
+from ambcontact.engine import integrator as I
+from ambcontact.engine.packing import pack
 from ambcontact.physics import layout as L
 from ambcontact.physics.rhs import penetration_of
 
@@ -33,8 +34,8 @@ def test_non_finite_state_ends_with_status():
     p[L.P_MASS] = np.nan  # a poisoned parameter: every derivative is NaN
     out = I.integrate(0.0, 0.01, packed.y0, 1e-5, False, 0.0, p, packed.ip, 1e-8, packed.atol,
                       1e-3, 10_000, np.array([0.0, 0.005]), packed.breakpoints)
-    assert out[0] == I.ST_NON_FINITE
-    assert out[1] == 0.0
+    assert out.status == I.ST_NON_FINITE
+    assert out.t == 0.0
 
 
 def test_contact_events_are_located_on_the_boundary():
@@ -49,7 +50,7 @@ def test_contact_events_are_located_on_the_boundary():
     h = I.initial_step(0.0, packed.y0, p, packed.ip, 1e-8, packed.atol, packed.max_step)
     out = I.integrate(0.0, times[-1], packed.y0, h, False, 0.0, p, packed.ip, 1e-8, packed.atol,
                       packed.max_step, 10**7, np.array(times), packed.breakpoints)
-    y_at = out[6]
+    y_at = out.y_out
     c_r = case.system.tdb.clearance
     for t, y in zip(times, y_at, strict=True):
         assert abs(penetration_of(t, y, p, packed.ip)) < 1e-2 * 1e-8 * c_r + 1e-15

@@ -13,7 +13,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ambcontact import Contact, presets
-from ambcontact.packing import pack
+from ambcontact.engine.packing import pack
 from ambcontact.physics import layout as L
 from ambcontact.physics.contact import normal_force
 from ambcontact.physics.friction import friction_force, slip_velocity

@@ -11,8 +11,9 @@ import pytest
 import xarray as xr
 
 from ambcontact import LinearAMB, Scenario, Solver, System, presets, simulate
+from ambcontact.engine.result import Status
 from ambcontact.errors import AmbContactError, ParameterError
-from ambcontact.io import (
+from ambcontact.files.results import (
     MAGNETS,
     ResultsFileError,
     load_netcdf,
@@ -20,8 +21,7 @@ from ambcontact.io import (
     save_netcdf,
     to_dataset,
 )
-from ambcontact.result import Status
-from ambcontact.serialize import scenario_from_dict, scenario_to_dict
+from ambcontact.files.serialize import scenario_from_dict, scenario_to_dict
 
 ARRAYS = ("t", "rotor_position", "rotor_velocity", "tdb_position", "tdb_velocity",
           "base_position", "normal_force", "friction_force", "penetration", "amb_force",

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import pytest
 
-from ambcontact import analysis, presets, simulate
+from ambcontact import presets, simulate
+from ambcontact.engine import analysis
 
 
 def test_fig3_contact_free(paper):

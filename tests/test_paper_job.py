@@ -6,8 +6,8 @@ import json
 
 import pytest
 
-from ambcontact import cli
-from ambcontact.reproduce import phase_windows
+from ambcontact.cli import commands as cli
+from ambcontact.report.paper_job import phase_windows
 
 
 @pytest.fixture(scope="module")

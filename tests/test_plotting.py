@@ -11,9 +11,10 @@ import pytest
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from ambcontact import plotting, presets, simulate
+from ambcontact import presets, simulate
 from ambcontact.errors import ParameterError
-from ambcontact.io import load_netcdf, save_netcdf
+from ambcontact.files.results import load_netcdf, save_netcdf
+from ambcontact.report import figures as plotting
 
 
 @pytest.fixture(scope="module")

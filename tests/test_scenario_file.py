@@ -9,7 +9,7 @@ import pytest
 
 from ambcontact import LinearAMB, presets
 from ambcontact.errors import AmbContactError, ParameterError
-from ambcontact.scenario_file import from_toml, load_scenario, save_scenario, to_toml
+from ambcontact.files.scenario_file import from_toml, load_scenario, save_scenario, to_toml
 
 
 @pytest.mark.parametrize("case", sorted(presets.PAPER_CASES))

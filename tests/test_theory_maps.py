@@ -5,7 +5,9 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from ambcontact import cli, presets, theory, theory_plots
+from ambcontact import presets, theory
+from ambcontact.cli import commands as cli
+from ambcontact.report import theory_maps as theory_plots
 
 
 def test_regions_agree_with_point_functions():

@@ -40,4 +40,4 @@ class ParameterError(AmbContactError, ValueError):
 
 class SimulationError(AmbContactError, RuntimeError):
     """A simulation could not be carried out (not raised for solver failures,
-    which end with a :class:`~ambcontact.result.Status` instead)."""
+    which end with a :class:`~ambcontact.engine.result.Status` instead)."""

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import pytest
 
-from ambcontact import analysis
+from ambcontact.engine import analysis
 
 GOLDEN = {
     # case: (mean contact force N, final |w| mm, final arg(w) deg)

@@ -20,12 +20,12 @@ from ambcontact import (
     SynchronousAMBForce,
     System,
     TDBWhirl,
-    analysis,
     presets,
     simulate,
     theory,
 )
-from ambcontact.model import LinearAMB
+from ambcontact.engine import analysis
+from ambcontact.engine.model import LinearAMB
 
 SYSTEM = System(amb=LinearAMB())
 

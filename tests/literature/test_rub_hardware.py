@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import pytest
 
-from ambcontact import TDB, Contact, SynchronousAMBForce, analysis, presets, simulate, theory
+from ambcontact import TDB, Contact, SynchronousAMBForce, presets, simulate, theory
+from ambcontact.engine import analysis
 
 
 def test_simulated_fig1_rub_is_the_hardware_branch(paper):

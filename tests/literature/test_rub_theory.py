@@ -16,8 +16,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import brentq
 
-from ambcontact import TDB, Contact, System, analysis, presets, simulate, theory
-from ambcontact.model import LinearAMB, Rotor
+from ambcontact import TDB, Contact, System, presets, simulate, theory
+from ambcontact.engine import analysis
+from ambcontact.engine.model import LinearAMB, Rotor
 
 
 def _eq7_contact_force(system: System, psi: float) -> complex:

@@ -22,8 +22,8 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from ..engine.model import Scenario
 from ..errors import ParameterError
-from ..model import Scenario
 from ..presets import paper
 from ..sweep.outcomes import case_outcomes
 from ..sweep.parameters import with_parameters

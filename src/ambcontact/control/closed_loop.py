@@ -26,14 +26,14 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
-from .. import integrator
+from ..engine import integrator
+from ..engine.model import Scenario
+from ..engine.packing import Packed, pack
+from ..engine.result import Result
+from ..engine.runs import RunBuilder, RunState, collect, fresh_start, output_times
 from ..errors import ParameterError
-from ..model import Scenario
-from ..packing import Packed, pack
 from ..physics import layout as L
 from ..physics.rhs import diagnostics
-from ..result import Result
-from ..simulate import _collect, _fresh_start, finish_run, output_times
 from .detector import ContactDetector
 from .estimator import MachineModel
 from .policies import RecoveryPolicy
@@ -107,14 +107,14 @@ def simulate_supervised(scenario: Scenario, policy: RecoveryPolicy, sensors: Sen
     clock = time.perf_counter()
     run, timeline = _loop(scenario, packed, sensors, supervisor)
     wall = time.perf_counter() - clock
-    result = _collect(scenario, packed, output_times(scenario), run, wall)
+    result = collect(scenario, packed, output_times(scenario), run, wall)
     timeline_ds = _timeline(timeline, policy)
     return SupervisedRun(result, timeline_ds, tuple(supervisor.events),
                          recovery_summary(result, supervisor))
 
 
 def _loop(scenario: Scenario, packed: Packed, sensors: Sensors, supervisor: Supervisor
-          ) -> tuple[dict, dict]:
+          ) -> tuple[RunState, dict]:
     p = packed.p.copy()
     p[L.P_AMBF_START] = p[L.P_AMBF_TIME] = p[L.P_WHIRL_START] = p[L.P_WHIRL_TIME] = 0.0
     _apply(p, Command())
@@ -123,12 +123,7 @@ def _loop(scenario: Scenario, packed: Packed, sensors: Sensors, supervisor: Supe
     t_out = output_times(scenario)
     n = max(1, math.ceil(t_end / sensors.interval - 1e-9))
     samples = np.minimum(np.arange(1, n + 1) * sensors.interval, t_end)
-    start = _fresh_start(packed, scenario)
-    y, h = start["y_final"].copy(), start["step"]
-    in_contact, peak, t = start["in_contact"], 0.0, 0.0
-    ys, diags, evs = [], [], []
-    totals = np.zeros(3, dtype=np.int64)
-    status = integrator.ST_SUCCESS
+    run = RunBuilder(fresh_start(packed, scenario), t_out.size)
     columns = {k: np.full(n, np.nan) for k in ("t", "state", "mode", "amplitude", "phase",
                                                "force_estimate")}
     lo = 0
@@ -136,22 +131,20 @@ def _loop(scenario: Scenario, packed: Packed, sensors: Sensors, supervisor: Supe
     nonlinear = ip[L.IP_AMB_MODEL] == L.AMB_NONLINEAR
     for k, t_next in enumerate(samples):
         hi = int(np.searchsorted(t_out, t_next, side="right"))
-        out = integrator.integrate(t, t_next, y, h, in_contact, peak, p, ip, rtol, atol,
-                                   packed.max_step, scenario.solver.max_steps - int(totals[0]),
+        now = run.state
+        seg = integrator.integrate(now.t_final, t_next, now.y_final, now.step, now.in_contact,
+                                   now.peak, p, ip, rtol, atol, packed.max_step,
+                                   scenario.solver.max_steps - int(now.totals[0]),
                                    t_out[lo:hi], packed.breakpoints)
-        (status, t, y, h, in_contact, peak, y_out, _, ev_t, ev_k, ev_p, _,
-         n_steps, n_rej, n_rhs) = out
-        ys.append(y_out)
-        diags.append(diagnostics(t_out[lo:hi], np.nan_to_num(y_out), p, ip))
-        evs.append((ev_t, ev_k, ev_p))
-        totals += (n_steps, n_rej, n_rhs)
+        run.add(seg, diagnostics(t_out[lo:hi], np.nan_to_num(seg.y_out), p, ip))
         lo = hi
-        if status != integrator.ST_SUCCESS:
+        if seg.status != integrator.ST_SUCCESS:
             break
-        now = diagnostics(np.array([t]), y[None, :], p, ip)[0]
-        currents = now[L.D_CURRENT_XP:L.D_CURRENT_YM + 1] if nonlinear else None
-        m = sensors.measure(t, y[L.X], y[L.Y], (now[L.D_AMB_FX], now[L.D_AMB_FY]), speed,
-                            currents)
+        t, y = seg.t, seg.y
+        at_sample = diagnostics(np.array([t]), y[None, :], p, ip)[0]
+        currents = at_sample[L.D_CURRENT_XP:L.D_CURRENT_YM + 1] if nonlinear else None
+        m = sensors.measure(t, y[L.X], y[L.Y], (at_sample[L.D_AMB_FX], at_sample[L.D_AMB_FY]),
+                            speed, currents)
         cmd = supervisor.step(m)
         _apply(p, cmd)
         for name, value in (("t", t), ("state", int(supervisor.detector.state)),
@@ -159,10 +152,7 @@ def _loop(scenario: Scenario, packed: Packed, sensors: Sensors, supervisor: Supe
                             ("phase", supervisor.phase_deg),
                             ("force_estimate", supervisor.force_estimate)):
             columns[name][k] = value
-    run = finish_run(t_out.size, ys, evs, diags, status=status, t_final=t, y_final=y, step=h,
-                     in_contact=in_contact, peak=peak,
-                     started_in_contact=start["started_in_contact"], totals=totals)
-    return run, columns
+    return run.finish(), columns
 
 
 def _timeline(columns: dict, policy: RecoveryPolicy) -> xr.Dataset:

@@ -14,7 +14,7 @@ components, ``-m Omega^2 W = F + U + A - f_n (1 + i mu) n`` with
 gives the unbalance force ``U`` (the paper's remark that "some directional
 inference may be made from the location of C", made quantitative).
 
->>> from ambcontact.model import System
+>>> from ambcontact.engine.model import System
 >>> model = MachineModel.from_system(System())
 >>> round(model.k_eff / 1e7, 3)
 5.66
@@ -25,7 +25,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..model import System
+from ..engine.model import System
 from ..theory.recovery import tdb_best_phase_deg
 
 

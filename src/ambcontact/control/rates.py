@@ -18,9 +18,9 @@ import math
 
 import numpy as np
 
-from ..model import InitialState
+from ..engine.model import InitialState
+from ..engine.simulate import simulate
 from ..presets import paper
-from ..simulate import simulate
 from ..theory.orbit import contact_free_orbit, dynamic_stiffness
 from .detector import ContactDetector, ContactState
 from .policies import amb_phase_choosing

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._validation import Validated, between, nonnegative, param, point, positive
+from ..engine.validation import Validated, between, nonnegative, param, point, positive
 
 
 @dataclass(frozen=True)

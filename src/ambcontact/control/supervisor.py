@@ -13,7 +13,7 @@ held until the next sample.
 After ``max_attempts`` withdrawals, or once it has given up, the
 supervisor takes no further action.
 
->>> from ambcontact.model import System
+>>> from ambcontact.engine.model import System
 >>> from ambcontact.control import MachineModel, Measurement, amb_phase_choosing
 >>> sup = Supervisor(MachineModel.from_system(System()), amb_phase_choosing())
 >>> sup.step(Measurement(2e-4, 1e-4 + 0j, 0j, 0.2)), sup.mode.name  # contact-free: nothing

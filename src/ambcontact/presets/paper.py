@@ -14,8 +14,7 @@ convention); the paper does not state its phase origin.
 
 from __future__ import annotations
 
-from ..errors import ParameterError
-from ..model import (
+from ..engine.model import (
     InitialState,
     LinearAMB,
     NonlinearAMB,
@@ -25,6 +24,7 @@ from ..model import (
     System,
     TDBWhirl,
 )
+from ..errors import ParameterError
 
 KICK = InitialState(rotor_velocity=(0.3, 0.0))
 RAMP = {"ramp_start": 0.1, "ramp_time": 0.1}

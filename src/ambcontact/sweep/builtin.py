@@ -31,8 +31,8 @@ from typing import Any
 
 import numpy as np
 
+from ..engine.model import InitialState, LinearAMB, Scenario
 from ..errors import ParameterError
-from ..model import InitialState, LinearAMB, Scenario
 from ..presets import paper
 from ..theory.orbit import contact_free_orbit
 from .parameters import with_parameters

@@ -14,8 +14,8 @@ import json
 import numpy as np
 import xarray as xr
 
-from ..model import Scenario
-from ..serialize import scenario_from_dict
+from ..engine.model import Scenario
+from ..files.serialize import scenario_from_dict
 from ..theory.maps import amb_recovery_map, bistability_map, tdb_recovery_map
 
 BASIN_CLASSES = {0: "contact-free at the end", 1: "persistent rub", 2: "failed"}

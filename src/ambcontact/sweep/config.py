@@ -41,8 +41,8 @@ from typing import Any
 import numpy as np
 
 from ..errors import ParameterError
+from ..files.serialize import scenario_from_dict, scenario_to_dict
 from ..presets import PAPER_CASES, paper
-from ..serialize import scenario_from_dict, scenario_to_dict
 from .spaces import CaseList, Grid, RandomSample
 from .study import Study
 
@@ -76,7 +76,7 @@ def _base(table: Any, folder: Path) -> Any:
     if case is not None and file is not None:
         raise ParameterError("base.file", file, "given alone (not with base.case)")
     if file is not None:
-        from ..scenario_file import load_scenario
+        from ..files.scenario_file import load_scenario
 
         if not isinstance(file, str):
             raise ParameterError("base.file", file, "a path to a scenario file")

@@ -24,9 +24,14 @@ from typing import Any
 
 import numpy as np
 
-from ..analysis import angle_deg, final_rotating_position, last_contact_end, mean_contact_force
-from ..checkpoint import input_starts
-from ..result import Result
+from ..engine.analysis import (
+    angle_deg,
+    final_rotating_position,
+    last_contact_end,
+    mean_contact_force,
+)
+from ..engine.checkpoint import input_starts
+from ..engine.result import Result
 
 #: Status of a case whose parameters the model refuses.
 STATUS_INVALID = "invalid"

@@ -29,9 +29,9 @@ import math
 from collections.abc import Mapping
 from typing import Any
 
+from ..engine.model import Scenario
 from ..errors import ParameterError
-from ..model import Scenario
-from ..serialize import SECTIONS
+from ..files.serialize import SECTIONS
 
 #: Derived parameter names: (the pair field they set, polar part, unit).
 DERIVED: dict[str, tuple[str, str, str]] = {

@@ -32,8 +32,8 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from .._interrupts import interrupt_deferred
 from ..errors import AmbContactError, ParameterError
+from ..files.interrupts import interrupt_deferred
 
 FORMAT = 1
 _MANIFEST = "study.json"

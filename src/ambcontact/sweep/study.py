@@ -28,11 +28,11 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from .. import __version__
-from ..analysis import CONVENTIONS
+from .._version import __version__
+from ..engine.analysis import CONVENTIONS
+from ..engine.model import Scenario
 from ..errors import ParameterError
-from ..model import Scenario
-from ..serialize import scenario_to_dict
+from ..files.serialize import scenario_to_dict
 from .executors import LocalProcesses, Lost
 from .outcomes import OUTCOMES, STATUS_LOST, Outcome, failed_outcomes
 from .parameters import check_names, with_parameters
@@ -64,7 +64,7 @@ class Study:
         case (module-level function).
     runner : callable, optional
         ``runner(scenario, values) -> {outcome: value}`` in place of
-        :func:`~ambcontact.simulate` and the standard outcomes (e.g. a
+        :func:`~ambcontact.engine.simulate.simulate` and the standard outcomes (e.g. a
         closed-loop run); outcomes it leaves out are recorded as missing.
     attrs : dict
         More attributes for the dataset (e.g. the theory overlay's inputs).

@@ -20,7 +20,7 @@ from __future__ import annotations
 import cmath
 import math
 
-from ..model import System
+from ..engine.model import System
 from .maps import REGIONS, amb_recovery_map, bistability_map, tdb_recovery_map
 from .orbit import contact_free_orbit, dynamic_stiffness, step_response_rotating
 from .recovery import (
@@ -82,7 +82,7 @@ def summary(system: System, phases_deg=(180.0, 150.0, -150.0), tdb_radius: float
 
     Examples
     --------
-    >>> from ambcontact.model import LinearAMB, System
+    >>> from ambcontact.engine.model import LinearAMB, System
     >>> s = summary(System(amb=LinearAMB()))
     >>> [b["stable"] for b in s["rub_branches"]]
     [True, False]

@@ -1,7 +1,7 @@
 """Closed-form maps: where a machine is contact-free, bi-stable or rubbing; recovery regions.
 
 The maps are labelled :class:`xarray.Dataset` objects (computing only; the
-figures are in :mod:`ambcontact.plotting`).
+figures are in :mod:`ambcontact.report.figures`).
 """
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from ..model import System
+from ..engine.model import System
 from .orbit import contact_free_orbit
 from .recovery import amb_force_recovers, tdb_whirl_recovers
 from .rub import rub_branches
@@ -42,7 +42,7 @@ def bistability_map(system: System, speeds: np.ndarray, unbalances: np.ndarray,
 
     Examples
     --------
-    >>> from ambcontact.model import LinearAMB, System
+    >>> from ambcontact.engine.model import LinearAMB, System
     >>> ds = bistability_map(System(amb=LinearAMB()), [1000.0], [100.0, 425.0, 2000.0])
     >>> ds.region.values.tolist()
     [[0, 1, 3]]

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..model import System
+from ..engine.model import System
 
 
 def dynamic_stiffness(system: System) -> complex:
@@ -24,7 +24,7 @@ def contact_free_orbit(system: System) -> complex:
 
     Examples
     --------
-    >>> from ambcontact.model import System
+    >>> from ambcontact.engine.model import System
     >>> round(abs(contact_free_orbit(System())) * 1e3, 3)
     0.166
     """

@@ -21,8 +21,8 @@ from __future__ import annotations
 import cmath
 import math
 
-from ..model import System
-from .rub import _wrap_deg, rub_model, rub_threshold
+from ..engine.model import System
+from .rub import rub_model, rub_threshold, wrap_deg
 
 
 def amb_force_recovers(system: System, amplitude: float, phase_deg: float,
@@ -41,7 +41,7 @@ def amb_recovery_min_force(system: System, phase_deg: float, form: str = "paper"
 
     Examples
     --------
-    >>> from ambcontact.model import LinearAMB, System
+    >>> from ambcontact.engine.model import LinearAMB, System
     >>> round(amb_recovery_min_force(System(amb=LinearAMB()), 180.0), 1)
     188.3
     """
@@ -71,7 +71,7 @@ def tdb_best_phase_deg(system: System, form: str = "paper") -> float:
 
     Examples
     --------
-    >>> from ambcontact.model import LinearAMB, System
+    >>> from ambcontact.engine.model import LinearAMB, System
     >>> round(tdb_best_phase_deg(System(amb=LinearAMB())), 1)
     -169.5
     """
@@ -96,7 +96,7 @@ def tdb_recovery_phase_window(system: System, radius: float, form: str = "paper"
 
     Examples
     --------
-    >>> from ambcontact.model import LinearAMB, System
+    >>> from ambcontact.engine.model import LinearAMB, System
     >>> [[round(a, 1), round(b, 1)] for a, b in tdb_recovery_phase_window(
     ...     System(amb=LinearAMB()), 0.1e-3)]
     [[161.4, -140.4]]
@@ -112,4 +112,4 @@ def tdb_recovery_phase_window(system: System, radius: float, form: str = "paper"
         return [[-180.0, 180.0]]
     mid = math.degrees(cmath.phase(centre))
     half = math.degrees(math.acos(cos_half))
-    return [[_wrap_deg(mid - half), _wrap_deg(mid + half)]]
+    return [[wrap_deg(mid - half), wrap_deg(mid + half)]]

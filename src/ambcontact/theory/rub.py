@@ -29,8 +29,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..engine.model import System
 from ..errors import ParameterError
-from ..model import System
 from .orbit import dynamic_stiffness
 
 FORMS = ("paper", "hardware")
@@ -130,7 +130,7 @@ def rub_branches(system: System, form: str = "paper") -> list[RubBranch]:
 
     Examples
     --------
-    >>> from ambcontact.model import System
+    >>> from ambcontact.engine.model import System
     >>> [round(b.contact_force) for b in rub_branches(System())]
     [1349, 644]
     >>> [round(b.contact_force, 1) for b in rub_branches(System(), form="hardware")]
@@ -144,7 +144,7 @@ def rub_branches(system: System, form: str = "paper") -> list[RubBranch]:
         w, w_b = _positions(system, model, fc, n)
         psi = -math.degrees(cmath.phase(n))
         branches.append(RubBranch(
-            contact_force=fc, psi_deg=_wrap_deg(psi), angle_deg=_wrap_deg(
+            contact_force=fc, psi_deg=wrap_deg(psi), angle_deg=wrap_deg(
                 math.degrees(cmath.phase(w))),
             driving_force=abs(model.z),
             stable=_is_stable(system, model, fc, n, w, w_b),
@@ -258,7 +258,7 @@ def rotating_eigenvalues(system: System, w: complex, w_b: complex = 0j) -> np.nd
     return np.linalg.eigvals(jac)
 
 
-def _wrap_deg(angle: float) -> float:
+def wrap_deg(angle: float) -> float:
     """``angle`` in (-180, 180]."""
     a = math.fmod(angle + 180.0, 360.0)
     a = a + 360.0 if a <= 0.0 else a

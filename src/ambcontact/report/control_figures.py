@@ -10,7 +10,7 @@ import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
 
-from .closed_loop import SupervisedRun
+from ..control.closed_loop import SupervisedRun
 
 _MODES = ["monitor", "ramp up", "hold", "ramp down", "withdraw", "stopped"]
 _STATES = ["free", "touching", "persistent"]

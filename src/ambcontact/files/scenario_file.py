@@ -1,6 +1,6 @@
 """Scenario files: a whole case as commented TOML, and back.
 
-The tables and keys are those of :mod:`ambcontact.serialize`; every key
+The tables and keys are those of :mod:`ambcontact.files.serialize`; every key
 is written with a comment giving its meaning and SI unit. Reading accepts
 partial files (missing keys take the paper's values) and names any wrong
 key by its dotted path.
@@ -21,9 +21,9 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
-from . import __version__
-from .errors import AmbContactError
-from .model import NonlinearAMB, Scenario
+from .._version import __version__
+from ..engine.model import NonlinearAMB, Scenario
+from ..errors import AmbContactError
 from .serialize import scenario_from_dict, scenario_to_dict
 
 HEADER = """\

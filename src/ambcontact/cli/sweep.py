@@ -13,8 +13,8 @@ import json
 import sys
 from pathlib import Path
 
-from ._interrupts import interrupt_deferred
-from .errors import ParameterError
+from ..errors import ParameterError
+from ..files.interrupts import interrupt_deferred
 
 STUDIES = ("recovery", "tdb-recovery", "basin", "bistability", "custom")
 
@@ -88,7 +88,7 @@ def _linspace(spec: tuple[float, float, int] | None):
 
 
 def _circle(num: int | None, start: float):
-    from .sweep.builtin import full_circle
+    from ..sweep.builtin import full_circle
 
     if num is None:
         return None
@@ -99,8 +99,8 @@ def _circle(num: int | None, start: float):
 
 def build_study(args: argparse.Namespace):
     """The study the options describe."""
-    from .sweep import builtin
-    from .sweep.config import load_study
+    from ..sweep import builtin
+    from ..sweep.config import load_study
 
     size = {} if args.n is None else {"n": args.n}
     if args.n is not None and args.n < 1:
@@ -145,7 +145,7 @@ def _progress(quiet: bool, name: str):
 
 
 def _comparison(study_name: str, ds) -> dict | None:
-    from .sweep import compare
+    from ..sweep import compare
 
     if study_name.startswith("recovery"):
         return {f: compare.recovery_agreement(ds, f) for f in ("hardware", "paper")}
@@ -165,7 +165,7 @@ def run_cli_study(study, args: argparse.Namespace, out: Path):
     Returns the :class:`~ambcontact.sweep.StudyRun`, or None when the user
     interrupted it (after saying how to resume).
     """
-    from .sweep import make_executor, run_study
+    from ..sweep import make_executor, run_study
 
     store = store_of(args, out)
     executor = make_executor(args.workers, args.scheduler)
@@ -186,8 +186,8 @@ def run_cli_study(study, args: argparse.Namespace, out: Path):
 
 def run_sweep(args: argparse.Namespace) -> int:
     """Run the study, write its files, print the summary."""
-    from .plotting import save
-    from .sweep.plots import figure_for
+    from ..report.figures import save
+    from ..report.sweep_figures import figure_for
 
     study = build_study(args)
     out = Path(args.out or f"sweep-{args.study}")

@@ -3,7 +3,7 @@
 Drawing only: the classes and closed-form verdicts come from
 :mod:`ambcontact.sweep.compare`. Figures are :class:`matplotlib.figure.Figure`
 objects (headless, no pyplot state); save them with
-:func:`ambcontact.plotting.save`.
+:func:`ambcontact.report.figures.save`.
 
 Conventions: phases from the unbalance force (deg), kick directions from
 +x in the fixed frame (deg), forces in N, whirl radii in mm.
@@ -18,7 +18,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
-from . import compare
+from ..sweep import compare
 
 _CLASS_COLOURS = ["#31a354", "#de2d26", "#9ecae1", "#636363", "#fdae6b"]
 _THEORY_STYLES = {"hardware": ("k", "-"), "paper": ("k", "--")}
@@ -139,7 +139,7 @@ def bistability_figure(ds: xr.Dataset, form: str = "hardware", title: str | None
                        ) -> Figure:
     """Simulated classes from two starts over speed x unbalance, closed-form regions beside."""
     from ..theory.maps import REGIONS
-    from ..theory_plots import _REGION_COLOURS
+    from .theory_maps import REGION_COLOURS
 
     classes = compare.bistability_classes(ds)
     regions = compare.theory_regions(ds, form)
@@ -147,19 +147,19 @@ def bistability_figure(ds: xr.Dataset, form: str = "hardware", title: str | None
     fig = Figure(figsize=(14.0, 5.5), layout="constrained")
     ax_s, ax_t = fig.subplots(1, 2, sharey=True)
     # the colours of the matching closed-form regions, so that agreement reads at a glance
-    colours = [_REGION_COLOURS[0], _REGION_COLOURS[1], _REGION_COLOURS[3], _REGION_COLOURS[2],
+    colours = [REGION_COLOURS[0], REGION_COLOURS[1], REGION_COLOURS[3], REGION_COLOURS[2],
                "#636363"]
     handles = _class_map(ax_s, classes, x_dim, y_dim, colours)
     ax_s.legend(handles=handles, loc="upper left", fontsize="small", framealpha=0.9)
     ax_s.set_title("simulated: from the contact-free orbit and from a kick\n"
                    "(one kick probes the rub's basin: simulated bi-stability is a lower bound)")
-    cmap = ListedColormap(_REGION_COLOURS)
+    cmap = ListedColormap(REGION_COLOURS)
     ax_t.pcolormesh(_coord(regions, x_dim), _coord(regions, y_dim),
                     regions.transpose(y_dim, x_dim).values, cmap=cmap,
                     norm=BoundaryNorm(np.arange(len(REGIONS) + 1) - 0.5, cmap.N),
                     shading="nearest")
     present = set(np.unique(regions.values).tolist())
-    ax_t.legend(handles=[Patch(color=_REGION_COLOURS[k], label=v) for k, v in REGIONS.items()
+    ax_t.legend(handles=[Patch(color=REGION_COLOURS[k], label=v) for k, v in REGIONS.items()
                          if k in present], loc="upper left", fontsize="small", framealpha=0.9)
     ax_t.set_xlabel(_label_scale(x_dim)[0])
     ax_t.set_title(f"closed form ({form} form)")

@@ -1,14 +1,14 @@
 """Independent plain-Python right-hand side of the model, for checking and benchmarking.
 
-The compiled engine (:mod:`ambcontact.physics`, :mod:`ambcontact.integrator`)
+The compiled engine (:mod:`ambcontact.physics`, :mod:`ambcontact.engine.integrator`)
 is checked against this module, which writes the equations of motion of
 ``DESIGN.md`` ("The model") again from scratch, in the paper's complex
 notation ``z = x + i y``, and integrates them with :func:`scipy.integrate.solve_ivp`.
 It deliberately does not import :mod:`ambcontact.physics`: a slip in a
 compiled kernel then shows up as a disagreement instead of being copied.
 It borrows from the package only the parameter objects of
-:mod:`ambcontact.model` and, in :func:`solve_reference`, the initial state,
-absolute tolerances and breakpoints of :func:`ambcontact.packing.pack`
+:mod:`ambcontact.engine.model` and, in :func:`solve_reference`, the initial state,
+absolute tolerances and breakpoints of :func:`ambcontact.engine.packing.pack`
 (whose state layout :func:`state_layout` re-derives and checks).
 
 Equations (SI units, every phase measured from the unbalance force,
@@ -50,8 +50,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from .model import NonlinearAMB, Scenario
-from .packing import pack
+from ..engine.model import NonlinearAMB, Scenario
+from ..engine.packing import pack
 
 __all__ = [
     "ReferenceSolution",
@@ -423,7 +423,7 @@ def solve_reference(scenario: Scenario, method: str = "DOP853", rtol: float | No
                     ) -> ReferenceSolution:
     """Integrate ``scenario`` with :func:`scipy.integrate.solve_ivp` on :func:`reference_rhs`.
 
-    The run is split at the breakpoints of :func:`ambcontact.packing.pack`
+    The run is split at the breakpoints of :func:`ambcontact.engine.packing.pack`
     (input steps and ramp ends), each segment a fresh ``solve_ivp`` call
     whose step inputs are decided on its start. With ``events`` the
     penetration is a terminal event, so the solver also stops at every
@@ -439,7 +439,7 @@ def solve_reference(scenario: Scenario, method: str = "DOP853", rtol: float | No
     rtol : float, optional
         Relative tolerance (default ``scenario.solver.rtol``). The absolute
         tolerances are the engine's: ``rtol`` times the natural size of each
-        state (:func:`ambcontact.packing.pack`).
+        state (:func:`ambcontact.engine.packing.pack`).
     t_eval : ndarray, optional
         Increasing output times in ``[0, t_end]``; default every step.
     events : bool

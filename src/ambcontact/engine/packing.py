@@ -1,4 +1,4 @@
-"""Turn a :class:`~ambcontact.model.Scenario` into the flat arrays the compiled core reads."""
+"""A :class:`~ambcontact.engine.model.Scenario` as the flat arrays the compiled core reads."""
 
 from __future__ import annotations
 
@@ -7,15 +7,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..physics import layout as L
 from .model import NonlinearAMB, Scenario
-from .physics import layout as L
 
 _LAWS = {"linear": L.LAW_LINEAR, "hertz": L.LAW_HERTZ, "hunt-crossley": L.LAW_HUNT_CROSSLEY}
 
 
 @dataclass(frozen=True)
 class Packed:
-    """Arrays for :func:`ambcontact.integrator.integrate` and the state layout they imply."""
+    """Arrays for :func:`ambcontact.engine.integrator.integrate` and the state layout they imply."""
 
     p: np.ndarray
     ip: np.ndarray
@@ -164,7 +164,7 @@ def pack(scenario: Scenario) -> Packed:
 
     Examples
     --------
-    >>> from ambcontact.model import Scenario
+    >>> from ambcontact.engine.model import Scenario
     >>> packed = pack(Scenario())
     >>> packed.n_states  # rotor 4 + TDB 4 + PID integrals 2
     10

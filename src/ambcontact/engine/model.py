@@ -8,7 +8,7 @@ from the unbalance force: a synchronous input at phase ``phi`` points along
 The defaults are the paper's data set (see :mod:`ambcontact.presets`).
 Variants come from :meth:`replace`, which validates again:
 
->>> from ambcontact.model import TDB
+>>> from ambcontact.engine.model import TDB
 >>> TDB().replace(mount_stiffness=-1.0)
 Traceback (most recent call last):
 ...
@@ -20,7 +20,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from ._validation import (
+from ..errors import ParameterError
+from .validation import (
     Validated,
     between,
     boolean,
@@ -31,7 +32,6 @@ from ._validation import (
     point,
     positive,
 )
-from .errors import ParameterError
 
 
 @dataclass(frozen=True)

@@ -37,13 +37,14 @@ Beyond a textbook integrator it
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 from scipy.integrate._ivp import dop853_coefficients as _dop
 
-from .physics import layout as L
-from .physics.rhs import evaluate, rhs, spin_phasor
+from ..physics import layout as L
+from ..physics.rhs import evaluate, rhs, spin_phasor
 
 N_STAGES = _dop.N_STAGES  # 12
 A = np.ascontiguousarray(_dop.A[:N_STAGES, :N_STAGES])
@@ -77,7 +78,7 @@ MAX_GRAZING_REJECTIONS = 30
 # orbits well below 1.
 DENSE_LIMIT = 2.0
 
-# status codes (see ambcontact.result.Status)
+# status codes (see ambcontact.engine.result.Status)
 ST_SUCCESS = 0
 ST_MAX_STEPS = 1
 ST_STEP_UNDERFLOW = 2
@@ -533,9 +534,52 @@ def _march(t, t_end, y, f, delta, h, in_contact, peak, p, ip, rtol, atol, max_st
     return status, t, delta, h, in_contact, peak, i_out, i_bp, n_events
 
 
-@njit(**_JIT)
+class Segment(NamedTuple):
+    """What one call of :func:`integrate` returns.
+
+    Attributes
+    ----------
+    status : int
+        ``ST_SUCCESS``, ``ST_MAX_STEPS``, ``ST_STEP_UNDERFLOW`` or ``ST_NON_FINITE``.
+    t : float
+        Time reached (s): ``t_end`` on success, else when the failure happened.
+    y : ndarray
+        State at ``t``, in the fixed frame.
+    h : float
+        The next trial step (s), for a seamless continuation.
+    in_contact : bool
+        Contact state at ``t``.
+    peak : float
+        Peak normal force of the contact episode under way at ``t`` (N).
+    y_out : ndarray
+        The state at each output time (NaN rows past a failure).
+    n_out : int
+        Output rows filled.
+    ev_time, ev_kind, ev_peak : ndarray
+        Contact events located in this call: time (s), kind (``EV_ONSET``
+        or ``EV_LOSS``), and at a loss the peak normal force of its episode (N).
+    n_steps, n_rejected, n_rhs : int
+        Accepted steps, rejected steps and right-hand-side evaluations.
+    """
+
+    status: int
+    t: float
+    y: np.ndarray
+    h: float
+    in_contact: bool
+    peak: float
+    y_out: np.ndarray
+    n_out: int
+    ev_time: np.ndarray
+    ev_kind: np.ndarray
+    ev_peak: np.ndarray
+    n_steps: int
+    n_rejected: int
+    n_rhs: int
+
+
 def integrate(t0, t_end, y0, h, in_contact, peak, p, ip, rtol, atol, max_step, max_steps,
-              t_out, breakpoints):
+              t_out, breakpoints) -> Segment:
     """Integrate from ``t0`` to ``t_end``; sample the state at the times ``t_out``.
 
     Parameters
@@ -570,10 +614,17 @@ def integrate(t0, t_end, y0, h, in_contact, peak, p, ip, rtol, atol, max_step, m
 
     Returns
     -------
-    tuple
-        ``(status, t, y, h, in_contact, peak, y_out, n_out, ev_time,
-        ev_kind, ev_peak, n_events, n_steps, n_rejected, n_rhs)``.
+    Segment
+        Where the integration stopped, the samples and the events.
     """
+    return Segment(*_integrate(t0, t_end, y0, h, in_contact, peak, p, ip, rtol, atol, max_step,
+                               max_steps, t_out, breakpoints))
+
+
+@njit(**_JIT)
+def _integrate(t0, t_end, y0, h, in_contact, peak, p, ip, rtol, atol, max_step, max_steps,
+               t_out, breakpoints):
+    """The compiled body of :func:`integrate`; returns the fields of a :class:`Segment`."""
     n = y0.size
     y = y0.copy()
     f = np.empty(n)
@@ -613,5 +664,4 @@ def integrate(t0, t_end, y0, h, in_contact, peak, p, ip, rtol, atol, max_step, m
         ev_peak = _grow(ev_peak)
     _to_fixed(t, y, p, ip)
     return (status, t, y, h, in_contact, peak, y_out, i_out, ev_time[:n_events],
-            ev_kind[:n_events], ev_peak[:n_events], n_events, counters[0], counters[1],
-            counters[2])
+            ev_kind[:n_events], ev_peak[:n_events], counters[0], counters[1], counters[2])

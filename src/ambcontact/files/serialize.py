@@ -2,7 +2,7 @@
 
 The dict has one table per parameter type, named by the type's
 ``section`` (the same names as in error messages): ``rotor``, ``amb``,
-``tdb``, ``contact`` (the machine, :class:`~ambcontact.model.System`),
+``tdb``, ``contact`` (the machine, :class:`~ambcontact.engine.model.System`),
 then ``initial``, ``amb_force``, ``tdb_whirl`` and ``solver``. Each table
 holds every field of its type in SI units, angles in degrees; pairs
 ``(x, y)`` become lists. The ``amb`` table carries ``model = "linear"`` or
@@ -30,8 +30,7 @@ import difflib
 from collections.abc import Mapping
 from typing import Any
 
-from .errors import ParameterError
-from .model import (
+from ..engine.model import (
     TDB,
     Contact,
     InitialState,
@@ -44,13 +43,14 @@ from .model import (
     System,
     TDBWhirl,
 )
+from ..errors import ParameterError
 
 __all__ = ["AMB_MODELS", "SECTIONS", "scenario_from_dict", "scenario_to_dict"]
 
-#: Tables of the machine (fields of :class:`~ambcontact.model.System`), in file order.
+#: Tables of the machine (fields of :class:`~ambcontact.engine.model.System`), in file order.
 _SYSTEM_SECTIONS: dict[str, type] = {"rotor": Rotor, "amb": NonlinearAMB, "tdb": TDB,
                                      "contact": Contact}
-#: Tables of the run (the other fields of :class:`~ambcontact.model.Scenario`).
+#: Tables of the run (the other fields of :class:`~ambcontact.engine.model.Scenario`).
 _RUN_SECTIONS: dict[str, type] = {"initial": InitialState, "amb_force": SynchronousAMBForce,
                                   "tdb_whirl": TDBWhirl, "solver": Solver}
 #: Every table name, in the order :func:`scenario_to_dict` writes them.
@@ -159,7 +159,7 @@ def _build_amb(table: Any) -> LinearAMB | NonlinearAMB:
 
 
 def scenario_from_dict(d: Mapping[str, Any]) -> Scenario:
-    """The :class:`~ambcontact.model.Scenario` described by a dict of tables.
+    """The :class:`~ambcontact.engine.model.Scenario` described by a dict of tables.
 
     The exact inverse of :func:`scenario_to_dict`. Missing tables and
     fields take their defaults; an ``amb`` table needs its ``model`` key.

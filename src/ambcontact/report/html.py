@@ -15,10 +15,10 @@ from pathlib import Path
 
 from matplotlib.figure import Figure
 
-from . import __version__
-from .analysis import CONVENTIONS, summary
-from .result import Result
-from .serialize import scenario_to_dict
+from .._version import __version__
+from ..engine.analysis import CONVENTIONS, summary
+from ..engine.result import Result
+from ..files.serialize import scenario_to_dict
 
 _STYLE = """
 body { font-family: sans-serif; max-width: 1100px; margin: 2em auto; color: #222; }
@@ -104,7 +104,7 @@ def _numbers(result: Result) -> str:
 def results_report(results: Sequence[Result], labels: Sequence[str] | None = None,
                    title: str = "ambcontact results") -> str:
     """One page for one or more results: per run its numbers, figures and parameters."""
-    from . import plotting
+    from . import figures as plotting
 
     labels = list(labels) if labels else [plotting.describe(r) for r in results]
     sections = []

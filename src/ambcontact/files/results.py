@@ -8,7 +8,7 @@ AMB force and, for the nonlinear AMB, the coil currents along a
 ``magnet`` dimension (``"+x", "-x", "+y", "-y"``). Contact episodes lie
 along an ``episode`` dimension; ``final_state`` along ``state``. Complex
 numbers are never stored, only their real (x) and imaginary (y) parts.
-Global attributes hold the scenario as JSON (:mod:`ambcontact.serialize`),
+Global attributes hold the scenario as JSON (:mod:`ambcontact.files.serialize`),
 the ambcontact version, the status, ``t_final``, the solver statistics and
 the conventions.
 
@@ -32,9 +32,9 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from ._interrupts import interrupt_deferred
-from .errors import AmbContactError
-from .result import ContactEpisode, Result, SolverStats, Status
+from ..engine.result import ContactEpisode, Result, SolverStats, Status
+from ..errors import AmbContactError
+from .interrupts import interrupt_deferred
 from .serialize import scenario_from_dict, scenario_to_dict
 
 __all__ = [
@@ -100,7 +100,7 @@ class ResultsFileError(AmbContactError, OSError):
 
 
 def _version() -> str:
-    from . import __version__
+    from .._version import __version__
 
     return __version__
 

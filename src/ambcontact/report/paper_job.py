@@ -18,10 +18,11 @@ from pathlib import Path
 
 import numpy as np
 
-from . import analysis, presets, theory
-from .model import Scenario
-from .result import Result
-from .simulate import simulate
+from .. import presets, theory
+from ..engine import analysis
+from ..engine.model import Scenario
+from ..engine.result import Result
+from ..engine.simulate import simulate
 
 #: the numbers the paper quotes (Figs 3-8)
 PAPER_NUMBERS = {
@@ -158,7 +159,7 @@ def _best_phase(windows: list[list[float]]) -> float | None:
 
 def draw(numbers: dict, results: dict[str, Result], out: Path) -> list[str]:
     """Write one PNG per figure into ``out``; return the file names."""
-    from . import plotting
+    from . import figures as plotting
 
     files = {}
     files["fig1.png"] = plotting.orbits(results["fig1"], title="Fig 1: linearised AMB, "
@@ -293,7 +294,7 @@ def run_paper(out: str | Path, quiet: bool = False) -> int:
 
         numbers, results = compute(tick)
     figures = draw(numbers, results, out)
-    from .io import save_netcdf
+    from ..files.results import save_netcdf
 
     (out / "results").mkdir(exist_ok=True)
     for case, result in results.items():
@@ -301,7 +302,7 @@ def run_paper(out: str | Path, quiet: bool = False) -> int:
     (out / "summary.json").write_text(json.dumps(numbers, indent=2) + "\n")
     markdown = report_markdown(numbers, figures)
     (out / "report.md").write_text(markdown)
-    from .html_report import from_report_markdown, write
+    from .html import from_report_markdown, write
 
     write(from_report_markdown(markdown, out), out / "report.html")
     if not quiet:

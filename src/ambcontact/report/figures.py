@@ -1,7 +1,7 @@
 """Figures of results: orbits in the fixed and rotating frames, contact force, TDB motion.
 
 Every function takes finished results (from :func:`ambcontact.simulate` or
-:func:`ambcontact.io.load_netcdf`) and draws; none integrates. Figures are
+:func:`ambcontact.files.results.load_netcdf`) and draws; none integrates. Figures are
 built with :class:`matplotlib.figure.Figure`, not pyplot, so they work
 headless and leave no global state; functions taking ``ax`` draw into a
 given Axes (from pyplot or not) and return it.
@@ -28,8 +28,8 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
-from .errors import ParameterError
-from .result import Result
+from ..engine.result import Result
+from ..errors import ParameterError
 
 __all__ = [
     "ROTATING_FRAME_LABEL",

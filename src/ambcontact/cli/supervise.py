@@ -7,8 +7,9 @@ import json
 import math
 from pathlib import Path
 
-from ._interrupts import interrupt_deferred
-from .errors import ParameterError
+from ..errors import ParameterError
+from ..files.interrupts import interrupt_deferred
+from .options import amb_of, given
 
 
 def _json_safe(value):
@@ -21,8 +22,8 @@ def _json_safe(value):
 
 def add_supervise(sub) -> None:
     """Add ``supervise run`` and ``supervise evaluate``."""
-    from .control.policies import POLICIES
-    from .presets import PAPER_CASES
+    from ..control.policies import POLICIES
+    from ..presets import PAPER_CASES
 
     p = sub.add_parser("supervise", help="contact detection and recovery supervisor, closed loop")
     cmds = p.add_subparsers(dest="supervise", required=True, parser_class=type(p))
@@ -67,25 +68,24 @@ def add_supervise(sub) -> None:
 
 
 def _scenario(args: argparse.Namespace):
-    from .cli import _amb_of, _given
-    from .model import SynchronousAMBForce, TDBWhirl
-    from .presets import paper
+    from ..engine.model import SynchronousAMBForce, TDBWhirl
+    from ..presets import paper
 
     sc = paper(args.case).replace(amb_force=SynchronousAMBForce(), tdb_whirl=TDBWhirl())
-    rotor = sc.system.rotor.replace(**_given(unbalance_force=args.unbalance,
+    rotor = sc.system.rotor.replace(**given(unbalance_force=args.unbalance,
                                              unbalance_phase_deg=args.unbalance_phase,
                                              speed=args.speed))
-    system = sc.system.replace(rotor=rotor, amb=_amb_of(args.amb, sc.system.amb))
+    system = sc.system.replace(rotor=rotor, amb=amb_of(args.amb, sc.system.amb))
     initial = sc.initial if args.kick is None else sc.initial.replace(
         rotor_velocity=tuple(args.kick))
     return sc.replace(system=system, initial=initial).with_solver(t_end=args.t_end)
 
 
 def _run(args: argparse.Namespace) -> int:
-    from . import plotting
-    from .control import POLICIES, Sensors, simulate_supervised
-    from .control.plots import timeline_figure
-    from .io import save_netcdf
+    from ..control import POLICIES, Sensors, simulate_supervised
+    from ..files.results import save_netcdf
+    from ..report import figures as plotting
+    from ..report.control_figures import timeline_figure
 
     policy = (POLICIES["baseline"](args.baseline_phase) if args.policy == "baseline"
               else POLICIES[args.policy]())
@@ -117,10 +117,10 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _evaluate(args: argparse.Namespace) -> int:
-    from .cli_sweep import run_cli_study
-    from .control.campaign import campaign_study, policy_report
-    from .control.plots import campaign_figure
-    from .plotting import save
+    from ..control.campaign import campaign_study, policy_report
+    from ..report.control_figures import campaign_figure
+    from ..report.figures import save
+    from .sweep import run_cli_study
 
     if not (args.noise >= 0.0):
         raise ParameterError("--noise", args.noise, "a number >= 0 (m)")
@@ -152,7 +152,7 @@ def _evaluate(args: argparse.Namespace) -> int:
 
 
 def _detector(args: argparse.Namespace) -> int:
-    from .control.rates import report
+    from ..control.rates import report
 
     if args.revolutions < 10:
         raise ParameterError("--revolutions", args.revolutions, "a whole number >= 10")

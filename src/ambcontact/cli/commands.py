@@ -10,14 +10,16 @@ import json
 import sys
 from collections.abc import Sequence
 
-from . import __version__, presets
-from ._interrupts import interrupt_deferred
-from .analysis import summary
-from .cli_supervise import add_supervise, run_supervise
-from .cli_sweep import add_sweep, run_sweep
-from .errors import AmbContactError, ParameterError
-from .model import LinearAMB, NonlinearAMB, Scenario
-from .simulate import simulate
+from .. import presets
+from .._version import __version__
+from ..engine.analysis import summary
+from ..engine.model import Scenario
+from ..engine.simulate import simulate
+from ..errors import AmbContactError, ParameterError
+from ..files.interrupts import interrupt_deferred
+from .options import amb_of, given
+from .supervise import add_supervise, run_supervise
+from .sweep import add_sweep, run_sweep
 
 EXIT_OK = 0
 EXIT_BAD_INPUT = 2
@@ -81,7 +83,7 @@ def _add_preset(sub) -> None:
 
 
 def _run_preset(args: argparse.Namespace) -> int:
-    from .scenario_file import to_toml
+    from ..files.scenario_file import to_toml
 
     sys.stdout.write(to_toml(presets.PRESETS[args.name](args.case)))
     return EXIT_OK
@@ -95,8 +97,8 @@ def _add_report(sub) -> None:
 
 
 def _run_report(args: argparse.Namespace) -> int:
-    from .html_report import results_report, write
-    from .io import load_netcdf
+    from ..files.results import load_netcdf
+    from ..report.html import results_report, write
 
     results = [load_netcdf(path) for path in args.results]
     print(write(results_report(results, labels=args.results, title=args.title), args.output))
@@ -117,8 +119,8 @@ def _add_plot(sub) -> None:
 def _run_plot(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from . import plotting
-    from .io import load_netcdf
+    from ..files.results import load_netcdf
+    from ..report import figures as plotting
 
     result = load_netcdf(args.results)
     draw = {"orbits": plotting.orbits,
@@ -170,7 +172,9 @@ def _write_theory_maps(sysm, form: str, out: str) -> list[str]:
 
     import numpy as np
 
-    from . import plotting, theory, theory_plots
+    from .. import theory
+    from ..report import figures as plotting
+    from ..report import theory_maps as theory_plots
 
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
@@ -196,11 +200,11 @@ def _write_theory_maps(sysm, form: str, out: str) -> list[str]:
 
 
 def _run_theory(args: argparse.Namespace) -> int:
-    from . import theory
+    from .. import theory
 
     sysm = presets.PRESETS[args.preset]("fig1").system
     sysm = sysm.replace(rotor=sysm.rotor.replace(
-        **_given(speed=args.speed, unbalance_force=args.unbalance)))
+        **given(speed=args.speed, unbalance_force=args.unbalance)))
     if args.rigid_tdb:
         sysm = sysm.replace(tdb=sysm.tdb.replace(rigid=True))
     if not (args.tdb_radius >= 0.0):
@@ -245,44 +249,31 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _amb_of(kind: str | None, current):
-    if kind is None or kind == current.kind:
-        return current
-    cls = LinearAMB if kind == "linear" else NonlinearAMB
-    return cls(natural_frequency=current.natural_frequency,
-               damping_ratio=current.damping_ratio)
-
-
 def scenario_from_args(args: argparse.Namespace) -> Scenario:
     """The scenario the ``simulate`` options describe (preset case, then overrides)."""
     if args.scenario:
-        from .scenario_file import load_scenario
+        from ..files.scenario_file import load_scenario
 
         sc = load_scenario(args.scenario)
     else:
         sc = presets.PRESETS[args.preset](args.case)
     sysm = sc.system
-    rotor = sysm.rotor.replace(**_given(speed=args.speed, unbalance_force=args.unbalance))
+    rotor = sysm.rotor.replace(**given(speed=args.speed, unbalance_force=args.unbalance))
     tdb = sysm.tdb.replace(rigid=True) if args.rigid_tdb else sysm.tdb
-    contact = sysm.contact.replace(**_given(stiffness=args.contact_stiffness))
-    sysm = sysm.replace(rotor=rotor, amb=_amb_of(args.amb, sysm.amb), tdb=tdb, contact=contact)
-    ramp = _given(ramp_start=args.ramp_start, ramp_time=args.ramp_time)
-    force = sc.amb_force.replace(**_given(amplitude=args.amb_force, phase_deg=args.amb_phase),
+    contact = sysm.contact.replace(**given(stiffness=args.contact_stiffness))
+    sysm = sysm.replace(rotor=rotor, amb=amb_of(args.amb, sysm.amb), tdb=tdb, contact=contact)
+    ramp = given(ramp_start=args.ramp_start, ramp_time=args.ramp_time)
+    force = sc.amb_force.replace(**given(amplitude=args.amb_force, phase_deg=args.amb_phase),
                                  **ramp)
-    whirl = sc.tdb_whirl.replace(**_given(radius=args.tdb_whirl, phase_deg=args.tdb_phase),
+    whirl = sc.tdb_whirl.replace(**given(radius=args.tdb_whirl, phase_deg=args.tdb_phase),
                                  **ramp)
     initial = sc.initial
     if args.kick is not None:
         initial = initial.replace(rotor_velocity=tuple(args.kick))
-    solver = sc.solver.replace(**_given(t_end=args.t_end, rtol=args.rtol,
+    solver = sc.solver.replace(**given(t_end=args.t_end, rtol=args.rtol,
                                         max_steps=args.max_steps, frame=args.frame))
     return sc.replace(system=sysm, amb_force=force, tdb_whirl=whirl, initial=initial,
                       solver=solver)
-
-
-def _given(**values):
-    """Only the options the user gave."""
-    return {k: v for k, v in values.items() if v is not None}
 
 
 def _progress_bar(quiet: bool, total: float = 1.0, desc: str = "simulating"):
@@ -314,15 +305,15 @@ def _run_simulate(args: argparse.Namespace) -> int:
 
 def _write_outputs(result, args: argparse.Namespace) -> None:
     if args.out:
-        from .io import save_netcdf
+        from ..files.results import save_netcdf
 
         save_netcdf(result, args.out)
     if args.csv:
-        from .io import save_csv
+        from ..files.results import save_csv
 
         save_csv(result, args.csv)
     if args.plot:
-        from . import plotting
+        from ..report import figures as plotting
 
         plotting.save(plotting.orbits(result), args.plot)
 
@@ -362,7 +353,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             return run_sweep(args)
         if args.command == "supervise":
             return run_supervise(args)
-        from .reproduce import run_paper
+        from ..report.paper_job import run_paper
 
         return run_paper(args.out, quiet=args.quiet)
     except (ParameterError, AmbContactError) as err:
@@ -376,6 +367,3 @@ def main(argv: Sequence[str] | None = None) -> int:
         print("ambcontact: interrupted", file=sys.stderr)
         return 130
 
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())

@@ -1,4 +1,4 @@
-"""Field checks shared by the frozen parameter types of :mod:`ambcontact.model`.
+"""Field checks shared by the frozen parameter types of :mod:`ambcontact.engine.model`.
 
 Each dataclass field declares its check and unit in its metadata; the
 :class:`Validated` mixin runs them all when an instance is built, so an
@@ -12,7 +12,7 @@ import math
 from collections.abc import Callable
 from typing import Any, ClassVar
 
-from .errors import ParameterError
+from ..errors import ParameterError
 
 Check = Callable[[str, Any], None]
 
@@ -118,7 +118,7 @@ class Validated:
 
         Examples
         --------
-        >>> from ambcontact.model import Rotor
+        >>> from ambcontact.engine.model import Rotor
         >>> Rotor().replace(speed=1200.0).speed
         1200.0
         """

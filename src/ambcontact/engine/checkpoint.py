@@ -23,10 +23,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-
-from .errors import ParameterError
+from ..errors import ParameterError
 from .model import Scenario, SynchronousAMBForce, TDBWhirl
+from .packing import pack
+from .runs import RunState, output_times, run_segments
 
 
 @dataclass(frozen=True, eq=False)
@@ -38,18 +38,17 @@ class Checkpoint:
     history : Scenario
         What was run: a scenario with no control inputs, ending where they
         begin in the scenarios that continue it.
-    run : dict
-        The integrator's state and the output so far (internal layout of
-        :mod:`ambcontact.simulate`).
+    run : RunState
+        The integrator's state and the output so far.
     """
 
     history: Scenario
-    run: dict
+    run: RunState
 
     @property
     def t(self) -> float:
         """Time the checkpoint was taken (s)."""
-        return float(self.run["t_final"])
+        return float(self.run.t_final)
 
 
 def input_starts(scenario: Scenario) -> list[float]:
@@ -80,9 +79,6 @@ def history_of(scenario: Scenario) -> Scenario | None:
 
 def checkpoint(history: Scenario) -> Checkpoint:
     """Run ``history`` (from :func:`history_of`) and keep where it ended."""
-    from .packing import pack
-    from .simulate import _run_segments, output_times
-
     if not isinstance(history, Scenario):
         raise TypeError(f"checkpoint() takes a Scenario, not {type(history).__name__}")
     if history.has_control_inputs:
@@ -90,10 +86,10 @@ def checkpoint(history: Scenario) -> Checkpoint:
                              "a history without them (see history_of)")
     t_out = output_times(history)
     t_out = t_out[t_out <= history.solver.t_end]
-    return Checkpoint(history=history, run=_run_segments(pack(history), history, t_out, None))
+    return Checkpoint(history=history, run=run_segments(pack(history), history, t_out, None))
 
 
-def continued_run(scenario: Scenario, start: Checkpoint) -> dict:
+def continued_run(scenario: Scenario, start: Checkpoint) -> RunState:
     """The run state ``simulate(scenario, start=...)`` continues from, after checking it fits."""
     if not isinstance(start, Checkpoint):
         raise TypeError(f"start must be a Checkpoint, not {type(start).__name__}")
@@ -101,6 +97,4 @@ def continued_run(scenario: Scenario, start: Checkpoint) -> dict:
         raise ParameterError("start", f"a checkpoint at t = {start.t} s",
                              "the checkpoint of this scenario's own history "
                              "(history_of(scenario))")
-    run = dict(start.run)
-    run["y_final"] = np.array(run["y_final"])
-    return run
+    return start.run.copy()

@@ -8,9 +8,9 @@ from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
-from .theory.maps import REGIONS
+from ..theory.maps import REGIONS
 
-_REGION_COLOURS = ["#9ecae1", "#fdae6b", "#c7e9c0", "#e6550d", "#bdbdbd"]
+REGION_COLOURS = ["#9ecae1", "#fdae6b", "#c7e9c0", "#e6550d", "#bdbdbd"]
 
 
 def bistability_figure(ds: xr.Dataset, title: str | None = None,
@@ -18,7 +18,7 @@ def bistability_figure(ds: xr.Dataset, title: str | None = None,
     """Speed x unbalance map of the closed-form regions; ``marker`` = (speed, unbalance)."""
     fig = Figure(figsize=(8.0, 5.5), layout="constrained")
     ax = fig.add_subplot()
-    cmap = ListedColormap(_REGION_COLOURS)
+    cmap = ListedColormap(REGION_COLOURS)
     norm = BoundaryNorm(np.arange(len(REGIONS) + 1) - 0.5, cmap.N)
     ax.pcolormesh(ds.unbalance, ds.speed, ds.region, cmap=cmap, norm=norm, shading="nearest")
     if marker is not None:
@@ -26,7 +26,7 @@ def bistability_figure(ds: xr.Dataset, title: str | None = None,
     ax.set_xlabel("unbalance force f_u (N)")
     ax.set_ylabel("spin speed Omega (rad/s)")
     present = sorted(set(np.unique(ds.region.values).tolist()))
-    handles = [Patch(color=_REGION_COLOURS[k], label=REGIONS[k]) for k in present]
+    handles = [Patch(color=REGION_COLOURS[k], label=REGIONS[k]) for k in present]
     if marker is not None:
         handles += ax.get_legend_handles_labels()[0]
     ax.legend(handles=handles, loc="upper left", fontsize="small", framealpha=0.9)

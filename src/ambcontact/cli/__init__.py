@@ -1,0 +1,17 @@
+"""The command line: a thin layer over the public API.
+
+Modules
+-------
+commands
+    ``ambcontact`` and its commands (simulate, preset, plot, report, theory, paper).
+options
+    Option parsing the commands share.
+sweep
+    ``ambcontact sweep``.
+supervise
+    ``ambcontact supervise``.
+"""
+
+from .commands import main
+
+__all__ = ["main"]

@@ -1,0 +1,7 @@
+"""``python -m ambcontact.cli``: the same as the ``ambcontact`` command."""
+
+import sys
+
+from .commands import main
+
+sys.exit(main())

@@ -1,0 +1,6 @@
+"""The independent cross-check model: the equations written again in plain numpy.
+
+Nothing in the shipped engine imports this package; tests and benchmarks
+run it through :func:`scipy.integrate.solve_ivp` and compare with the
+compiled engine (``tests/test_crosscheck.py``, ``benchmarks/bench_fig4.py``).
+"""

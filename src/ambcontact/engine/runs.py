@@ -1,0 +1,231 @@
+"""Runs: the typed state of a run, its integration in segments, and the Result built from it.
+
+A run is integrated by one or more calls of
+:func:`ambcontact.engine.integrator.integrate` (one per progress tick, per
+supervisor sample, or the continuation of a checkpoint). Between calls the
+run is a :class:`RunState`: where the integrator stopped and everything
+sampled so far. :func:`collect` turns the finished state into a
+:class:`~ambcontact.engine.result.Result`.
+
+>>> from ambcontact import presets
+>>> from ambcontact.engine.packing import pack
+>>> case = presets.paper("fig3").with_solver(t_end=0.01)
+>>> run = run_segments(pack(case), case, output_times(case), None)
+>>> run.t_final, run.status == integrator.ST_SUCCESS
+(0.01, True)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ..physics import layout as L
+from ..physics.rhs import diagnostics, penetration_of
+from . import integrator
+from .model import Scenario
+from .packing import Packed
+from .result import ContactEpisode, Result, SolverStats, Status
+
+
+@dataclass(frozen=True, eq=False)
+class RunState:
+    """A run integrated up to ``t_final``: the integrator's state and the output so far.
+
+    Attributes
+    ----------
+    status : int
+        Integrator status code (:data:`ambcontact.engine.integrator.ST_SUCCESS` ...).
+    t_final : float
+        Time reached (s).
+    y_final : ndarray
+        State at ``t_final``, in the fixed frame.
+    step : float
+        The integrator's next trial step (s), so that a continuation goes on seamlessly.
+    in_contact : bool
+        Contact state at ``t_final``.
+    peak : float
+        Peak normal force of the contact episode under way at ``t_final`` (N).
+    started_in_contact : bool
+        Contact state at ``t = 0``.
+    y_out : ndarray
+        Sampled states, one row per output time (NaN rows where a failed run stopped).
+    ev_time, ev_kind, ev_peak : ndarray
+        Contact events: time, kind (:data:`~ambcontact.engine.integrator.EV_ONSET` or
+        :data:`~ambcontact.engine.integrator.EV_LOSS`), and at a loss the episode's peak force.
+    totals : ndarray
+        Steps, rejected steps and right-hand-side evaluations so far.
+    diag : ndarray or None
+        Diagnostics per sample where the run evaluated them itself (a supervised run,
+        whose inputs change between samples); None to compute them from ``y_out``.
+    """
+
+    status: int
+    t_final: float
+    y_final: np.ndarray
+    step: float
+    in_contact: bool
+    peak: float
+    started_in_contact: bool
+    y_out: np.ndarray
+    ev_time: np.ndarray
+    ev_kind: np.ndarray
+    ev_peak: np.ndarray
+    totals: np.ndarray
+    diag: np.ndarray | None = None
+
+    def copy(self) -> RunState:
+        """A copy whose final state can be integrated further without touching this one."""
+        return replace(self, y_final=np.array(self.y_final), totals=self.totals.copy())
+
+
+def output_times(scenario: Scenario) -> np.ndarray:
+    """Uniform output grid from 0 to ``t_end`` (inclusive where it falls on the grid)."""
+    dt = 2.0 * math.pi / scenario.system.rotor.speed / scenario.solver.samples_per_revolution
+    n = math.floor(scenario.solver.t_end / dt * (1 + 1e-12)) + 1
+    return np.arange(n) * dt
+
+
+def fresh_start(packed: Packed, scenario: Scenario) -> RunState:
+    """The run at ``t = 0``: the packed initial state and the first trial step."""
+    y = packed.y0.copy()
+    in_contact = bool(penetration_of(0.0, y, packed.p, packed.ip) > 0.0)
+    h = integrator.initial_step(0.0, y, packed.p, packed.ip, scenario.solver.rtol, packed.atol,
+                                packed.max_step)
+    empty = np.empty(0)
+    return RunState(status=integrator.ST_SUCCESS, t_final=0.0, y_final=y, step=h,
+                    in_contact=in_contact, peak=0.0, started_in_contact=in_contact,
+                    y_out=np.empty((0, y.size)), ev_time=empty,
+                    ev_kind=np.empty(0, np.int64), ev_peak=empty,
+                    totals=np.zeros(3, dtype=np.int64))
+
+
+class RunBuilder:
+    """Collects the segments of a run as :func:`integrator.integrate` returns them.
+
+    Parameters
+    ----------
+    start : RunState
+        The run so far; the builder continues from its end.
+    n_out : int
+        Number of output samples of the whole run.
+    """
+
+    def __init__(self, start: RunState, n_out: int):
+        self.start = start
+        self.n_out = n_out
+        self.state = start.copy()
+        self._ys = [start.y_out]
+        self._evs = [(start.ev_time, start.ev_kind, start.ev_peak)]
+        self._diags: list[np.ndarray] = []
+
+    def add(self, seg: integrator.Segment, diag: np.ndarray | None = None) -> None:
+        """Append one integrated segment (and, optionally, its diagnostics per sample)."""
+        self._ys.append(seg.y_out)
+        self._evs.append((seg.ev_time, seg.ev_kind, seg.ev_peak))
+        if diag is not None:
+            self._diags.append(diag)
+        counts = np.array((seg.n_steps, seg.n_rejected, seg.n_rhs), dtype=np.int64)
+        self.state = replace(self.state, status=seg.status, t_final=seg.t, y_final=seg.y,
+                             step=seg.h, in_contact=seg.in_contact, peak=seg.peak,
+                             totals=self.state.totals + counts)
+
+    def finish(self) -> RunState:
+        """The run with every segment's samples and events joined."""
+        evs = self._evs
+        return replace(self.state, y_out=_padded(self._ys, self.n_out, self._ys[0].shape[1]),
+                       ev_time=np.concatenate([e[0] for e in evs]),
+                       ev_kind=np.concatenate([e[1] for e in evs]),
+                       ev_peak=np.concatenate([e[2] for e in evs]),
+                       diag=_padded(self._diags, self.n_out, L.N_DIAGNOSTICS)
+                       if self._diags else None)
+
+
+def run_segments(packed: Packed, scenario: Scenario, t_out: np.ndarray, progress,
+                 start: RunState | None = None) -> RunState:
+    """Integrate in segments (one per progress tick) and join them.
+
+    ``start`` is the run so far (stopped at a breakpoint); without it the
+    run starts at ``t = 0``. ``progress``, if given, is called with the
+    fraction done after each segment.
+    """
+    start = fresh_start(packed, scenario) if start is None else start
+    run = RunBuilder(start, t_out.size)
+    p = packed.p.copy()
+    t_end = scenario.solver.t_end
+    t0 = start.t_final
+    n_seg = 1 if progress is None else max(1, min(200, int(t_end / (20 * (t_out[1] - t_out[0])))))
+    edges = np.linspace(t0, t_end, n_seg + 1)
+    for k in range(n_seg if start.status == integrator.ST_SUCCESS else 0):
+        lo = np.searchsorted(t_out, edges[k], side="left" if k == 0 and t0 == 0.0 else "right")
+        hi = np.searchsorted(t_out, edges[k + 1], side="right")
+        now = run.state
+        seg = integrator.integrate(now.t_final, edges[k + 1], now.y_final, now.step,
+                                   now.in_contact, now.peak, p, packed.ip, scenario.solver.rtol,
+                                   packed.atol, packed.max_step,
+                                   scenario.solver.max_steps - int(now.totals[0]),
+                                   t_out[lo:hi], packed.breakpoints)
+        run.add(seg)
+        if progress is not None:
+            progress(seg.t / t_end)
+        if seg.status != integrator.ST_SUCCESS:
+            break
+    return run.finish()
+
+
+def _padded(parts: list[np.ndarray], rows: int, columns: int) -> np.ndarray:
+    """The pieces stacked, NaN below them up to ``rows`` (the samples a failed run missed)."""
+    out = np.full((rows, columns), np.nan)
+    done = np.concatenate(parts)
+    out[: done.shape[0]] = done
+    return out
+
+
+def _episodes(run: RunState) -> tuple[ContactEpisode, ...]:
+    """Pair onset and loss events into episodes."""
+    episodes = []
+    start = 0.0 if run.started_in_contact else None
+    for t, kind, peak in zip(run.ev_time, run.ev_kind, run.ev_peak, strict=True):
+        if kind == integrator.EV_ONSET:
+            start = float(t)
+        elif start is not None:
+            episodes.append(ContactEpisode(start, float(t), float(peak)))
+            start = None
+    if run.in_contact and start is not None:
+        episodes.append(ContactEpisode(start, None, float(run.peak)))
+    return tuple(episodes)
+
+
+def collect(scenario: Scenario, packed: Packed, t_out: np.ndarray, run: RunState,
+            wall: float) -> Result:
+    """Build the Result of a finished run: state columns, diagnostics, episodes, statistics."""
+    y = run.y_out
+    diag = run.diag
+    if diag is None:
+        diag = diagnostics(t_out, np.nan_to_num(y), packed.p, packed.ip)
+    diag[np.isnan(y[:, 0])] = np.nan
+    cplx = lambda a, b: diag[:, a] + 1j * diag[:, b]  # noqa: E731
+    nonlinear = packed.ip[L.IP_AMB_MODEL] == L.AMB_NONLINEAR
+    n_steps, n_rej, n_rhs = (int(v) for v in run.totals)
+    return Result(
+        scenario=scenario,
+        status=Status.from_code(int(run.status)),
+        t_final=float(run.t_final),
+        t=t_out,
+        rotor_position=y[:, L.X] + 1j * y[:, L.Y],
+        rotor_velocity=y[:, L.VX] + 1j * y[:, L.VY],
+        tdb_position=cplx(L.D_TDB_X, L.D_TDB_Y),
+        tdb_velocity=cplx(L.D_TDB_VX, L.D_TDB_VY),
+        base_position=cplx(L.D_BASE_X, L.D_BASE_Y),
+        normal_force=diag[:, L.D_NORMAL_FORCE],
+        friction_force=diag[:, L.D_FRICTION_FORCE],
+        penetration=diag[:, L.D_PENETRATION],
+        amb_force=cplx(L.D_AMB_FX, L.D_AMB_FY),
+        coil_currents=diag[:, L.D_CURRENT_XP:L.D_CURRENT_YM + 1].copy() if nonlinear else None,
+        episodes=_episodes(run),
+        stats=SolverStats(steps=n_steps, rejected_steps=n_rej, rhs_evaluations=n_rhs,
+                          events=int(run.ev_time.size), wall_time_s=wall),
+        final_state=np.asarray(run.y_final).copy(),
+    )
