@@ -7,7 +7,7 @@ import json
 import pytest
 
 from ambcontact.cli import commands as cli
-from ambcontact.report.paper_job import phase_windows
+from ambcontact.report.paper.cases import phase_windows
 
 
 @pytest.fixture(scope="module")

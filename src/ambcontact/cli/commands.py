@@ -353,7 +353,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             return run_sweep(args)
         if args.command == "supervise":
             return run_supervise(args)
-        from ..report.paper_job import run_paper
+        from ..report.paper import run_paper
 
         return run_paper(args.out, quiet=args.quiet)
     except (ParameterError, AmbContactError) as err:

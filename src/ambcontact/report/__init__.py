@@ -16,6 +16,6 @@ control_figures
     The supervisor's timeline and the campaign's success rates.
 html
     Self-contained HTML reports.
-paper_job
-    ``ambcontact paper``: every case of the paper, its figures and report.
+paper
+    ``ambcontact paper``: every case of the paper (computed, drawn, written apart).
 """

@@ -1,0 +1,44 @@
+"""``ambcontact paper``: compute every case, draw, and write the report files."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from ...files.results import save_netcdf
+from ..html import from_report_markdown, write
+from .cases import N_RUNS, compute
+from .figures import draw
+from .markdown import report_markdown
+
+
+def write_results(results: dict, out: Path) -> None:
+    """Every case's results as NetCDF in ``out/results/``."""
+    (out / "results").mkdir(exist_ok=True)
+    for case, result in results.items():
+        save_netcdf(result, out / "results" / f"{case}.nc")
+
+
+def run_paper(out: str | Path, quiet: bool = False) -> int:
+    """Run the paper job into folder ``out``; return the exit code."""
+    from tqdm import tqdm
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    with tqdm(total=N_RUNS, desc="paper", disable=True if quiet else None, unit="run",
+              leave=False) as bar:
+        def tick(label: str) -> None:
+            bar.set_postfix_str(label)
+            bar.update()
+
+        numbers, results = compute(tick)
+    figures = draw(results, out)
+    write_results(results, out)
+    (out / "summary.json").write_text(json.dumps(numbers, indent=2) + "\n")
+    markdown = report_markdown(numbers, figures)
+    (out / "report.md").write_text(markdown)
+    write(from_report_markdown(markdown, out), out / "report.html")
+    if not quiet:
+        print(f"wrote {len(figures)} figures, report.md, report.html and summary.json "
+              f"to {out}/")
+    return 0
