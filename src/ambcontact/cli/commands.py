@@ -170,31 +170,19 @@ def _write_theory_maps(sysm, form: str, out: str) -> list[str]:
     """The closed-form maps of ``sysm`` as PNG and NetCDF files in ``out``."""
     from pathlib import Path
 
-    import numpy as np
-
-    from .. import theory
     from ..report import figures as plotting
-    from ..report import theory_maps as theory_plots
+    from ..report.theory_maps import map_figures
+    from ..theory.maps import machine_maps
 
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
-    om, fu = sysm.rotor.speed, sysm.rotor.unbalance_force
-    phases = np.arange(-180.0, 180.0, 2.0)
-    maps = {
-        "bistability": (theory.bistability_map(
-            sysm, np.linspace(0.2 * om, 3.0 * om, 70), np.linspace(0.02 * fu, 5.0 * fu, 70),
-            form), lambda ds: theory_plots.bistability_figure(ds, marker=(om, fu))),
-        "amb_recovery": (theory.amb_recovery_map(sysm, np.linspace(0.0, 2.0 * fu, 100),
-                                                 phases, form), theory_plots.recovery_figure),
-        "tdb_recovery": (theory.tdb_recovery_map(
-            sysm, np.linspace(0.0, sysm.tdb.clearance, 100), phases, form),
-            theory_plots.recovery_figure),
-    }
+    maps = machine_maps(sysm, form)
+    figures = map_figures(maps, marker=(sysm.rotor.speed, sysm.rotor.unbalance_force))
     written = []
-    for name, (ds, draw) in maps.items():
+    for name, ds in maps.items():
         with interrupt_deferred():
             ds.to_netcdf(folder / f"{name}.nc")
-        plotting.save(draw(ds), folder / f"{name}.png")
+        plotting.save(figures[name], folder / f"{name}.png")
         written += [f"{name}.nc", f"{name}.png"]
     return written
 

@@ -53,3 +53,13 @@ def recovery_figure(ds: xr.Dataset, title: str | None = None) -> Figure:
     ax.set_title(title or f"{ds.attrs.get('kind', 'recovery map')} "
                           f"({ds.attrs.get('form', '')} form)")
     return fig
+
+
+def map_figures(maps: dict[str, xr.Dataset], marker: tuple[float, float] | None = None
+                ) -> dict[str, Figure]:
+    """A figure for each map of :func:`ambcontact.theory.maps.machine_maps`, by the same name.
+
+    ``marker`` = (speed, unbalance) of the machine, starred on the bi-stability map.
+    """
+    return {name: bistability_figure(ds, marker=marker) if "region" in ds else recovery_figure(ds)
+            for name, ds in maps.items()}

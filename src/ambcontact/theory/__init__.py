@@ -21,7 +21,7 @@ import cmath
 import math
 
 from ..engine.model import System
-from .maps import REGIONS, amb_recovery_map, bistability_map, tdb_recovery_map
+from .maps import REGIONS, amb_recovery_map, bistability_map, machine_maps, tdb_recovery_map
 from .orbit import contact_free_orbit, dynamic_stiffness, step_response_rotating
 from .recovery import (
     amb_force_recovers,
@@ -53,6 +53,7 @@ __all__ = [
     "contact_free_max_unbalance",
     "contact_free_orbit",
     "dynamic_stiffness",
+    "machine_maps",
     "rotating_eigenvalues",
     "rub_branches",
     "rub_min_unbalance",

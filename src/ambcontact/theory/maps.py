@@ -100,3 +100,29 @@ def tdb_recovery_map(system: System, radii: np.ndarray, phases_deg: np.ndarray,
                 "phase": ("phase", phases_deg,
                           {"units": "deg", "long_name": "phase from the unbalance force"})},
         attrs={"form": form, "kind": "TDB whirl recovery map"})
+
+
+def machine_maps(system: System, form: str = "paper") -> dict[str, xr.Dataset]:
+    """The three maps around the machine's running point, on grids sized from it.
+
+    ``bistability``: speed 0.2-3 Omega (70 points) x unbalance 0.02-5 f_u
+    (70); ``amb_recovery``: amplitude 0-2 f_u (100) x phase -180-178 deg
+    (every 2 deg); ``tdb_recovery``: whirl radius 0-c_r (100) x the same
+    phases. Phases are measured from the unbalance force.
+
+    Examples
+    --------
+    >>> from ambcontact.engine.model import LinearAMB, System
+    >>> maps = machine_maps(System(amb=LinearAMB()))
+    >>> {name: dict(ds.sizes) for name, ds in maps.items()}["amb_recovery"]
+    {'amplitude': 100, 'phase': 180}
+    """
+    om, fu = system.rotor.speed, system.rotor.unbalance_force
+    phases = np.arange(-180.0, 180.0, 2.0)
+    return {
+        "bistability": bistability_map(system, np.linspace(0.2 * om, 3.0 * om, 70),
+                                       np.linspace(0.02 * fu, 5.0 * fu, 70), form),
+        "amb_recovery": amb_recovery_map(system, np.linspace(0.0, 2.0 * fu, 100), phases, form),
+        "tdb_recovery": tdb_recovery_map(system, np.linspace(0.0, system.tdb.clearance, 100),
+                                         phases, form),
+    }
