@@ -32,6 +32,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from .._version import __version__
 from ..engine.result import ContactEpisode, Result, SolverStats, Status
 from ..errors import AmbContactError
 from .interrupts import interrupt_deferred
@@ -99,12 +100,6 @@ class ResultsFileError(AmbContactError, OSError):
     """A results file is missing, unreadable or not an ambcontact results file."""
 
 
-def _version() -> str:
-    from .._version import __version__
-
-    return __version__
-
-
 def to_dataset(result: Result) -> xr.Dataset:
     """The time histories, episodes and metadata of ``result`` as a Dataset.
 
@@ -130,6 +125,23 @@ def to_dataset(result: Result) -> xr.Dataset:
     """
     if not isinstance(result, Result):
         raise TypeError(f"to_dataset() takes a Result, not {type(result).__name__}")
+    data = {**_time_variables(result), **_episode_variables(result),
+            "final_state": ("state", np.asarray(result.final_state, float),
+                            {"units": "1", "long_name": "full state vector at t_final (SI, "
+                             "layout of ambcontact.physics.layout)"})}
+    coords: dict[str, tuple] = {
+        "time": ("time", np.asarray(result.t, float), {"units": "s", "long_name": "time"}),
+        "episode": ("episode", np.arange(len(result.episodes)),
+                    {"units": "1", "long_name": "contact episode number"}),
+    }
+    if result.coil_currents is not None:
+        coords["magnet"] = ("magnet", np.array(MAGNETS, dtype=object),
+                            {"units": "1", "long_name": "electromagnet (axis and side)"})
+    return xr.Dataset(data, coords=coords, attrs=_global_attributes(result))
+
+
+def _time_variables(result: Result) -> dict[str, tuple]:
+    """The sampled histories (dimension ``time``; ``magnet`` too for coil currents)."""
     data: dict[str, tuple] = {}
     for name, (attr, part, units, long_name) in _TIME_VARIABLES.items():
         values = np.asarray(getattr(result, attr))
@@ -139,33 +151,33 @@ def to_dataset(result: Result) -> xr.Dataset:
     if result.coil_currents is not None:
         data["coil_current"] = (("time", "magnet"), np.asarray(result.coil_currents, float),
                                 {"units": "A", "long_name": "coil current of each magnet"})
+    return data
+
+
+def _episode_variables(result: Result) -> dict[str, tuple]:
+    """Start, end and peak force of each contact episode (dimension ``episode``)."""
     episodes = result.episodes
-    data["episode_start"] = ("episode", np.array([e.start for e in episodes], float),
-                             {"units": "s", "long_name": "contact onset time"})
-    data["episode_end"] = ("episode",
-                           np.array([math.nan if e.end is None else e.end for e in episodes],
-                                    float),
-                           {"units": "s",
-                            "long_name": "contact loss time (NaN: in contact at the end)"})
-    data["episode_peak_force"] = ("episode", np.array([e.peak_force for e in episodes], float),
-                                  {"units": "N", "long_name": "peak normal contact force"})
-    data["final_state"] = ("state", np.asarray(result.final_state, float),
-                           {"units": "1", "long_name": "full state vector at t_final (SI, "
-                            "layout of ambcontact.physics.layout)"})
-    coords: dict[str, tuple] = {
-        "time": ("time", np.asarray(result.t, float), {"units": "s", "long_name": "time"}),
-        "episode": ("episode", np.arange(len(episodes)),
-                    {"units": "1", "long_name": "contact episode number"}),
+    return {
+        "episode_start": ("episode", np.array([e.start for e in episodes], float),
+                          {"units": "s", "long_name": "contact onset time"}),
+        "episode_end": ("episode",
+                        np.array([math.nan if e.end is None else e.end for e in episodes],
+                                 float),
+                        {"units": "s",
+                         "long_name": "contact loss time (NaN: in contact at the end)"}),
+        "episode_peak_force": ("episode", np.array([e.peak_force for e in episodes], float),
+                               {"units": "N", "long_name": "peak normal contact force"}),
     }
-    if result.coil_currents is not None:
-        coords["magnet"] = ("magnet", np.array(MAGNETS, dtype=object),
-                            {"units": "1", "long_name": "electromagnet (axis and side)"})
+
+
+def _global_attributes(result: Result) -> dict:
+    """Format, version, scenario, status, solver statistics and conventions."""
     stats = {f"solver_{k}": getattr(result.stats, k) for k in _STATS}
-    attrs = {
+    return {
         "title": "ambcontact simulation results",
         "ambcontact_format": FORMAT_NAME,
         "ambcontact_format_version": FORMAT_VERSION,
-        "ambcontact_version": _version(),
+        "ambcontact_version": __version__,
         "scenario": json.dumps(scenario_to_dict(result.scenario)),
         "amb_model": result.scenario.system.amb.kind,
         "status": result.status.name,
@@ -174,7 +186,6 @@ def to_dataset(result: Result) -> xr.Dataset:
         **stats,
         "conventions": CONVENTIONS,
     }
-    return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
 def save_netcdf(result: Result, path: str | os.PathLike) -> None:
