@@ -411,102 +411,176 @@ def _restart(t, y, f, p, ip, yfix):
     return _frame_evaluate(t, math.cos(angle), math.sin(angle), y, p, ip, f, yfix)[0]
 
 
+@njit(inline="always", **_JIT)
+def _accept_step(t, t_stop, y, f, h, in_contact, q_start, min_step, p, ip, rtol, atol,
+                 event_tol, work, counters):
+    """Try steps from ``(t, y)`` until one is accepted, or fail.
+
+    A trial step that crosses the contact boundary is cut back to the
+    event (:func:`_locate_event`); one whose stages alone touch the other
+    side is halved (a grazing touch, at most ``MAX_GRAZING_REJECTIONS``
+    times); one with a non-finite state is quartered; one whose error
+    norm exceeds 1 is shortened by the usual controller. Returns
+    ``(status, h, h_try, to_stop, event, delta_new, fn_new, h_lambda,
+    h_next)``: the step taken (its end in ``work``'s ``y_new``), whether
+    it ends on ``t_stop`` or on an event, its end's penetration and normal
+    force, its stiffness estimate and the proposal for the next step.
+    """
+    K, y_new, ystage, kbuf, yfix = work[0], work[2], work[3], work[4], work[5]
+    sign = -1.0 if in_contact else 1.0
+    status = ST_SUCCESS
+    grazing = 0
+    h_lambda = 0.0
+    rejected = False
+    non_finite = False
+    h_next = h
+    h_try = h
+    to_stop = False
+    event = False
+    delta_new = 0.0
+    fn_new = 0.0
+    while True:
+        if h < min_step:
+            status = ST_NON_FINITE if non_finite else ST_STEP_UNDERFLOW
+            break
+        h_try = min(h, t_stop - t)
+        to_stop = h_try == t_stop - t
+        other, delta_new, fn_new = _rk_step(t, y, f, h_try, p, ip, K, y_new, ystage, kbuf,
+                                            yfix, in_contact)
+        counters[2] += N_STAGES
+        q_end = sign * delta_new
+        event = q_end > 0.0
+        if event:
+            h_try, delta_new, fn_new = _locate_event(t, y, f, h_try, p, ip, K, y_new, ystage,
+                                                     kbuf, yfix, in_contact, q_start, q_end,
+                                                     event_tol)
+            to_stop = False
+            counters[2] += 2 * N_STAGES
+        elif other and grazing < MAX_GRAZING_REJECTIONS:
+            # a stage touched the other side of the boundary: shorten until an end sees it
+            grazing += 1
+            counters[1] += 1
+            h = 0.5 * h_try
+            continue
+        if not _all_finite(y_new):
+            non_finite = True
+            counters[1] += 1
+            rejected = True
+            h = 0.25 * h_try
+            continue
+        h_lambda = _stiffness(K, y_new, ystage, h_try)
+        err = _error_norm(K, h_try, y, y_new, rtol, atol, ystage, kbuf)
+        if err < 1.0:
+            factor = MAX_FACTOR if err == 0.0 else min(MAX_FACTOR,
+                                                       SAFETY * err ** ERROR_EXPONENT)
+            if rejected:
+                factor = min(factor, 1.0)
+            h_next = h_try * factor
+            if h_try < h and not rejected:
+                # a step cut short by a breakpoint or an event says nothing against h
+                h_next = max(h_next, h)
+            break
+        counters[1] += 1
+        rejected = True
+        h = h_try * max(MIN_FACTOR, SAFETY * err ** ERROR_EXPONENT)
+    return status, h, h_try, to_stop, event, delta_new, fn_new, h_lambda, h_next
+
+
+@njit(inline="always", **_JIT)
+def _sample_step(t, t_new, h_try, h_lambda, y, f, p, ip, in_contact, out, i_out, work,
+                 counters):
+    """Fill the output samples inside the accepted step ``[t, t_new]``; returns the next ``i_out``.
+
+    By the dense output where the step resolves the fastest active mode
+    (``h_lambda <= DENSE_LIMIT``), else by Runge-Kutta steps from ``t``
+    (:func:`_sample_by_steps`), as the interpolant amplifies a stiff
+    mode's remnant on long steps.
+    """
+    t_out, y_out = out
+    K, F, y_new, ystage, kbuf, yfix = work
+    if i_out < t_out.size and t_out[i_out] <= t_new:
+        if h_lambda > DENSE_LIMIT:
+            # F (the dense output's rows) is free here: it keeps the step's end
+            i_out = _sample_by_steps(t, t_new, y, f, p, ip, K, y_new, ystage, kbuf, yfix,
+                                     in_contact, t_out, i_out, y_out, F, counters)
+        else:
+            _dense_coefficients(t, y, y_new, h_try, p, ip, K, F, ystage, kbuf, yfix)
+            counters[2] += N_EXT - N_STAGES - 1
+            while i_out < t_out.size and t_out[i_out] <= t_new:
+                _dense_eval(F, y, (t_out[i_out] - t) / h_try, y_out, i_out)
+                _to_fixed(t_out[i_out], y_out[i_out], p, ip)
+                i_out += 1
+    return i_out
+
+
+@njit(inline="always", **_JIT)
+def _record_event(t, in_contact, peak, events, n_events):
+    """Store the contact event at ``t`` (onset, or loss with its episode's peak force)."""
+    ev_time, ev_kind, ev_peak = events
+    ev_time[n_events] = t
+    ev_kind[n_events] = EV_LOSS if in_contact else EV_ONSET
+    ev_peak[n_events] = peak
+    return n_events + 1
+
+
+@njit(inline="always", **_JIT)
+def _restart_at_breakpoint(t, y, f, p, ip, breakpoints, i_bp, yfix, counters):
+    """Pass the breakpoint at ``t``: the step inputs switch, ``f`` is evaluated afresh.
+
+    Returns the penetration at ``t`` and the index of the next breakpoint.
+    """
+    while i_bp < breakpoints.size and breakpoints[i_bp] <= t:
+        i_bp += 1
+    p[L.P_SEGMENT_START] = t
+    # through the fixed frame, exactly as a run split here passes the state on
+    _to_fixed(t, y, p, ip)
+    delta = _restart(t, y, f, p, ip, yfix)
+    counters[2] += 1
+    return delta, i_bp
+
+
 @njit(**_CORE)
 def _march(t, t_end, y, f, delta, h, in_contact, peak, p, ip, rtol, atol, max_step, max_steps,
-           t_out, i_out, y_out, breakpoints, i_bp, ev_time, ev_kind, ev_peak, n_events,
-           K, F, y_new, ystage, kbuf, yfix, counters):
+           out, events, breakpoints, cursor, work, counters):
     """The stepping loop: advance ``(t, y, f)`` in place until ``t_end`` or a stop.
 
     Compiled without numba's reference counting (nothing here allocates),
     which keeps array views out of the hot loop. ``y`` and ``f`` are in
-    the integrator's frame (:func:`_to_frame`). Returns ``(status, t,
-    penetration, h, in_contact, peak, i_out, i_bp, n_events)``; ``ST_EVENTS_FULL`` asks
-    the caller for larger event arrays. ``counters`` accumulates
-    ``[steps, rejected, rhs evaluations]``.
+    the integrator's frame (:func:`_to_frame`). ``out = (t_out, y_out)``
+    are the output times and rows, ``events = (ev_time, ev_kind,
+    ev_peak)`` the event arrays, ``cursor = [i_out, i_bp, n_events]``
+    the next output row, next breakpoint and number of events (updated
+    in place), ``work`` the scratch arrays ``(K, F, y_new, ystage, kbuf,
+    yfix)`` and ``counters`` accumulates ``[steps, rejected, rhs
+    evaluations]``. Returns ``(status, t, penetration, h, in_contact,
+    peak)``; ``ST_EVENTS_FULL`` asks the caller for larger event arrays.
     """
     n = y.size
+    K, y_new, yfix = work[0], work[2], work[5]
+    i_out, i_bp, n_events = cursor[0], cursor[1], cursor[2]
     status = ST_SUCCESS
     event_tol = 1e-2 * rtol * p[L.P_CLEARANCE]
     while t < t_end:
         if counters[0] >= max_steps:
             status = ST_MAX_STEPS
             break
-        if n_events >= ev_time.size:
+        if n_events >= events[0].size:
             status = ST_EVENTS_FULL
             break
         t_stop = t_end
         if i_bp < breakpoints.size and breakpoints[i_bp] < t_stop:
             t_stop = breakpoints[i_bp]
         min_step = 10.0 * abs(np.nextafter(t, np.inf) - t)
-        sign = -1.0 if in_contact else 1.0
-        q_start = min(sign * delta, 0.0)
-        grazing = 0
-        h_lambda = 0.0
-        rejected = False
-        non_finite = False
-        h_next = h
-        while True:
-            if h < min_step:
-                status = ST_NON_FINITE if non_finite else ST_STEP_UNDERFLOW
-                break
-            h_try = min(h, t_stop - t)
-            to_stop = h_try == t_stop - t
-            other, delta_new, fn_new = _rk_step(t, y, f, h_try, p, ip, K, y_new, ystage, kbuf,
-                                                yfix, in_contact)
-            counters[2] += N_STAGES
-            q_end = sign * delta_new
-            event = q_end > 0.0
-            if event:
-                h_try, delta_new, fn_new = _locate_event(t, y, f, h_try, p, ip, K, y_new, ystage,
-                                                         kbuf, yfix, in_contact, q_start, q_end,
-                                                         event_tol)
-                to_stop = False
-                counters[2] += 2 * N_STAGES
-            elif other and grazing < MAX_GRAZING_REJECTIONS:
-                # a stage touched the other side of the boundary: shorten until an end sees it
-                grazing += 1
-                counters[1] += 1
-                h = 0.5 * h_try
-                continue
-            if not _all_finite(y_new):
-                non_finite = True
-                counters[1] += 1
-                rejected = True
-                h = 0.25 * h_try
-                continue
-            h_lambda = _stiffness(K, y_new, ystage, h_try)
-            err = _error_norm(K, h_try, y, y_new, rtol, atol, ystage, kbuf)
-            if err < 1.0:
-                factor = MAX_FACTOR if err == 0.0 else min(MAX_FACTOR,
-                                                           SAFETY * err ** ERROR_EXPONENT)
-                if rejected:
-                    factor = min(factor, 1.0)
-                h_next = h_try * factor
-                if h_try < h and not rejected:
-                    # a step cut short by a breakpoint or an event says nothing against h
-                    h_next = max(h_next, h)
-                break
-            counters[1] += 1
-            rejected = True
-            h = h_try * max(MIN_FACTOR, SAFETY * err ** ERROR_EXPONENT)
+        q_start = min((-1.0 if in_contact else 1.0) * delta, 0.0)
+        status, h, h_try, to_stop, event, delta_new, fn_new, h_lambda, h_next = _accept_step(
+            t, t_stop, y, f, h, in_contact, q_start, min_step, p, ip, rtol, atol, event_tol,
+            work, counters)
         if status != ST_SUCCESS:
             break
         counters[0] += 1
         t_new = t_stop if to_stop else t + h_try
-        # the samples inside this step: interpolated, or stepped to where the step
-        # is too long for the interpolant
-        if i_out < t_out.size and t_out[i_out] <= t_new:
-            if h_lambda > DENSE_LIMIT:
-                # F (the dense output's rows) is free here: it keeps the step's end
-                i_out = _sample_by_steps(t, t_new, y, f, p, ip, K, y_new, ystage, kbuf, yfix,
-                                         in_contact, t_out, i_out, y_out, F, counters)
-            else:
-                _dense_coefficients(t, y, y_new, h_try, p, ip, K, F, ystage, kbuf, yfix)
-                counters[2] += N_EXT - N_STAGES - 1
-                while i_out < t_out.size and t_out[i_out] <= t_new:
-                    _dense_eval(F, y, (t_out[i_out] - t) / h_try, y_out, i_out)
-                    _to_fixed(t_out[i_out], y_out[i_out], p, ip)
-                    i_out += 1
+        i_out = _sample_step(t, t_new, h_try, h_lambda, y, f, p, ip, in_contact, out, i_out,
+                             work, counters)
         t = t_new
         delta = delta_new
         for j in range(n):
@@ -515,23 +589,16 @@ def _march(t, t_end, y, f, delta, h, in_contact, peak, p, ip, rtol, atol, max_st
         if in_contact:
             peak = max(peak, fn_new)
         if event:
-            ev_time[n_events] = t
-            ev_kind[n_events] = EV_LOSS if in_contact else EV_ONSET
-            ev_peak[n_events] = peak
-            n_events += 1
+            n_events = _record_event(t, in_contact, peak, events, n_events)
             in_contact = not in_contact
             peak = 0.0
         if to_stop and t < t_end:
             # a breakpoint: a new smooth segment switches the step inputs; restart f there
-            while i_bp < breakpoints.size and breakpoints[i_bp] <= t:
-                i_bp += 1
-            p[L.P_SEGMENT_START] = t
-            # through the fixed frame, exactly as a run split here passes the state on
-            _to_fixed(t, y, p, ip)
-            delta = _restart(t, y, f, p, ip, yfix)
-            counters[2] += 1
+            delta, i_bp = _restart_at_breakpoint(t, y, f, p, ip, breakpoints, i_bp, yfix,
+                                                 counters)
         h = min(h_next, max_step)
-    return status, t, delta, h, in_contact, peak, i_out, i_bp, n_events
+    cursor[0], cursor[1], cursor[2] = i_out, i_bp, n_events
+    return status, t, delta, h, in_contact, peak
 
 
 class Segment(NamedTuple):
@@ -639,6 +706,7 @@ def _integrate(t0, t_end, y0, h, in_contact, peak, p, ip, rtol, atol, max_step, 
     ev_kind = np.empty(64, dtype=np.int64)
     ev_peak = np.empty(64)
     counters = np.zeros(3, dtype=np.int64)
+    work = (K, F, y_new, ystage, kbuf, yfix)
     i_out = 0
     while i_out < t_out.size and t_out[i_out] <= t0:
         y_out[i_out, :] = y
@@ -646,22 +714,22 @@ def _integrate(t0, t_end, y0, h, in_contact, peak, p, ip, rtol, atol, max_step, 
     i_bp = 0
     while i_bp < breakpoints.size and breakpoints[i_bp] <= t0:
         i_bp += 1
+    cursor = np.array([i_out, i_bp, 0], dtype=np.int64)
     p[L.P_SEGMENT_START] = t0
     delta = _restart(t0, y, f, p, ip, yfix)
     counters[2] += 1
     t = t0
     h = min(h, max_step)
-    n_events = 0
     while True:
-        status, t, delta, h, in_contact, peak, i_out, i_bp, n_events = _march(
+        status, t, delta, h, in_contact, peak = _march(
             t, t_end, y, f, delta, h, in_contact, peak, p, ip, rtol, atol, max_step, max_steps,
-            t_out, i_out, y_out, breakpoints, i_bp, ev_time, ev_kind, ev_peak, n_events,
-            K, F, y_new, ystage, kbuf, yfix, counters)
+            (t_out, y_out), (ev_time, ev_kind, ev_peak), breakpoints, cursor, work, counters)
         if status != ST_EVENTS_FULL:
             break
         ev_time = _grow(ev_time)
         ev_kind = _grow(ev_kind)
         ev_peak = _grow(ev_peak)
     _to_fixed(t, y, p, ip)
-    return (status, t, y, h, in_contact, peak, y_out, i_out, ev_time[:n_events],
+    n_events = cursor[2]
+    return (status, t, y, h, in_contact, peak, y_out, cursor[0], ev_time[:n_events],
             ev_kind[:n_events], ev_peak[:n_events], counters[0], counters[1], counters[2])
