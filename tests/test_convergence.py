@@ -19,10 +19,9 @@ def _steady(case):
 
 
 def test_halving_tolerance_hardly_changes_the_fig4_rub():
-    case = presets.paper("fig4").replace()
-    case = case.replace(solver=case.solver.replace(t_end=0.3))
+    case = presets.paper("fig4").with_solver(t_end=0.3)
     w1, f1 = _steady(case)
-    w2, f2 = _steady(case.replace(solver=case.solver.replace(rtol=case.solver.rtol / 2)))
+    w2, f2 = _steady(case.with_solver(rtol=case.solver.rtol / 2))
     c_r = case.system.tdb.clearance
     assert abs(w1 - w2) < RUB_ACCURACY * c_r
     assert abs(f1 - f2) < 1e-6 * f1

@@ -1,10 +1,10 @@
 """Cross-checks of the compiled engine against the independent reference model.
 
-The reference is :mod:`ambcontact.crosscheck.reference`: the equations of DESIGN.md
-("The model") written again in plain Python with complex arithmetic and
-integrated with :func:`scipy.integrate.solve_ivp` (DOP853). It shares no
-force code with :mod:`ambcontact.physics`, so agreement checks both the
-kernels and the integrator.
+The reference is :mod:`ambcontact.crosscheck.reference`: the equations of
+docs/design.md#equations-of-motion written again in plain Python with
+complex arithmetic and integrated with :func:`scipy.integrate.solve_ivp`
+(DOP853). It shares no force code with :mod:`ambcontact.physics`, so
+agreement checks both the kernels and the integrator.
 
 Tolerances are stated in units of ``rtol`` times the natural size of each
 state (the engine's ``atol / rtol``: ``c_r`` for positions, ``c_r
@@ -159,8 +159,9 @@ def test_rotating_frame_reference_takes_the_engines_steps():
     """solve_ivp DOP853 on the rotating-frame reference (numpy change of variables) vs the engine.
 
     The same scheme on the same equations in the same coordinates: the step
-    counts agree to 10 % (measured 2,423 and 2,342 over 0.1 s of Fig 4's
-    kick and rub) and the final states to ``BOUNDS`` (fig1).
+    counts agree to 10 % (measured 3,156 for solve_ivp and 3,049 for the
+    engine over 0.1 s of Fig 1's kick and rub, linear AMB) and the final
+    states to ``BOUNDS`` (fig1).
     """
     scenario = presets.paper("fig1").with_solver(t_end=0.1, rtol=RTOL)
     ref = solve_reference(scenario, rtol=RTOL, frame="rotating")
@@ -245,7 +246,7 @@ def test_rhs_matches_compiled(law, amb_name, rigid):
     """reference_rhs (plain Python, complex) vs the compiled physics.rhs.rhs at random states.
 
     Reference: :func:`ambcontact.crosscheck.reference.reference_rhs`, written from
-    DESIGN.md. 40 states per input time, in and out of contact, near zero
+    docs/design.md#equations-of-motion. 40 states per input time, in and out of contact, near zero
     slip, with coils clipped at 0 and at i_max, under a ramped and a stepped
     synchronous AMB force and TDB base whirl. Agreement to rounding:
     ``rtol 1e-11`` and ``atol 1e-11 x`` the largest value of each component.

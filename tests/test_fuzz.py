@@ -69,10 +69,16 @@ def test_scenario_documents_parse_or_raise_our_error(doc):
 @settings(max_examples=500, deadline=None)
 @given(text=st.text(max_size=200))
 def test_arbitrary_text_parses_or_raises_our_error(text):
+    """A Scenario, or our error as one non-empty line (what the command line prints).
+
+    Any other exception propagates and fails the test.
+    """
     try:
-        from_toml(text)
-    except AmbContactError:
-        pass
+        sc = from_toml(text)
+    except AmbContactError as err:
+        assert str(err) and "\n" not in str(err)
+        return
+    assert isinstance(sc, Scenario)
 
 
 OPTIONS = ["--speed", "--unbalance", "--t-end", "--rtol", "--contact-stiffness", "--amb-force",

@@ -1,8 +1,9 @@
 """The compiled integrator: failure statuses, event location, breakpoints, order.
 
-References: the exact solution of a harmonic oscillator (order of
-accuracy); the penetration function itself (events); the same run in the
-other integration frame.
+References: the exact solution of a damped oscillator (order of
+accuracy); the penetration function itself (events); the same run split
+into calls at its breakpoints (breakpoints); the same run in the other
+integration frame (docs/design.md#integrator, #rotating-frame).
 """
 
 from __future__ import annotations
@@ -38,6 +39,15 @@ def test_non_finite_state_ends_with_status():
     assert out.t == 0.0
 
 
+def test_status_codes_are_the_integrators():
+    """Result.status reads the integrator's own codes: each maps to its own Status."""
+    codes = {I.ST_SUCCESS: Status.SUCCESS, I.ST_MAX_STEPS: Status.MAX_STEPS,
+             I.ST_STEP_UNDERFLOW: Status.STEP_SIZE_UNDERFLOW,
+             I.ST_NON_FINITE: Status.NON_FINITE_STATE}
+    assert {code: Status.from_code(code) for code in codes} == codes
+    assert set(codes.values()) == set(Status)
+
+
 def test_contact_events_are_located_on_the_boundary():
     """At every onset and loss time the penetration is zero to 1e-2 rtol c_r (plus rounding)."""
     case = presets.paper("fig4")
@@ -56,10 +66,47 @@ def test_contact_events_are_located_on_the_boundary():
         assert abs(penetration_of(t, y, p, packed.ip)) < 1e-2 * 1e-8 * c_r + 1e-15
 
 
+def _call(packed, case, t0, t_end, y0, h, in_contact, peak, t_out, breakpoints):
+    return I.integrate(t0, t_end, y0, h, in_contact, peak, packed.p.copy(), packed.ip,
+                       case.solver.rtol, packed.atol, packed.max_step, 10**7, np.array(t_out),
+                       breakpoints)
+
+
 def test_breakpoints_are_hit_exactly():
+    """Fig 5 (AMB force ramped in from 0.1 to 0.2 s), 0 to 0.25 s: in rub at 0.1 s, lost at 0.189 s.
+
+    Reference: the same run split into three calls that end on the
+    breakpoints, each handing its state, step proposal and contact state
+    to the next (a call always ends exactly on its ``t_end``). The single
+    call must step exactly onto 0.1 and 0.2 s and restart there as a new
+    call would, so its final state is the split run's bit for bit, and its
+    samples at the breakpoints are the calls' end states (asserted to
+    1e-15 of each state's natural size; measured bit for bit). Control:
+    without the breakpoints the single call steps across them and misses
+    both (measured 1.8e-7 of the natural size at 0.2 s).
+    """
     case = presets.paper("fig5")
     packed = pack(case)
     assert list(packed.breakpoints) == [0.1, 0.2]
+    size = packed.atol / case.solver.rtol  # natural size of each state
+    h0 = I.initial_step(0.0, packed.y0, packed.p.copy(), packed.ip, case.solver.rtol,
+                        packed.atol, packed.max_step)
+    ends = [0.1, 0.2, 0.25]
+    single = _call(packed, case, 0.0, 0.25, packed.y0, h0, False, 0.0, ends, packed.breakpoints)
+    calls, y, h, in_contact, peak, t0 = [], packed.y0, h0, False, 0.0, 0.0
+    for t_end in ends:
+        seg = _call(packed, case, t0, t_end, y, h, in_contact, peak, [t_end], packed.breakpoints)
+        assert seg.status == I.ST_SUCCESS and seg.t == t_end
+        calls.append(seg)
+        y, h, in_contact, peak, t0 = seg.y, seg.h, seg.in_contact, seg.peak, t_end
+    assert single.status == I.ST_SUCCESS and single.ev_time[-1] > 0.1  # the ramp ends the rub
+    assert np.array_equal(single.y, calls[-1].y)
+    assert single.n_steps == sum(c.n_steps for c in calls)
+    for row, seg in zip(single.y_out[:2], calls[:2], strict=True):
+        assert np.max(np.abs(row - seg.y) / size) <= 1e-15
+    blind = _call(packed, case, 0.0, 0.25, packed.y0, h0, False, 0.0, ends, np.array([]))
+    assert not np.array_equal(blind.y, calls[-1].y)
+    assert np.max(np.abs(blind.y_out[1] - calls[1].y) / size) > 1e-12
 
 
 def test_segmented_run_matches_single_run():
@@ -75,27 +122,42 @@ def test_segmented_run_matches_single_run():
 
 
 def test_eighth_order_convergence_on_free_decay():
-    """Global error on a contact-free free decay falls with rtol (tolerance proportionality).
+    """The observed order: global error against steps on a contact-free free decay is N^-8.
 
-    Above rtol ~ 1e-8 the step is held by the maximum step (1/8 revolution)
-    and the error no longer depends on rtol, so the check starts there.
+    Reference: the closed form of the damped oscillator (linear AMB, paper
+    Eq. 2, no unbalance, released at rest 0.1 mm off centre, far inside
+    the clearance), ``x0 e^{-xi wn t} (cos wd t + xi wn / wd sin wd t)``.
+    The error is the largest over the output samples of 0.05 s (five
+    periods of the AMB mode, default rotating frame). Five tolerances from
+    1e-8 to 1e-12 set the step count N (86 steps at 1e-8, more than the 64
+    the maximum step allows, so the error control sets them all); the
+    least-squares slope of log(error) against log(N) is DOP853's order, 8
+    (measured 7.99 from 86 to 270 steps, errors 1.8e-7 to 1.9e-11 x0),
+    asserted within 0.5. The error is also proportional to rtol (slope
+    measured 0.99, asserted within 0.1).
     """
     from ambcontact import InitialState, LinearAMB, Rotor, Scenario, Solver, System
 
-    errs = []
-    wn, xi = 638.0, 0.086
+    wn, xi, x0 = 638.0, 0.086, 1e-4
     wd = wn * np.sqrt(1 - xi**2)
-    for rtol in (1e-8, 1e-10, 1e-12):
+    rtols = np.array([1e-8, 1e-9, 1e-10, 1e-11, 1e-12])
+    steps, errs = [], []
+    for rtol in rtols:
         case = Scenario(system=System(rotor=Rotor(unbalance_force=0.0), amb=LinearAMB()),
-                        initial=InitialState(rotor_position=(1e-4, 0.0)),
-                        solver=Solver(t_end=0.02, rtol=rtol))
+                        initial=InitialState(rotor_position=(x0, 0.0)),
+                        solver=Solver(t_end=0.05, rtol=rtol))
         r = simulate(case)
-        t = r.t_final
-        exact = 1e-4 * np.exp(-xi * wn * t) * (np.cos(wd * t) + xi * wn / wd * np.sin(wd * t))
-        errs.append(abs(r.final_state[0] - exact))
-    assert errs[0] > errs[1] > errs[2]
-    assert all(e < 50 * rtol * 0.4e-3 for e, rtol in zip(errs, (1e-8, 1e-10, 1e-12),
-                                                          strict=True))
+        assert r.status is Status.SUCCESS and not r.episodes
+        t = r.t
+        exact = x0 * np.exp(-xi * wn * t) * (np.cos(wd * t) + xi * wn / wd * np.sin(wd * t))
+        steps.append(r.stats.steps)
+        errs.append(np.max(np.abs(r.rotor_position - exact)))
+    assert np.all(np.diff(steps) > 0)
+    order = -np.polyfit(np.log(steps), np.log(errs), 1)[0]
+    assert 7.5 < order < 8.5
+    proportionality = np.polyfit(np.log(rtols), np.log(errs), 1)[0]
+    assert 0.9 < proportionality < 1.1
+    assert errs[-1] > 1e3 * np.finfo(float).eps * x0  # the fit is not on the rounding floor
 
 
 # --- the integration frame ----------------------------------------------------------
@@ -108,7 +170,7 @@ def _fig1(frame: str, **solver):
 
 
 def test_rotating_and_fixed_frames_give_the_same_rub():
-    """Fig 4 kick into persistent rub: both frames, to the tolerance (0.5 s, 10 episodes).
+    """Fig 1 (linear AMB) kick into persistent rub: both frames agree (0.5 s, 10 episodes).
 
     The settled rub is attracting, so the final rotating-frame position
     agrees far below ``rtol c_r``; the episodes agree in number and, to
@@ -152,7 +214,7 @@ def test_both_frames_converge_to_one_answer():
 
 
 def test_rotating_frame_samples_are_accurate_between_step_ends():
-    """Every sample of the rotor and the TDB, 0.1 s of Fig 4: within 20 rtol c_r of a converged run.
+    """Every sample of the rotor and the TDB, 0.1 s of Fig 1: within 20 rtol c_r of a converged run.
 
     Reference: the fixed frame at rtol 1e-12. Measured 3.5e-8 c_r (3.5
     rtol); the dense output of the long rotating-frame steps gave 1.8e-6.

@@ -4,7 +4,7 @@ It knows its machine (:class:`MachineModel`: mass, clearance, TDB and
 contact stiffness, friction coefficient, all nominal) and measures the
 synchronous displacement ``W`` and AMB force ``F`` of the last revolutions
 in the key frame. In a steady rub the rotor sits outside the clearance by
-the deflection of the contact and the TDB mount, so the normal force is
+the deflection of the contact and the TDB mount, so the normal force is::
 
     f_n = k_eff (|W - B| - c_r),   1/k_eff = 1/k_B + 1/k_c,
 
@@ -74,4 +74,8 @@ def best_phases_deg(model: MachineModel, u: complex) -> tuple[float, float]:
 
 
 def _wrap(deg: float) -> float:
+    # [-180, 180), not the reporting convention (-180, 180] of theory.rub.wrap_deg:
+    # the two differ only at exactly 180, but the commanded phase is recorded
+    # (timeline phase_deg, log) and sin(radians(-180)) = -sin(radians(180)) != 0,
+    # so a switch would change supervised runs that hit it.
     return (deg + 180.0) % 360.0 - 180.0

@@ -1,8 +1,8 @@
 """Independent plain-Python right-hand side of the model, for checking and benchmarking.
 
 The compiled engine (:mod:`ambcontact.physics`, :mod:`ambcontact.engine.integrator`)
-is checked against this module, which writes the equations of motion of
-``DESIGN.md`` ("The model") again from scratch, in the paper's complex
+is checked against this module, which writes the equations of motion
+(``docs/design.md#equations-of-motion``) again from scratch, in the paper's complex
 notation ``z = x + i y``, and integrates them with :func:`scipy.integrate.solve_ivp`.
 It deliberately does not import :mod:`ambcontact.physics`: a slip in a
 compiled kernel then shows up as a disagreement instead of being copied.

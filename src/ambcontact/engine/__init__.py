@@ -14,7 +14,7 @@ packing
     Scenario -> the flat arrays of the compiled core.
 integrator
     Compiled DOP853 with contact events, breakpoints and the rotating frame.
-segments
+runs
     A run integrated in segments, and its typed run state.
 simulate
     The driver: scenario in, :class:`~ambcontact.engine.result.Result` out.

@@ -1,6 +1,6 @@
 """Numbers a user reads off a result: steady-state statistics and the JSON summary.
 
-Conventions (see DESIGN): the rotating frame is ``w = z exp(-i(Omega t +
+Conventions (``docs/design.md#conventions``): the rotating frame is ``w = z exp(-i(Omega t +
 phi_u))``; angles are ``arg(w)`` in degrees in (-180, 180]; phases of
 control inputs are measured from the unbalance force.
 """

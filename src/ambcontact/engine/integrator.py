@@ -26,9 +26,11 @@ Beyond a textbook integrator it
   constant, and the step is no longer held small by the stiff contact
   mode of the TDB acting on a solution that turns at ``Omega`` (explicit
   Runge-Kutta stages have stage order 1, so their error there scales with
-  powers of ``h lambda`` times ``h^2 Omega^2``). Measured on the Fig 4
-  rub: 7x fewer steps once the rub has settled, at equal accuracy.
-  Inputs and outputs of :func:`integrate` stay in the fixed frame;
+  powers of ``h lambda`` times ``h^2 Omega^2``). Measured on the Fig 1
+  kick into rub (linear AMB, 0.5 s): 7,599 steps against 46,640 in the
+  fixed frame, 6.1x fewer, at equal accuracy (see
+  ``docs/design.md#rotating-frame``). Inputs and outputs of
+  :func:`integrate` stay in the fixed frame;
 * samples the output by the 7th-order dense output where the step
   resolves the fastest active mode, and by a Runge-Kutta step to the
   sample where it does not (:func:`_sample_by_steps`).

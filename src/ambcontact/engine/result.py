@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .integrator import ST_MAX_STEPS, ST_NON_FINITE, ST_STEP_UNDERFLOW, ST_SUCCESS
 from .model import Scenario
 
 
@@ -35,8 +36,9 @@ class Status(enum.Enum):
         return self is Status.SUCCESS
 
 
-_CODES = {0: Status.SUCCESS, 1: Status.MAX_STEPS, 2: Status.STEP_SIZE_UNDERFLOW,
-          3: Status.NON_FINITE_STATE}
+# the codes are the integrator's (one definition, docs/design.md#failure-statuses)
+_CODES = {ST_SUCCESS: Status.SUCCESS, ST_MAX_STEPS: Status.MAX_STEPS,
+          ST_STEP_UNDERFLOW: Status.STEP_SIZE_UNDERFLOW, ST_NON_FINITE: Status.NON_FINITE_STATE}
 
 
 @dataclass(frozen=True)

@@ -8,10 +8,20 @@ State vector (fixed frame, SI): rotor ``x, y, vx, vy`` always first; then,
 at offsets stored in ``ip``, the TDB ``xB, yB, vxB, vyB`` (absent for a
 rigid TDB), the PID integral states ``int x, int y`` and the derivative
 filter states (nonlinear AMB only). Every block is a run of ``(x, y)``
-pairs at even offsets: the integrator's rotating frame rotates the state
-pair by pair. A model with more stations adds its
-own blocks and offsets; the integrator sees only a vector of length
-``ip[IP_N_STATES]``.
+pairs at even offsets: the integrator's rotating frame turns *every* pair
+of the state by ``Omega t``, so each state must be one coordinate of a
+planar pair.
+
+The integrator (:mod:`ambcontact.engine.integrator`) is not model-agnostic
+yet. Besides the state vector it reads ``p[P_SPEED]`` (the frame's turn
+and the stages' ``cos, sin(Omega t)``), ``ip[IP_FRAME]`` and
+``p[P_CLEARANCE]`` (the event tolerance), writes ``p[P_SEGMENT_START]``
+at every restart, and locates the events of the one rotor/TDB
+penetration that :func:`ambcontact.physics.rhs.evaluate` returns
+(``D_PENETRATION``, with ``D_NORMAL_FORCE`` for the episode peaks). A
+model with more stations needs its own blocks and offsets here and an
+integrator that locates each station's contact
+(``docs/design.md#state-layout``, ``#integrator``).
 """
 
 # --- float parameters p[...] ---

@@ -1,10 +1,11 @@
 """The assembled right-hand side of the rotor/AMB/TDB equations of motion.
 
 :func:`evaluate` is the single place where every force is computed, so
-that the equations of motion (:func:`rhs`) and the diagnostics written to
-results (:func:`forces`, :func:`diagnostics`) can never disagree. It reads
-the arrays once and works on plain floats: numba then keeps the whole
-evaluation in registers, with no reference counting of array views.
+that the equations of motion (:func:`rhs`; the integrator calls
+:func:`evaluate` itself) and the diagnostics written to results
+(:func:`diagnostics`) can never disagree. It reads the arrays once and
+works on plain floats: numba then keeps the whole evaluation in
+registers, with no reference counting of array views.
 """
 
 import math
@@ -167,12 +168,6 @@ def spin_phasor(c0, s0, dx):
         sd = dx * (1.0 + x2 * (_S3 + x2 * (_S5 + x2 * (_S7 + x2 * (_S9 + x2 * (_S11 + x2 * (
             _S13 + x2 * _S15)))))))
     return c0 * cd - s0 * sd, s0 * cd + c0 * sd
-
-
-@njit(inline="always", **_JIT)
-def rhs_at(t, c, s, y, p, ip, dydt):
-    """:func:`rhs` with ``c, s = cos, sin(Omega t)`` given."""
-    return evaluate(t, c, s, y, p, ip, dydt)[0]
 
 
 @njit(inline="always", **_JIT)

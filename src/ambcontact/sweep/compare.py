@@ -1,6 +1,6 @@
 """Study results against the closed forms: outcome classes, theory maps on the same axes.
 
-Computing only; the figures are in :mod:`ambcontact.sweep.plots`.
+Computing only; the figures are in :mod:`ambcontact.report.sweep_figures`.
 
 Outcome classes of a recovery map (:data:`RECOVERY_CLASSES`) and of the
 bi-stability study (:data:`BISTABILITY_CLASSES`) are small integer codes

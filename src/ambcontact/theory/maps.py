@@ -1,7 +1,7 @@
 """Closed-form maps: where a machine is contact-free, bi-stable or rubbing; recovery regions.
 
 The maps are labelled :class:`xarray.Dataset` objects (computing only; the
-figures are in :mod:`ambcontact.report.figures`).
+figures are in :mod:`ambcontact.report.theory_maps`).
 """
 
 from __future__ import annotations

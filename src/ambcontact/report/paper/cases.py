@@ -1,6 +1,7 @@
 """The paper job's computation: every case of the paper, the phase scan, the stiffness study.
 
-Nothing here draws; :mod:`.figures` draws from what :func:`compute` returns.
+Nothing here draws; :mod:`~ambcontact.report.paper.figures` draws from what
+:func:`compute` returns.
 """
 
 from __future__ import annotations
