@@ -1,4 +1,4 @@
-"""Time the Fig 4 contact run: compiled engine vs solve_ivp (DOP853, LSODA) on the reference RHS.
+"""Time the Fig 1 contact run: compiled engine vs solve_ivp (DOP853, LSODA) on the reference RHS.
 
 The case is ``presets.paper("fig1")``: linearised AMB, linear contact,
 0.3 m/s kick along +x into persistent forward rub, 0.5 s, rtol 1e-8 (the
