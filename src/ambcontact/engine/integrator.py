@@ -64,9 +64,11 @@ _JIT = {"cache": True, "error_model": "numpy"}
 # The stepping core allocates nothing, so it is compiled without numba's
 # reference counting: with it, every array passed between the inlined
 # kernels costs atomic increments in the innermost loop (measured: 3x).
-# The right-hand side is inlined into the step functions (one copy per
-# call site); the step functions themselves stay separate calls, which
-# keeps the first compilation short.
+# The model is compiled once, in _frame_evaluate, which every stage calls
+# (not inlined by numba): inlining it at each of the 28 call sites took
+# 51 s of the first compilation against 13 s now, for a run time within
+# 2 % (interleaved runs of Figs 1 and 4). The step functions are separate
+# calls too, for the same reason.
 _CORE = {**_JIT, "_nrt": False}
 
 SAFETY = 0.9
@@ -117,7 +119,7 @@ def _to_frame(t, y, p, ip):
         _rotate_pairs(y, math.cos(angle), -math.sin(angle))
 
 
-@njit(inline="always", **_JIT)
+@njit(**_CORE)
 def _frame_evaluate(t, c, s, y, p, ip, dydt, yfix):
     """Derivative of a state in the integrator's frame; returns ``(penetration, normal force)``.
 

@@ -170,11 +170,26 @@ def spin_phasor(c0, s0, dx):
     return c0 * cd - s0 * sd, s0 * cd + c0 * sd
 
 
-@njit(inline="always", **_JIT)
+@njit(**_JIT)
+def evaluate_into(t, y, p, ip, dydt, out):
+    """:func:`evaluate` at ``t`` in the fixed frame, its quantities written into ``out``.
+
+    ``out`` has ``N_DIAGNOSTICS`` slots (columns ``layout.D_*``). This
+    is the one compiled copy of the model outside the integrator's hot
+    loop (:func:`rhs`, :func:`diagnostics`): every inlined copy of
+    :func:`evaluate` costs compile time. Returns the penetration (m).
+    """
+    angle = p[L.P_SPEED] * t
+    v = evaluate(t, math.cos(angle), math.sin(angle), y, p, ip, dydt)
+    for k in range(len(v)):
+        out[k] = v[k]
+    return v[0]
+
+
+@njit(**_JIT)
 def rhs(t, y, p, ip, dydt):
     """Write ``dy/dt`` of the rotor/AMB/TDB system into ``dydt``; return the penetration (m)."""
-    angle = p[L.P_SPEED] * t
-    return evaluate(t, math.cos(angle), math.sin(angle), y, p, ip, dydt)[0]
+    return evaluate_into(t, y, p, ip, dydt, np.empty(L.N_DIAGNOSTICS))
 
 
 @njit(inline="always", **_JIT)
@@ -207,8 +222,5 @@ def diagnostics(t, y, p, ip):
     dydt = np.empty(y.shape[1])
     for j in range(t.size):
         q[L.P_SEGMENT_START] = t[j]
-        angle = p[L.P_SPEED] * t[j]
-        v = evaluate(t[j], math.cos(angle), math.sin(angle), y[j], q, ip, dydt)
-        for c in range(len(v)):
-            out[j, c] = v[c]
+        evaluate_into(t[j], y[j], q, ip, dydt, out[j])
     return out
