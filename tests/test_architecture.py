@@ -18,7 +18,8 @@ PACKAGE = Path(__file__).resolve().parents[1] / "src" / "ambcontact"
 ALLOWED = {
     "errors": set(),
     "_version": set(),
-    "physics": set(),
+    "_numba_cache": set(),
+    "physics": {"_numba_cache"},
     "engine": {"physics", "errors"},
     "presets": {"engine", "errors"},
     "theory": {"engine", "errors"},

@@ -1,0 +1,72 @@
+"""numba's on-disk cache follows every kernel source, not only the file of each function.
+
+The failure this guards against: after an edit of ``physics/friction.py``
+the integrator's cached machine code (keyed by ``engine/integrator.py``
+alone) was loaded, and the new friction law silently ignored.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from ambcontact import _numba_cache
+from ambcontact.engine import integrator
+from ambcontact.physics import friction
+
+PACKAGE = Path(_numba_cache.__file__).resolve().parent
+
+
+def test_every_module_that_uses_numba_is_a_kernel_file():
+    users = {p.resolve() for p in PACKAGE.rglob("*.py")
+             if "from numba" in p.read_text() or "import numba" in p.read_text()}
+    users.discard(Path(_numba_cache.__file__).resolve())
+    assert users <= set(_numba_cache.KERNEL_FILES)
+
+
+def test_kernels_use_the_stamping_locator():
+    for dispatcher in (friction.friction_force, integrator._march):
+        locator = dispatcher._cache._impl._locator
+        assert getattr(locator, "ambcontact_kernel_locator", False), type(locator).__name__
+        assert locator.get_source_stamp()[1] == _numba_cache.kernel_sources_hash()
+
+
+_RUB = """
+from ambcontact import presets, simulate
+r = simulate(presets.paper("fig1").with_solver(t_end=0.3))
+print(r.normal_force[-64:].mean())
+"""
+
+
+def _rub_force(src: Path) -> float:
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
+    env["PYTHONPATH"] = str(src)
+    done = subprocess.run([sys.executable, "-c", _RUB], capture_output=True, text=True,
+                          env=env, cwd=src, timeout=600)
+    assert done.returncode == 0, done.stderr[-2000:]
+    return float(done.stdout.split()[-1])
+
+
+@pytest.mark.slow
+def test_an_edited_kernel_is_recompiled(tmp_path):
+    """Double the friction force in a copy of the package: the next run must see it.
+
+    Reference: the same case before the edit, in the same copy (with its
+    cache filled by that run). Doubling mu moves the Fig 1 rub by about 4 %.
+    """
+    copy = tmp_path / "src"
+    shutil.copytree(PACKAGE, copy / "ambcontact",
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    before = _rub_force(copy)
+    law = copy / "ambcontact" / "physics" / "friction.py"
+    text = law.read_text()
+    old = "return -mu * normal * slip"
+    assert old in text
+    law.write_text(text.replace(old, "return -2.0 * mu * normal * slip"))
+    after = _rub_force(copy)
+    assert abs(after - before) > 0.01 * abs(before)
