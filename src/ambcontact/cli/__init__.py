@@ -10,6 +10,8 @@ sweep
     ``ambcontact sweep``.
 supervise
     ``ambcontact supervise``.
+modes
+    ``ambcontact modes``.
 """
 
 from .commands import main

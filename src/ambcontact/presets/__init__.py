@@ -1,7 +1,9 @@
-"""Shipped parameter sets. The paper's data set first (:mod:`.paper`)."""
+"""Shipped parameter sets: the paper's data set (:mod:`.paper`) and whole machines
+(:mod:`.machines`)."""
 
+from .machines import MACHINES, machine
 from .paper import PAPER_CASES, paper
 
 PRESETS = {"paper": paper}
 
-__all__ = ["PAPER_CASES", "PRESETS", "paper"]
+__all__ = ["MACHINES", "PAPER_CASES", "PRESETS", "machine", "paper"]

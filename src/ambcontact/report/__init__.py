@@ -16,6 +16,8 @@ control_figures
     The supervisor's timeline and the campaign's success rates.
 html
     Self-contained HTML reports.
+campbell
+    The Campbell diagram of a machine.
 paper
     ``ambcontact paper``: every case of the paper (computed, drawn, written apart).
 """

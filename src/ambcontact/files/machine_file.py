@@ -1,0 +1,147 @@
+"""Machine files: a whole machine (rotor, AMB, TDB and unbalance stations) as commented TOML.
+
+Tables: ``[machine]`` (name, running speed, speed range), ``[rotor]`` with
+``kind = "rigid-body"`` or ``"disk"``, and arrays of tables ``[[amb]]``,
+``[[tdb]]`` and ``[[unbalance]]``, one per station. SI units, angles in
+degrees, axial positions from the rotor's left end. Every key is written
+with its meaning and unit; a wrong key is named by its path
+(``amb[1].positon``) with the closest known key.
+
+>>> from ambcontact.presets import machine
+>>> text = machine_to_toml(machine("rigid-body"))
+>>> '[[amb]]' in text and 'kind = "rigid-body"' in text
+True
+>>> machine_from_toml(text) == machine("rigid-body")
+True
+"""
+
+from __future__ import annotations
+
+import os
+import tomllib
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from .._version import __version__
+from ..errors import MISSING, AmbContactError, ParameterError
+from ..machine import AMBStation, Machine, RigidBodyRotor, RigidDiskRotor, TDBStation, Unbalance
+from .tables import build, commented_table, field_comments, to_table, unknown_key
+
+ROTOR_KINDS: dict[str, type] = {"rigid-body": RigidBodyRotor, "disk": RigidDiskRotor}
+STATIONS: dict[str, type] = {"amb": AMBStation, "tdb": TDBStation, "unbalance": Unbalance}
+_MACHINE_KEYS = ("name", "speed", "max_speed")
+
+HEADER = """\
+# ambcontact machine (version {version})
+# SI units; angles in degrees. Axial positions are measured from the rotor's left
+# end along the spin axis; the spin is positive about +z, from x towards y.
+"""
+
+
+class MachineFileError(AmbContactError):
+    """A machine file cannot be read (missing, not UTF-8, not TOML)."""
+
+
+def machine_to_dict(m: Machine) -> dict[str, Any]:
+    """The machine as plain tables (the inverse of :func:`machine_from_dict`)."""
+    out: dict[str, Any] = {"machine": {k: getattr(m, k) for k in _MACHINE_KEYS},
+                           "rotor": {"kind": m.rotor.kind, **to_table(m.rotor)}}
+    for key, attr in (("amb", "ambs"), ("tdb", "tdbs"), ("unbalance", "unbalances")):
+        out[key] = [to_table(s) for s in getattr(m, attr)]
+    return out
+
+
+def _rotor(table: Any):
+    if not isinstance(table, Mapping):
+        raise ParameterError("rotor", table, "a table with kind = \"rigid-body\" or \"disk\"")
+    if "kind" not in table:
+        raise ParameterError("rotor.kind", MISSING, 'write kind = "rigid-body" or kind = "disk" '
+                                                    "in [rotor]")
+    kind = table["kind"]
+    if not isinstance(kind, str) or kind not in ROTOR_KINDS:
+        raise ParameterError("rotor.kind", kind, "one of " + ", ".join(map(repr, ROTOR_KINDS)))
+    return build(ROTOR_KINDS[kind], "rotor", table, skip=("kind",))
+
+
+def _stations(key: str, items: Any) -> tuple:
+    if not isinstance(items, list):
+        raise ParameterError(key, items, f"an array of tables, written [[{key}]]")
+    return tuple(build(STATIONS[key], f"{key}[{k}]", t) for k, t in enumerate(items))
+
+
+def machine_from_dict(d: Mapping[str, Any]) -> Machine:
+    """The machine a dict of tables describes; missing keys take their defaults.
+
+    Examples
+    --------
+    >>> m = machine_from_dict({"rotor": {"kind": "disk", "mass": 4.25},
+    ...                        "amb": [{"name": "amb", "positon": 0.0}]})
+    Traceback (most recent call last):
+    ...
+    ambcontact.errors.ParameterError: amb[0].positon = 0.0: must be a known key of \
+[amb[0]]; did you mean 'position'? ...
+    """
+    if not isinstance(d, Mapping):
+        raise ParameterError("machine file", d, "a document of tables")
+    known = ["machine", "rotor", *STATIONS]
+    for key in d:
+        if key not in known:
+            raise unknown_key(str(key), d[key], str(key), known, "a machine file", what="table")
+    head = d.get("machine", {})
+    if not isinstance(head, Mapping):
+        raise ParameterError("machine", head, "a table of " + ", ".join(_MACHINE_KEYS))
+    for key in head:
+        if key not in _MACHINE_KEYS:
+            raise unknown_key(f"machine.{key}", head[key], str(key), list(_MACHINE_KEYS),
+                              "[machine]")
+    rotor = _rotor(d.get("rotor", {"kind": "rigid-body"}))
+    stations = {f"{k}s" if k != "unbalance" else "unbalances": _stations(k, d.get(k, []))
+                for k in STATIONS}
+    return Machine(rotor=rotor, **stations, **head)
+
+
+def machine_to_toml(m: Machine) -> str:
+    """The machine as a commented TOML document."""
+    tables = machine_to_dict(m)
+    notes = {"name": "machine name", "speed": "running speed Omega (rad/s)",
+             "max_speed": "top of the speed range (rad/s), for Campbell diagrams"}
+    lines = [HEADER.format(version=__version__)]
+    lines += commented_table("[machine]", tables["machine"], notes)
+    rotor_notes = {"kind": '"rigid-body": translation and tilts with gyroscopics; '
+                           '"disk": lateral motion only', **field_comments(m.rotor)}
+    lines += commented_table("[rotor]", tables["rotor"], rotor_notes)
+    for key, attr in (("amb", "ambs"), ("tdb", "tdbs"), ("unbalance", "unbalances")):
+        for station, table in zip(getattr(m, attr), tables[key], strict=True):
+            lines += commented_table(f"[[{key}]]", table, field_comments(station))
+    return "\n".join(lines)
+
+
+def machine_from_toml(text: str, source: str = "machine") -> Machine:
+    """Parse a TOML machine (errors name the key's path)."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise MachineFileError(f"{source}: not valid TOML: {err}") from None
+    except RecursionError:
+        raise MachineFileError(f"{source}: arrays or tables nested too deeply") from None
+    except ValueError as err:
+        raise MachineFileError(f"{source}: a value TOML cannot read: {err}") from None
+    return machine_from_dict(data)
+
+
+def is_machine_document(data: Mapping[str, Any]) -> bool:
+    """Whether parsed TOML describes a machine (it has ``[machine]`` or station arrays)."""
+    return "machine" in data or any(isinstance(data.get(k), list) for k in STATIONS)
+
+
+def load_machine(path: str | os.PathLike) -> Machine:
+    """Read a machine file."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise MachineFileError(f"{p}: no such machine file") from None
+    except (OSError, UnicodeDecodeError) as err:
+        raise MachineFileError(f"{p}: cannot be read: {err}") from None
+    return machine_from_toml(text, str(p))

@@ -1,0 +1,36 @@
+"""Whole machines: rotor models, AMB/TDB/unbalance stations, their linear system and modes.
+
+A :class:`~ambcontact.machine.machine.Machine` is a rotor (a rigid disk, or a
+rigid body that translates and tilts, with gyroscopic coupling) with any
+number of AMB, TDB and unbalance stations at axial positions. Its linear
+system at a spin speed (:mod:`.linear`) gives the closed-loop modes, the
+Campbell diagram and the levitation check (:mod:`.modes`). Conventions:
+``docs/design.md#whole-machines``.
+
+>>> from ambcontact.presets import machine
+>>> m = machine("rigid-body")
+>>> found = modes(m)
+>>> [round(f) for f in found.natural_frequencies_rad_s], found.whirl[:2]
+([301, 301, 363, 405], ('forward', 'backward'))
+"""
+
+from .linear import LinearSystem, linear_system
+from .machine import Machine
+from .modes import Modes, campbell, check_levitation, modes
+from .rotors import RigidBodyRotor, RigidDiskRotor
+from .stations import AMBStation, TDBStation, Unbalance
+
+__all__ = [
+    "AMBStation",
+    "LinearSystem",
+    "Machine",
+    "Modes",
+    "RigidBodyRotor",
+    "RigidDiskRotor",
+    "TDBStation",
+    "Unbalance",
+    "campbell",
+    "check_levitation",
+    "linear_system",
+    "modes",
+]

@@ -1,0 +1,110 @@
+"""The machine's linear system at a spin speed: ``x' = A x`` with rotor and controller states.
+
+States, in order: the rotor's coordinates ``q``, their rates ``q'``, then
+for each AMB and axis (x before y) the PID's integral of the sensed
+displacement (where the integral gain is not 0) and the derivative
+filter's state (where its time constant is not 0). The rotor obeys
+
+    M q'' + Omega G q' = sum_a B_a^T f_a,
+    f_a = k_s B_a q + k_i i_a,    i_a = -(k_p s_a + k_I w_a + k_D r_a),
+
+with ``s_a = B_s q`` at the sensor, ``w_a' = s_a``, and ``r_a = B_s q'``
+or, with the filter, ``r_a = (s_a - v_a) / tau``, ``v_a' = r_a``
+(``docs/design.md#whole-machines``). This is the linearisation of the
+engine's AMB at the centre, with the same PID and filter.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .machine import Machine
+
+
+@dataclass(frozen=True, eq=False)
+class LinearSystem:
+    """``x' = A x`` and the names of the states.
+
+    Attributes
+    ----------
+    matrix : ndarray
+        The state matrix ``A``.
+    states : tuple of str
+        Name of each state (``"q:x"``, ``"dq:theta_y"``, ``"nde:int_x"`` ...).
+    n_coordinates : int
+        Number of rotor coordinates ``q`` (the first states).
+    """
+
+    matrix: np.ndarray
+    states: tuple[str, ...]
+    n_coordinates: int
+
+
+def _controller_states(machine: Machine) -> list[tuple[str, int, str]]:
+    """``(name, AMB index, kind)`` of each controller state, kind ``"int"`` or ``"filter"``."""
+    out = []
+    for k, amb in enumerate(machine.ambs):
+        for axis in ("x", "y"):
+            if amb.integral_gain != 0.0:
+                out.append((f"{amb.name}:int_{axis}", k, "int"))
+            if amb.derivative_filter_time > 0.0:
+                out.append((f"{amb.name}:filter_{axis}", k, "filter"))
+    return out
+
+
+def linear_system(machine: Machine, speed: float | None = None, *,
+                  with_ambs: bool = True) -> LinearSystem:
+    """The closed-loop linear system at ``speed`` (default: the machine's running speed).
+
+    ``with_ambs=False`` leaves the bearings out: the free-free rotor.
+
+    Examples
+    --------
+    >>> from ambcontact.machine import AMBStation, Machine, RigidDiskRotor
+    >>> disk = Machine(rotor=RigidDiskRotor(mass=2.0),
+    ...                ambs=(AMBStation.equivalent("amb", 0.0, stiffness=8.0, damping=0.0),))
+    >>> (linear_system(disk).matrix[2:, :2] + 0.0).tolist()      # -K/m
+    [[-4.0, 0.0], [0.0, -4.0]]
+    """
+    rotor = machine.rotor
+    omega = machine.speed if speed is None else float(speed)
+    n = len(rotor.dofs)
+    ambs = machine.ambs if with_ambs else ()
+    ctrl = _controller_states(machine) if with_ambs else []
+    size = 2 * n + len(ctrl)
+    a = np.zeros((size, size))
+    a[:n, n:2 * n] = np.eye(n)
+    # generalised forces per unit of each state: F = Kq q + Cq q' + Kc x_c
+    force = np.zeros((n, size))
+    force[:, n:2 * n] -= omega * rotor.gyroscopic_matrix()
+    index = {(k, kind, axis): 2 * n + j
+             for j, (name, k, kind) in enumerate(ctrl) for axis in (name[-1],)}
+    for k, amb in enumerate(ambs):
+        b_act = rotor.displacement_map(amb.position)
+        b_sen = rotor.displacement_map(amb.sensor_position)
+        ki = amb.force_current
+        # f_a = ks b_act q - ki (kp s + kI w + kD r), per axis row
+        per_state = np.zeros((2, size))
+        per_state[:, :n] += amb.force_displacement * b_act - ki * amb.proportional_gain * b_sen
+        tau = amb.derivative_filter_time
+        for row, axis in enumerate(("x", "y")):
+            if amb.integral_gain != 0.0:
+                j = index[(k, "int", axis)]
+                per_state[row, j] -= ki * amb.integral_gain
+                a[j, :n] = b_sen[row]                       # w' = s
+            if tau > 0.0:
+                j = index[(k, "filter", axis)]
+                # r = (s - v) / tau, v' = r
+                per_state[row, :n] -= ki * amb.derivative_gain / tau * b_sen[row]
+                per_state[row, j] += ki * amb.derivative_gain / tau
+                a[j, :n] = b_sen[row] / tau
+                a[j, j] = -1.0 / tau
+            else:
+                per_state[row, n:2 * n] -= ki * amb.derivative_gain * b_sen[row]
+        force += b_act.T @ per_state
+    a[n:2 * n, :] = np.linalg.solve(rotor.mass_matrix(), force)
+    states = (*(f"q:{d}" for d in rotor.dofs), *(f"dq:{d}" for d in rotor.dofs),
+              *(name for name, _, _ in ctrl))
+    return LinearSystem(matrix=a, states=states, n_coordinates=n)

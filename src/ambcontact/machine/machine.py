@@ -1,0 +1,68 @@
+"""A machine: a rotor with its AMB, TDB and unbalance stations, at a running speed."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from ..engine.validation import Validated, param, positive
+from ..errors import ParameterError
+from .rotors import RigidBodyRotor, RigidDiskRotor
+from .stations import AMBStation, TDBStation, Unbalance, station_name
+
+
+@dataclass(frozen=True)
+class Machine(Validated):
+    """Rotor, stations and running speed; every station checked against the rotor.
+
+    Examples
+    --------
+    >>> from ambcontact.machine import RigidBodyRotor, AMBStation
+    >>> Machine(rotor=RigidBodyRotor(), ambs=(AMBStation(name="a", position=0.7),))
+    Traceback (most recent call last):
+    ...
+    ambcontact.errors.ParameterError: amb[0].position = 0.7: must be within the rotor, [0, 0.6] m
+    """
+
+    section = "machine"
+    name: str = param("machine", station_name, "machine name")
+    rotor: RigidDiskRotor | RigidBodyRotor = field(default_factory=RigidBodyRotor)
+    ambs: tuple[AMBStation, ...] = ()
+    tdbs: tuple[TDBStation, ...] = ()
+    unbalances: tuple[Unbalance, ...] = ()
+    speed: float = param(1000.0, positive("rad/s"), "running speed Omega", "rad/s")
+    max_speed: float = param(1500.0, positive("rad/s"), "top of the speed range", "rad/s")
+
+    def _check_consistency(self) -> None:
+        object.__setattr__(self, "ambs", tuple(self.ambs))
+        object.__setattr__(self, "tdbs", tuple(self.tdbs))
+        object.__setattr__(self, "unbalances", tuple(self.unbalances))
+        for group, kind, items in (("amb", AMBStation, self.ambs), ("tdb", TDBStation, self.tdbs),
+                                   ("unbalance", Unbalance, self.unbalances)):
+            for k, item in enumerate(items):
+                if not isinstance(item, kind):
+                    raise ParameterError(f"{group}[{k}]", item, f"an {kind.__name__}")
+                self.rotor.check_position(f"{group}[{k}].position", item.position)
+        for k, amb in enumerate(self.ambs):
+            self.rotor.check_position(f"amb[{k}].sensor_offset", amb.sensor_position)
+        names = [s.name for s in (*self.ambs, *self.tdbs)]
+        for name in names:
+            if names.count(name) > 1:
+                raise ParameterError("station names", name, "unique across AMBs and TDBs")
+        if self.ambs:
+            gap = min(a.air_gap for a in self.ambs)
+            for k, tdb in enumerate(self.tdbs):
+                if tdb.clearance >= gap:
+                    raise ParameterError(f"tdb[{k}].clearance", tdb.clearance,
+                                         f"below the smallest AMB air gap, {gap} m (the rotor "
+                                         "must land on the TDB before it touches a magnet)")
+        if self.max_speed < self.speed:
+            raise ParameterError("machine.max_speed", self.max_speed,
+                                 f"at least the running speed, {self.speed} rad/s")
+
+    def station_positions(self) -> list[float]:
+        """Axial positions of every station and sensor, and of the rotor's ends (m)."""
+        points = {0.0, self.rotor.length}
+        for amb in self.ambs:
+            points |= {amb.position, amb.sensor_position}
+        points |= {s.position for s in (*self.tdbs, *self.unbalances)}
+        return sorted(points)

@@ -1,0 +1,92 @@
+"""Shipped whole machines (``ambcontact preset --list``).
+
+``rigid-body``: a two-plane machine with realistic values, chosen here
+(no single published rig):
+
+- rotor: a solid steel cylinder, 0.1 m across and 0.6 m long (density
+  7850 kg/m^3): 37.0 kg, transverse inertia ``m (3 r^2 + L^2) / 12`` =
+  1.133 kg m^2 about its centre, polar ``m r^2 / 2`` = 0.0462 kg m^2;
+- AMBs 0.2 m either side of the centre (``nde`` at 0.1 m, ``de`` at
+  0.5 m), sensors 30 mm outboard of them; air gap 0.5 mm, force-current
+  factor 200 N/A and negative stiffness 1e6 N/m (a bias of 2.5 A:
+  ``k_s / k_i = i_0 / g_0``), control current limit 2.5 A (500 N a axis,
+  against a 181 N share of the weight);
+- PID per bearing placed, on half the rotor's mass, at the poles of
+  ``(s^2 + 2 xi wn s + wn^2)(s + p)`` with ``wn`` = 300 rad/s, ``xi`` = 0.15,
+  ``p`` = 0.05 ``wn`` (as :meth:`ambcontact.engine.model.NonlinearAMB.gains`
+  does for the disk), derivative filter 50 us;
+- TDBs 60 mm outboard of the AMBs (0.04 and 0.56 m), clearance 0.25 mm
+  (half the air gap), ring 0.4 kg on a 5e7 N/m, 2e3 N s/m mount, contact
+  1e9 N/m, friction 0.1;
+- unbalance of balance grade G 2.5 at the running speed (ISO 21940-11:
+  ``e = 2.5 mm/s / Omega``), split between two planes 0.15 m from the
+  centre at 0 and 90 deg (a dynamic unbalance);
+- running speed 1000 rad/s (9550 rpm), range up to 1500 rad/s.
+"""
+
+from __future__ import annotations
+
+import math
+
+from ..errors import ParameterError
+from ..machine import AMBStation, Machine, RigidBodyRotor, TDBStation, Unbalance
+
+STEEL_DENSITY = 7850.0  # kg/m^3
+
+
+def cylinder(diameter: float, length: float, density: float = STEEL_DENSITY) -> RigidBodyRotor:
+    """A solid cylinder as a rigid body, its centre of mass at mid-length.
+
+    >>> round(cylinder(0.1, 0.6).mass, 2)
+    36.99
+    """
+    r = diameter / 2.0
+    m = density * math.pi * r * r * length
+    return RigidBodyRotor(mass=m, transverse_inertia=m * (3 * r * r + length**2) / 12.0,
+                          polar_inertia=m * r * r / 2.0, length=length,
+                          centre_of_mass=length / 2.0)
+
+
+def placed_pid(mass: float, force_displacement: float, force_current: float, wn: float,
+               xi: float, pole_ratio: float) -> dict[str, float]:
+    """PID gains that place a bearing carrying ``mass`` at ``(s^2 + 2 xi wn s + wn^2)(s + p)``.
+
+    >>> g = placed_pid(18.5, 1e6, 200.0, 300.0, 0.15, 0.05)
+    >>> round(g["proportional_gain"])
+    13450
+    """
+    p = pole_ratio * wn
+    return {"proportional_gain": (mass * (wn**2 + 2 * xi * wn * p) + force_displacement)
+            / force_current,
+            "integral_gain": mass * wn**2 * p / force_current,
+            "derivative_gain": mass * (2 * xi * wn + p) / force_current}
+
+
+def rigid_body() -> Machine:
+    """The two-plane rigid-body machine (values in the module docstring)."""
+    rotor = cylinder(0.1, 0.6)
+    speed = 1000.0
+    magnet = {"air_gap": 0.5e-3, "force_displacement": 1.0e6, "force_current": 200.0,
+              "derivative_filter_time": 50e-6, "current_limit": 2.5}
+    gains = placed_pid(rotor.mass / 2.0, 1.0e6, 200.0, 300.0, 0.15, 0.05)
+    ambs = (AMBStation(name="nde", position=0.1, sensor_offset=-0.03, **magnet, **gains),
+            AMBStation(name="de", position=0.5, sensor_offset=0.03, **magnet, **gains))
+    ring = {"clearance": 0.25e-3, "ring_mass": 0.4, "mount_stiffness": 5e7,
+            "mount_damping": 2e3, "contact_stiffness": 1e9, "friction_coefficient": 0.1}
+    tdbs = (TDBStation(name="nde-tdb", position=0.04, **ring),
+            TDBStation(name="de-tdb", position=0.56, **ring))
+    u = rotor.mass * 2.5e-3 / speed / 2.0          # kg m a plane, G 2.5
+    unbalances = (Unbalance(position=0.15, magnitude=u, phase_deg=0.0),
+                  Unbalance(position=0.45, magnitude=u, phase_deg=90.0))
+    return Machine(name="rigid-body", rotor=rotor, ambs=ambs, tdbs=tdbs,
+                   unbalances=unbalances, speed=speed, max_speed=1500.0)
+
+
+MACHINES = {"rigid-body": rigid_body}
+
+
+def machine(name: str) -> Machine:
+    """A shipped machine by name (:data:`MACHINES`)."""
+    if name not in MACHINES:
+        raise ParameterError("machine", name, "one of " + ", ".join(sorted(MACHINES)))
+    return MACHINES[name]()

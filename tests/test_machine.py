@@ -1,0 +1,105 @@
+"""Whole machines: validation, machine files, Campbell data, the levitation check, ``modes``."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from ambcontact.cli import commands as cli
+from ambcontact.errors import ParameterError
+from ambcontact.files.machine_file import (
+    MachineFileError,
+    load_machine,
+    machine_from_dict,
+    machine_to_toml,
+)
+from ambcontact.machine import (
+    AMBStation,
+    Machine,
+    RigidBodyRotor,
+    TDBStation,
+    campbell,
+    check_levitation,
+    modes,
+)
+from ambcontact.presets import machine
+
+
+def test_stations_outside_the_rotor_are_refused():
+    with pytest.raises(ParameterError, match=r"tdb\[0\]\.position = 0.61"):
+        Machine(rotor=RigidBodyRotor(), tdbs=(TDBStation(position=0.61),))
+    with pytest.raises(ParameterError, match=r"amb\[0\]\.sensor_offset"):
+        Machine(rotor=RigidBodyRotor(), ambs=(AMBStation(position=0.55, sensor_offset=0.1),))
+
+
+def test_a_tdb_clearance_must_be_below_the_air_gap():
+    with pytest.raises(ParameterError, match="below the smallest AMB air gap"):
+        Machine(ambs=(AMBStation(air_gap=0.4e-3),), tdbs=(TDBStation(clearance=0.4e-3),))
+
+
+def test_station_names_are_unique():
+    with pytest.raises(ParameterError, match="unique"):
+        Machine(ambs=(AMBStation(name="a"), AMBStation(name="a", position=0.5)))
+
+
+def test_the_preset_levitates_and_round_trips_through_its_file(tmp_path):
+    m = machine("rigid-body")
+    assert check_levitation(m).stable
+    path = tmp_path / "m.toml"
+    path.write_text(machine_to_toml(m))
+    assert load_machine(path) == m
+
+
+def test_machine_file_errors_name_the_path():
+    with pytest.raises(ParameterError, match=r"amb\[1\]\.positon.*did you mean 'position'"):
+        machine_from_dict({"amb": [{"name": "a"}, {"name": "b", "positon": 0.2}]})
+    with pytest.raises(ParameterError, match=r"rotor.kind is missing"):
+        machine_from_dict({"rotor": {"mass": 3.0}})
+    with pytest.raises(ParameterError, match=r"amb\[0\]\.force_current = -1"):
+        machine_from_dict({"amb": [{"force_current": -1.0}]})
+    with pytest.raises(ParameterError, match="did you mean 'tdb'"):
+        machine_from_dict({"tbd": []})
+
+
+def test_unstable_gains_are_refused_with_the_reason():
+    weak = Machine(ambs=(AMBStation(name="a", position=0.1, proportional_gain=1000.0),
+                         AMBStation(name="b", position=0.5, proportional_gain=1000.0)))
+    assert not modes(weak).stable
+    with pytest.raises(ParameterError, match="k_i kp - k_s = -800000 N/m"):
+        check_levitation(weak)
+
+
+def test_campbell_follows_the_gyroscopic_split():
+    ds = campbell(machine("rigid-body"), [0.0, 500.0, 1500.0])
+    conical = ds.natural_frequency.isel(mode=[2, 3])
+    spread = (conical.isel(mode=1) - conical.isel(mode=0)).values
+    assert spread[0] == pytest.approx(0.0, abs=1e-6) and spread[1] < spread[2]
+    assert set(ds.whirl.sel(speed=1500.0).values.tolist()) == {1.0, -1.0}
+
+
+def test_modes_command_json(capsys):
+    assert cli.main(["modes", "--json", "--speed", "800"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["speed_rad_s"] == 800.0 and out["stable"] is True
+    f = out["natural_frequencies_rad_s"]
+    assert f == sorted(f) and len(f) == len(out["damping_ratios"]) == len(out["whirl"]) == 4
+
+
+def test_modes_command_file_free_free_and_campbell(tmp_path, capsys):
+    path = tmp_path / "machine.toml"
+    path.write_text(machine_to_toml(machine("rigid-body")))
+    png = tmp_path / "campbell.png"
+    assert cli.main(["modes", str(path), "--free-free", "--campbell", str(png)]) == 0
+    text = capsys.readouterr().out
+    assert "forward" in text and png.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_modes_command_bad_file_is_one_line(tmp_path, capsys):
+    path = tmp_path / "bad.toml"
+    path.write_text("[[amb]]\nposition = -1.0\n")
+    assert cli.main(["modes", str(path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "amb[0].position = -1.0" in err
+    with pytest.raises(MachineFileError):
+        load_machine(tmp_path / "missing.toml")
