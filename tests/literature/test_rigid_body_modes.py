@@ -99,3 +99,20 @@ def test_pid_disk_with_derivative_filter_against_its_characteristic_polynomial()
     assert found.eigenvalues == pytest.approx(np.repeat(complex_roots, 2), rel=1e-9)
     assert sorted(found.real_poles) == pytest.approx(
         sorted(np.repeat(roots[np.abs(roots.imag) < 1e-9].real, 2)), rel=1e-9)
+
+
+def test_magnet_geometry_gives_the_engines_linearisation():
+    """``k_m = mu_0 N^2 A cos(alpha) / 4`` (two gaps in series, iron neglected; Schweitzer and
+    Maslen 2009, ch. 4), then the engine's own linearisation of its 8-pole AMB."""
+    gap, area, turns, bias, angle = 0.8e-3, 4e-4, 150, 2.0, 22.5
+    station = AMBStation.from_geometry("amb", 0.0, air_gap=gap, pole_area=area, turns=turns,
+                                       bias_current=bias, pole_angle_deg=angle)
+    k_m = 4e-7 * np.pi * turns**2 * area * np.cos(np.radians(angle)) / 4
+    engine = NonlinearAMB(nominal_gap=gap, bias_current=bias, magnet_constant=k_m,
+                          pole_angle_deg=angle, max_current=6.0)
+    assert station.force_current == pytest.approx(engine.current_gain, rel=1e-12)
+    assert station.force_displacement == pytest.approx(engine.negative_stiffness, rel=1e-12)
+    # the pull of one magnet at the bias, from the flux density B = mu_0 N i / (2 g)
+    b = 4e-7 * np.pi * turns * bias / (2 * gap)
+    pull = 2 * b**2 * area / (2 * 4e-7 * np.pi) * np.cos(np.radians(angle))
+    assert k_m * bias**2 / gap**2 == pytest.approx(pull, rel=1e-12)

@@ -12,6 +12,7 @@ constant ``derivative_filter_time`` (0: none).
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass
 from typing import Any
@@ -19,6 +20,7 @@ from typing import Any
 from ..engine.validation import Validated, finite, nonnegative, param, positive
 from ..errors import ParameterError
 
+MU_0 = 4e-7 * math.pi  # magnetic constant (H/m), to the 1e-10 of its 2019 definition
 _NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_-]{0,39}$")
 
 
@@ -61,6 +63,37 @@ class AMBStation(Validated):
                                           "s")
     current_limit: float = param(3.0, positive("A"), "amplifier limit of the control current",
                                  "A")
+
+    @classmethod
+    def from_geometry(cls, name: str, position: float, *, air_gap: float, pole_area: float,
+                      turns: int, bias_current: float, pole_angle_deg: float = 22.5,
+                      **fields: Any) -> AMBStation:
+        """A station whose ``k_s`` and ``k_i`` follow from the magnets' geometry.
+
+        Each axis has two opposed horseshoe magnets of ``turns`` per coil and
+        two poles of area ``pole_area`` at ``pole_angle_deg`` from the axis,
+        run at ``bias_current +- i_c``. With the iron's reluctance
+        neglected, one magnet pulls ``k_m i^2 / g^2`` along its axis with
+        ``k_m = mu_0 N^2 A cos(alpha) / 4`` (the flux density ``mu_0 N i /
+        (2 g)`` across two gaps in series; Schweitzer and Maslen, *Magnetic
+        Bearings*, 2009, ch. 4), and ``g = g_0 - s cos(alpha)``. Linearised
+        at the centre: ``k_i = 4 k_m i_0 / g_0^2`` and ``k_s = 4 k_m i_0^2
+        cos(alpha) / g_0^3``, the engine's 8-pole AMB
+        (:class:`ambcontact.engine.model.NonlinearAMB`) with that ``k_m``.
+
+        Examples
+        --------
+        >>> amb = AMBStation.from_geometry("nde", 0.1, air_gap=0.5e-3, pole_area=6e-4,
+        ...                                turns=170, bias_current=2.5)
+        >>> round(amb.force_current), round(amb.force_displacement)
+        (201, 929950)
+        """
+        cos_a = math.cos(math.radians(pole_angle_deg))
+        k_m = MU_0 * turns**2 * pole_area * cos_a / 4.0
+        return cls(name=name, position=position, air_gap=air_gap,
+                   force_current=4.0 * k_m * bias_current / air_gap**2,
+                   force_displacement=4.0 * k_m * bias_current**2 * cos_a / air_gap**3,
+                   **fields)
 
     @property
     def sensor_position(self) -> float:
