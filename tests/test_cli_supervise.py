@@ -63,3 +63,9 @@ def test_supervise_detector_table(capsys):
     assert info["detection"]["fig4"]["detection_delay_revs"] > 7.0
     assert all(row["false_persistent"] == 0 for row in info["false_alarms"])
     assert main(["supervise", "detector", "--revolutions", "2"]) == 2
+
+
+def test_a_slow_sample_rate_is_announced_before_the_run(capsys):
+    assert main(["supervise", "run", "--sample-rate", "2e5", "--t-end", "0.005", "--json"]) == 0
+    err = capsys.readouterr().err
+    assert err.startswith("ambcontact: warning: supervisor sample rate 200000 Hz is 40 times")

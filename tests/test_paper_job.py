@@ -44,6 +44,15 @@ def test_summary_numbers(paper_out):
     assert "phi_u" in numbers["conventions"]["rotating_frame"]
 
 
+def test_summary_is_strict_json_and_rewrites_leave_no_temporary_files(paper_out):
+    """summary.json holds no NaN or Infinity (null instead); every file was renamed into place."""
+    def refuse(name):
+        raise AssertionError(f"{name} in summary.json")
+
+    json.loads((paper_out / "summary.json").read_text(), parse_constant=refuse)
+    assert not [p for p in paper_out.rglob(".*") if ".tmp" in p.name]
+
+
 def test_phase_windows_wrap_through_180():
     rows = [(p, p >= 150 or p <= -150) for p in range(-180, 180, 10)]
     assert phase_windows([(float(p), ok) for p, ok in rows], 10.0) == [[150.0, -150.0]]

@@ -6,7 +6,7 @@ Exit codes: 0 success, 2 bad input, 3 numerical failure of a run.
 from __future__ import annotations
 
 import argparse
-import json
+import math
 import sys
 from collections.abc import Sequence
 
@@ -15,8 +15,10 @@ from .._version import __version__
 from ..engine.analysis import summary
 from ..engine.model import Scenario
 from ..engine.simulate import simulate
-from ..errors import AmbContactError, ParameterError
-from ..files.interrupts import interrupt_deferred
+from ..errors import AmbContactError, ParameterError, one_line
+from ..files.json_safe import to_json
+from ..files.output_paths import CSV, HTML, NETCDF, check_output_file, check_output_folder
+from .modes import add_modes, run_modes
 from .options import amb_of, given
 from .supervise import add_supervise, run_supervise
 from .sweep import add_sweep, run_sweep
@@ -40,11 +42,13 @@ class _Parser(argparse.ArgumentParser):
 def _add_simulate(sub) -> None:
     p = sub.add_parser("simulate", help="run one case and print or save its results")
     p.add_argument("scenario", nargs="?", metavar="FILE.toml",
-                   help="scenario file (see 'ambcontact preset'); options override it")
-    p.add_argument("--preset", default="paper", choices=sorted(presets.PRESETS),
-                   help="shipped parameter set (default: paper)")
-    p.add_argument("--case", default="fig4", choices=sorted(presets.PAPER_CASES),
-                   help="case of the preset to start from (default: fig4)")
+                   help="scenario file (see 'ambcontact preset'); options override it, "
+                        "except --preset and --case, which it replaces")
+    p.add_argument("--preset", choices=sorted(presets.PRESETS),
+                   help="shipped parameter set (default: paper; not with a scenario file)")
+    p.add_argument("--case", choices=sorted(presets.PAPER_CASES),
+                   help="case of the preset to start from (default: fig4; not with a "
+                        "scenario file)")
     p.add_argument("--amb", choices=["linear", "nonlinear"], help="AMB model")
     p.add_argument("--contact-stiffness", type=float, metavar="N_PER_M")
     p.add_argument("--rigid-tdb", action="store_true", help="TDB fixed to its base")
@@ -76,13 +80,29 @@ def _add_simulate(sub) -> None:
 
 
 def _add_preset(sub) -> None:
-    p = sub.add_parser("preset", help="print a shipped case as a commented scenario file")
-    p.add_argument("name", nargs="?", default="paper", choices=sorted(presets.PRESETS))
+    p = sub.add_parser("preset", help="print a shipped case or machine as a commented file")
+    p.add_argument("name", nargs="?", default="paper",
+                   choices=sorted([*presets.PRESETS, *presets.MACHINES]),
+                   help="paper (a scenario of the paper's disk) or a whole machine")
     p.add_argument("--case", default="fig4", choices=sorted(presets.PAPER_CASES),
-                   help="case of the preset (default: fig4)")
+                   help="case of the paper preset (default: fig4)")
+    p.add_argument("--list", action="store_true", help="name the shipped cases and machines")
 
 
 def _run_preset(args: argparse.Namespace) -> int:
+    if args.list:
+        print("paper        the paper's rigid disk in one AMB and one TDB (scenarios: "
+              + ", ".join(sorted(presets.PAPER_CASES)) + ")")
+        for name, make in sorted(presets.MACHINES.items()):
+            m = make()
+            print(f"{name:12s} {m.rotor.kind} rotor, {len(m.ambs)} AMBs, {len(m.tdbs)} TDBs, "
+                  f"{m.speed:g} rad/s (machine file)")
+        return EXIT_OK
+    if args.name in presets.MACHINES:
+        from ..files.machine_file import machine_to_toml
+
+        sys.stdout.write(machine_to_toml(presets.machine(args.name)))
+        return EXIT_OK
     from ..files.scenario_file import to_toml
 
     sys.stdout.write(to_toml(presets.PRESETS[args.name](args.case)))
@@ -100,8 +120,10 @@ def _run_report(args: argparse.Namespace) -> int:
     from ..files.results import load_netcdf
     from ..report.html import results_report, write
 
-    results = [load_netcdf(path) for path in args.results]
-    print(write(results_report(results, labels=args.results, title=args.title), args.output))
+    check_output_file(args.output, "-o", HTML, "HTML")
+    paths = list(dict.fromkeys(args.results))  # a file given twice is reported once
+    results = [load_netcdf(path) for path in paths]
+    print(write(results_report(results, labels=paths, title=args.title), args.output))
     return EXIT_OK
 
 
@@ -122,12 +144,13 @@ def _run_plot(args: argparse.Namespace) -> int:
     from ..files.results import load_netcdf
     from ..report import figures as plotting
 
+    out = args.output or str(Path(args.results).with_suffix("")) + f"-{args.kind}.png"
+    plotting.check_figure_path(out, "-o")
     result = load_netcdf(args.results)
     draw = {"orbits": plotting.orbits,
             "rotating": lambda r: plotting.rotating_overlay([r], [plotting.describe(r)]),
             "contact-force": plotting.contact_force_figure,
             "tdb": plotting.tdb_motion}[args.kind]
-    out = args.output or str(Path(args.results).with_suffix("")) + f"-{args.kind}.png"
     print(plotting.save(draw(result), out))
     return EXIT_OK
 
@@ -141,11 +164,16 @@ def _add_paper(sub) -> None:
 
 
 def _phases(text: str) -> list[float]:
+    """Finite degrees separated by commas; a phase given twice counts once."""
     try:
-        return [float(v) for v in text.split(",") if v.strip()]
+        phases = [float(v) for v in text.split(",") if v.strip()]
     except ValueError:
+        phases = [math.nan]
+    if not all(math.isfinite(p) for p in phases):
         raise argparse.ArgumentTypeError(
-            f"expected degrees separated by commas, e.g. 180,150,-150; got {text!r}") from None
+            "expected finite degrees separated by commas, e.g. 180,150,-150; got "
+            f"{one_line(repr(text[:60] + ('...' if len(text) > 60 else '')))}")
+    return list(dict.fromkeys(phases))
 
 
 def _add_theory(sub) -> None:
@@ -166,25 +194,43 @@ def _add_theory(sub) -> None:
     p.add_argument("--json", action="store_true", help="print the results as JSON")
 
 
+#: The files ``theory --map DIR`` writes.
+MAP_FILES = tuple(f"{name}.{ext}" for name in ("bistability", "amb_recovery", "tdb_recovery")
+                  for ext in ("nc", "png"))
+
+
 def _write_theory_maps(sysm, form: str, out: str) -> list[str]:
     """The closed-form maps of ``sysm`` as PNG and NetCDF files in ``out``."""
     from pathlib import Path
 
+    from ..files.results import save_dataset
     from ..report import figures as plotting
     from ..report.theory_maps import map_figures
     from ..theory.maps import machine_maps
 
     folder = Path(out)
-    folder.mkdir(parents=True, exist_ok=True)
-    maps = machine_maps(sysm, form)
+    maps = _closed_form(machine_maps, sysm, form)
     figures = map_figures(maps, marker=(sysm.rotor.speed, sysm.rotor.unbalance_force))
+    folder.mkdir(parents=True, exist_ok=True)
     written = []
     for name, ds in maps.items():
-        with interrupt_deferred():
-            ds.to_netcdf(folder / f"{name}.nc")
+        save_dataset(ds, folder / f"{name}.nc", "the map")
         plotting.save(figures[name], folder / f"{name}.png")
         written += [f"{name}.nc", f"{name}.png"]
     return written
+
+
+def _closed_form(function, sysm, *args, **kwargs):
+    """``function(sysm, ...)``, an overflow in the closed forms reported as bad input."""
+    try:
+        return function(sysm, *args, **kwargs)
+    except (OverflowError, ZeroDivisionError) as exc:
+        rotor = sysm.rotor
+        why = exc.args[-1] if exc.args else type(exc).__name__
+        raise ParameterError("rotor.speed, rotor.unbalance_force",
+                             (rotor.speed, rotor.unbalance_force),
+                             f"small enough for the closed forms to be evaluated ({why})") \
+            from None
 
 
 def _run_theory(args: argparse.Namespace) -> int:
@@ -195,13 +241,15 @@ def _run_theory(args: argparse.Namespace) -> int:
         **given(speed=args.speed, unbalance_force=args.unbalance)))
     if args.rigid_tdb:
         sysm = sysm.replace(tdb=sysm.tdb.replace(rigid=True))
-    if not (args.tdb_radius >= 0.0):
-        raise ParameterError("--tdb-radius", args.tdb_radius, "a number >= 0 (m)")
-    info = theory.summary(sysm, args.phases, args.tdb_radius, form=args.form)
+    if not (math.isfinite(args.tdb_radius) and args.tdb_radius >= 0.0):
+        raise ParameterError("--tdb-radius", args.tdb_radius, "a finite number >= 0 (m)")
+    if args.map:
+        check_output_folder(args.map, "--map", MAP_FILES)
+    info = _closed_form(theory.summary, sysm, args.phases, args.tdb_radius, form=args.form)
     if args.map:
         info["map_files"] = _write_theory_maps(sysm, args.form, args.map)
     if args.json:
-        print(json.dumps(info, indent=2))
+        print(to_json(info))
         return EXIT_OK
     free = info["contact_free"]
     print(f"model: {info['model']}")
@@ -234,17 +282,28 @@ def build_parser() -> argparse.ArgumentParser:
     _add_report(sub)
     add_sweep(sub)
     add_supervise(sub)
+    add_modes(sub)
     return parser
 
 
 def scenario_from_args(args: argparse.Namespace) -> Scenario:
-    """The scenario the ``simulate`` options describe (preset case, then overrides)."""
+    """The scenario the ``simulate`` options describe (file or preset case, then overrides).
+
+    A scenario file is the whole case: ``--preset`` and ``--case``, which
+    choose a case to start from, cannot go with one.
+    """
     if args.scenario:
         from ..files.scenario_file import load_scenario
 
+        for option, value in (("--case", args.case), ("--preset", args.preset)):
+            if value is not None:
+                raise ParameterError(
+                    option, value, "left out with a scenario file, which is the whole case "
+                    "(to start from a case, write it to a file: 'ambcontact preset "
+                    f"{args.preset or 'paper'} --case {args.case or 'fig4'} > FILE.toml')")
         sc = load_scenario(args.scenario)
     else:
-        sc = presets.PRESETS[args.preset](args.case)
+        sc = presets.PRESETS[args.preset or "paper"](args.case or "fig4")
     sysm = sc.system
     rotor = sysm.rotor.replace(**given(speed=args.speed, unbalance_force=args.unbalance))
     tdb = sysm.tdb.replace(rigid=True) if args.rigid_tdb else sysm.tdb
@@ -272,7 +331,20 @@ def _progress_bar(quiet: bool, total: float = 1.0, desc: str = "simulating"):
                 leave=False)
 
 
+def _check_simulate_outputs(args: argparse.Namespace) -> None:
+    """Refuse, before the run, output paths of ``simulate`` that could not be written."""
+    if args.out:
+        check_output_file(args.out, "--out", NETCDF, "NetCDF")
+    if args.csv:
+        check_output_file(args.csv, "--csv", CSV, "CSV")
+    if args.plot:
+        from ..report.figures import check_figure_path
+
+        check_figure_path(args.plot, "--plot")
+
+
 def _run_simulate(args: argparse.Namespace) -> int:
+    _check_simulate_outputs(args)
     scenario = scenario_from_args(args)
     bar = _progress_bar(args.quiet)
 
@@ -285,7 +357,7 @@ def _run_simulate(args: argparse.Namespace) -> int:
     _write_outputs(result, args)
     info = summary(result)
     if args.json:
-        print(json.dumps(info, indent=2))
+        print(to_json(info))
     else:
         _print_summary(info)
     return EXIT_OK if result.status.ok else EXIT_NUMERICAL
@@ -311,11 +383,20 @@ def _print_summary(info: dict) -> None:
     print(f"status: {info['status_message']}")
     print(f"contact episodes: {info['contact_episodes']}, "
           f"in contact at end: {info['in_contact_at_end']}")
-    print(f"mean contact force, last 10 revolutions: "
-          f"{info['mean_contact_force_last_10_revs_N']:.1f} N")
+    mean = info["mean_contact_force_last_10_revs_N"]
+    print("mean contact force, last 10 revolutions: "
+          + ("none (the run stopped early)" if mean is None else f"{mean:.1f} N"))
     print(f"final rotating-frame position: u = {w['u_mm']:.4f} mm, v = {w['v_mm']:.4f} mm "
           f"(radius {w['radius_mm']:.4f} mm, angle {w['angle_deg']:.1f} deg)")
     print(f"steps: {info['steps']} in {info['wall_time_s'] * 1e3:.0f} ms")
+
+
+def _error(text: str) -> None:
+    """The one line of an error on stderr, however long or multi-line ``text`` is."""
+    text = one_line(text)
+    if len(text) > 1000:
+        text = text[:970] + f"... ({len(text) - 970} characters cut)"
+    print(f"ambcontact: error: {text}", file=sys.stderr)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -341,15 +422,22 @@ def main(argv: Sequence[str] | None = None) -> int:
             return run_sweep(args)
         if args.command == "supervise":
             return run_supervise(args)
+        if args.command == "modes":
+            return run_modes(args)
         from ..report.paper import run_paper
 
         return run_paper(args.out, quiet=args.quiet)
     except (ParameterError, AmbContactError) as err:
-        print(f"ambcontact: error: {err}", file=sys.stderr)
+        _error(str(err))
         return EXIT_BAD_INPUT
     except OSError as err:
-        print(f"ambcontact: error: {err.strerror or err}: {err.filename or ''}".rstrip(": "),
-              file=sys.stderr)
+        _error(f"{err.strerror or err}: {err.filename or ''}".rstrip(": "))
+        return EXIT_BAD_INPUT
+    except RecursionError:  # last line of defence: input nested beyond what Python parses
+        _error("the input is nested too deeply")
+        return EXIT_BAD_INPUT
+    except MemoryError:  # last line of defence: a request larger than this machine
+        _error("not enough memory for this request; make the run or study smaller")
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print("ambcontact: interrupted", file=sys.stderr)

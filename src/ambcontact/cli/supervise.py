@@ -3,21 +3,19 @@
 from __future__ import annotations
 
 import argparse
-import json
 import math
+import sys
 from pathlib import Path
 
 from ..errors import ParameterError
-from ..files.interrupts import interrupt_deferred
+from ..files.atomic import write_text
+from ..files.json_safe import to_json
+from ..files.output_paths import check_output_folder
 from .options import amb_of, given
 
-
-def _json_safe(value):
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, dict):
-        return {k: _json_safe(v) for k, v in value.items()}
-    return value
+#: The files ``supervise run --out DIR`` and ``supervise evaluate --out DIR`` write.
+RUN_FILES = ("orbits.png", "timeline.png", "results.nc", "timeline.nc", "summary.json")
+EVALUATE_FILES = ("campaign.nc", "campaign.png", "summary.json")
 
 
 def add_supervise(sub) -> None:
@@ -54,7 +52,9 @@ def add_supervise(sub) -> None:
     ev = cmds.add_parser("evaluate", help="Monte Carlo success rates of the policies")
     ev.add_argument("--draws", type=int, default=60, help="random machine states (default 60)")
     ev.add_argument("--seed", type=int, default=0)
-    ev.add_argument("--policies", default=",".join(POLICIES), metavar="NAME,...")
+    ev.add_argument("--policies", default=",".join(POLICIES), metavar="NAME,...",
+                    help="policies to compare, separated by commas (a name given twice "
+                         "counts once)")
     ev.add_argument("--noise", type=float, default=1e-6, metavar="M")
     ev.add_argument("--t-end", type=float, default=0.7, metavar="S")
     ev.add_argument("--out", default="supervise-evaluate", metavar="DIR")
@@ -83,15 +83,23 @@ def _scenario(args: argparse.Namespace):
 
 def _run(args: argparse.Namespace) -> int:
     from ..control import POLICIES, Sensors, simulate_supervised
-    from ..files.results import save_netcdf
+    from ..control.closed_loop import check_sample_count, sample_rate_warning
+    from ..files.results import save_dataset, save_netcdf
     from ..report import figures as plotting
     from ..report.control_figures import timeline_figure
 
+    if args.out:
+        check_output_folder(args.out, "--out", RUN_FILES)
     policy = (POLICIES["baseline"](args.baseline_phase) if args.policy == "baseline"
               else POLICIES[args.policy]())
     sensors = Sensors(sample_rate_hz=args.sample_rate, noise_m=args.noise,
                       offset_m=tuple(args.offset))
-    run = simulate_supervised(_scenario(args), policy, sensors)
+    scenario = _scenario(args)
+    check_sample_count(scenario, sensors)
+    slow = sample_rate_warning(scenario, sensors)
+    if slow:  # the library only logs it, and logging is silent unless configured
+        print(f"ambcontact: warning: {slow}", file=sys.stderr)
+    run = simulate_supervised(scenario, policy, sensors)
     info = {**run.summary, "events": [[t, text] for t, text in run.events]}
     if args.out:
         out = Path(args.out)
@@ -99,13 +107,11 @@ def _run(args: argparse.Namespace) -> int:
         plotting.save(plotting.orbits(run.result), out / "orbits.png")
         plotting.save(timeline_figure(run), out / "timeline.png")
         save_netcdf(run.result, out / "results.nc")
-        with interrupt_deferred():
-            run.timeline.to_netcdf(out / "timeline.nc")
-        info["files"] = ["orbits.png", "timeline.png", "results.nc", "timeline.nc",
-                         "summary.json"]
-        (out / "summary.json").write_text(json.dumps(_json_safe(info), indent=2))
+        save_dataset(run.timeline, out / "timeline.nc", "the timeline")
+        info["files"] = list(RUN_FILES)
+        write_text(out / "summary.json", to_json(info), "the summary")
     if args.json:
-        print(json.dumps(_json_safe(info), indent=2))
+        print(to_json(info))
     else:
         for t, text in run.events:
             print(f"{t:8.4f} s  {text}")
@@ -118,29 +124,31 @@ def _run(args: argparse.Namespace) -> int:
 
 def _evaluate(args: argparse.Namespace) -> int:
     from ..control.campaign import campaign_study, policy_report
+    from ..files.results import save_dataset
     from ..report.control_figures import campaign_figure
     from ..report.figures import save
-    from .sweep import run_cli_study
+    from .sweep import run_cli_study, store_of
 
-    if not (args.noise >= 0.0):
-        raise ParameterError("--noise", args.noise, "a number >= 0 (m)")
-    study = campaign_study(draws=args.draws, seed=args.seed,
-                           policies=[p for p in args.policies.split(",") if p],
+    if not (math.isfinite(args.noise) and args.noise >= 0.0):
+        raise ParameterError("--noise", args.noise, "a finite number >= 0 (m)")
+    # a policy named twice is run once: its draws must not count twice
+    policies = list(dict.fromkeys(p.strip() for p in args.policies.split(",") if p.strip()))
+    out = check_output_folder(args.out, "--out", EVALUATE_FILES)
+    check_output_folder(store_of(args, out), "--store" if args.store else "--out")
+    study = campaign_study(draws=args.draws, seed=args.seed, policies=policies,
                            noise_m=args.noise, t_end=args.t_end)
-    out = Path(args.out)
     run = run_cli_study(study, args, out)
     if run is None:
         return 130
     report = policy_report(run.dataset)
     out.mkdir(parents=True, exist_ok=True)
-    with interrupt_deferred():
-        run.dataset.to_netcdf(out / "campaign.nc")
+    save_dataset(run.dataset, out / "campaign.nc", "the campaign dataset")
     save(campaign_figure(run.dataset, report), out / "campaign.png")
     info = {"policies": report, "run": run.summary(), "draws": args.draws, "seed": args.seed,
-            "files": ["campaign.nc", "campaign.png", "summary.json"]}
-    (out / "summary.json").write_text(json.dumps(_json_safe(info), indent=2))
+            "files": list(EVALUATE_FILES)}
+    write_text(out / "summary.json", to_json(info), "the summary")
     if args.json:
-        print(json.dumps(_json_safe(info), indent=2))
+        print(to_json(info))
     else:
         for name, r in report.items():
             print(f"{name}: recovered {r['recovered']} of {r['draws_with_persistent_rub']} "
@@ -158,7 +166,7 @@ def _detector(args: argparse.Namespace) -> int:
         raise ParameterError("--revolutions", args.revolutions, "a whole number >= 10")
     info = report(revolutions=args.revolutions)
     if args.json:
-        print(json.dumps(info, indent=2))
+        print(to_json(info))
         return 0
     for case, d in info["detection"].items():
         print(f"{case}: persistent contact declared {d['detection_delay_ms']:.1f} ms "

@@ -22,6 +22,7 @@ contact is detected, hold until contact loss has been seen for
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from ..errors import ParameterError
@@ -80,8 +81,12 @@ class RecoveryPolicy:
                                  "one of 'estimated', 'fixed'")
         for name in ("rate", "limit", "release_time", "worse_factor"):
             value = getattr(self, name)
-            if not (isinstance(value, (int, float)) and value > 0.0):
-                raise ParameterError(f"policy.{name}", value, "a number > 0")
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0.0):
+                raise ParameterError(f"policy.{name}", value, "a finite number > 0")
+        for name in ("fixed_phase_deg", "worse_margin"):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value)):
+                raise ParameterError(f"policy.{name}", value, "a finite number")
         for name in ("hold_revs", "max_attempts"):
             value = getattr(self, name)
             if not (isinstance(value, int) and value >= 1):

@@ -88,8 +88,18 @@ def _position_mm(w: complex) -> dict:
             "angle_deg": angle_deg(w)}
 
 
+def _reached_end(result: Result) -> bool:
+    """Whether the run succeeded and reached its end time (so its last revolutions are the
+    window the statistics of :func:`summary` describe)."""
+    return result.status.ok and result.t_final >= result.scenario.solver.t_end * (1 - 1e-12)
+
+
 def summary(result: Result, n_revs: int = 10) -> dict:
     """The JSON summary of a run (keys documented in the README).
+
+    The statistics of the last ``n_revs`` revolutions (mean contact force,
+    orbit radius range, mean rotating-frame position) are None when the run
+    failed or stopped before its end time: it never reached that window.
 
     Examples
     --------
@@ -99,8 +109,11 @@ def summary(result: Result, n_revs: int = 10) -> dict:
     (False, 0)
     """
     w = final_rotating_position(result)
-    r_min, r_max = orbit_radius_range(result, n_revs)
+    steady = _reached_end(result)
+    r_min, r_max = orbit_radius_range(result, n_revs) if steady else (None, None)
     peak = max((e.peak_force for e in result.episodes), default=0.0)
+    mean_w = _position_mm(mean_rotating_position(result, n_revs)) if steady else {
+        "u_mm": None, "v_mm": None, "radius_mm": None, "angle_deg": None}
     return {
         "status": result.status.name.lower(),
         "status_message": result.status.value,
@@ -109,10 +122,12 @@ def summary(result: Result, n_revs: int = 10) -> dict:
         "contact_episodes": len(result.episodes),
         "last_contact_end_s": last_contact_end(result),
         "peak_contact_force_N": peak,
-        "mean_contact_force_last_10_revs_N": mean_contact_force(result, n_revs),
+        "mean_contact_force_last_10_revs_N": mean_contact_force(result, n_revs) if steady
+        else None,
         "rotating_frame_final": _position_mm(w),
-        "orbit_radius_last_10_revs_mm": {"min": r_min * 1e3, "max": r_max * 1e3},
-        "rotating_frame_mean_last_10_revs": _position_mm(mean_rotating_position(result, n_revs)),
+        "orbit_radius_last_10_revs_mm": {"min": None if r_min is None else r_min * 1e3,
+                                         "max": None if r_max is None else r_max * 1e3},
+        "rotating_frame_mean_last_10_revs": mean_w,
         "amb_force_at_last_contact_loss_N": amb_force_at_last_loss(result),
         "steps": result.stats.steps,
         "rejected_steps": result.stats.rejected_steps,

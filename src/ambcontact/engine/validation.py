@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import numbers
 from collections.abc import Callable
 from typing import Any, ClassVar
 
@@ -18,12 +19,24 @@ Check = Callable[[str, Any], None]
 
 
 def _is_real(value: Any) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool)
+    """A real number (numpy's scalars too), not a bool."""
+    return (isinstance(value, numbers.Real) and not isinstance(value, bool)
+            and type(value).__name__ != "bool")
+
+
+def _plain(value: Any) -> Any:
+    """A real number as Python's int or float (numpy scalars from Python code); else as is."""
+    if not _is_real(value) or type(value) in (int, float):
+        return value
+    return int(value) if isinstance(value, numbers.Integral) else float(value)
 
 
 def _real(path: str, value: Any, unit: str, lo: float, hi: float,
           lo_open: bool, hi_open: bool, what: str) -> None:
-    ok = _is_real(value) and math.isfinite(value)
+    try:
+        ok = _is_real(value) and math.isfinite(value)
+    except OverflowError:  # an int too large for a float
+        ok = False
     if ok:
         ok = (value > lo if lo_open else value >= lo) and (value < hi if hi_open else value <= hi)
     if not ok:
@@ -75,7 +88,10 @@ def point(unit: str = "") -> Check:
     def check(path: str, value: Any) -> None:
         ok = isinstance(value, (tuple, list)) and len(value) == 2
         if ok:
-            ok = all(_is_real(c) and math.isfinite(c) for c in value)
+            try:
+                ok = all(_is_real(c) and math.isfinite(c) for c in value)
+            except OverflowError:  # an int too large for a float
+                ok = False
         if not ok:
             raise ParameterError(path, value, f"a pair [x, y] of finite numbers ({unit})")
     return check
@@ -100,10 +116,13 @@ class Validated:
         for f in dataclasses.fields(self):  # type: ignore[arg-type]
             check = f.metadata.get("check")
             value = getattr(self, f.name)
-            if isinstance(value, list) and f.metadata.get("check") is not None:
+            if isinstance(value, (list, tuple)) and check is not None:
                 # Lists arrive from TOML; store tuples so instances stay hashable.
-                object.__setattr__(self, f.name, tuple(value))
-                value = tuple(value)
+                value = tuple(_plain(v) for v in value)
+                object.__setattr__(self, f.name, value)
+            elif _is_real(value) and type(value) not in (int, float):
+                value = _plain(value)  # numpy scalars: stored as Python numbers
+                object.__setattr__(self, f.name, value)
             if check is not None:
                 check(f"{self.section}.{f.name}", value)
             if _is_real(value) and not isinstance(value, float) and f.metadata.get("unit"):

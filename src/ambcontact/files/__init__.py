@@ -1,4 +1,4 @@
-"""Files: scenario files (TOML in and out) and results files (NetCDF, CSV).
+"""Files: scenario and machine files (TOML in and out) and results files (NetCDF, CSV).
 
 Modules
 -------
@@ -10,4 +10,14 @@ results
     Results to NetCDF (with the scenario as metadata) and back, and to CSV.
 interrupts
     Writes that hold Ctrl-C back until they finish.
+atomic
+    Writes that finish or leave the old file: a temporary sibling renamed into place.
+output_paths
+    Output files and folders checked before a command computes anything.
+json_safe
+    Valid JSON of every summary (non-finite numbers as null).
+tables
+    Parameter objects as tables and back (shared by every file format).
+machine_file
+    Commented TOML machine files (rotor, AMB, TDB and unbalance stations).
 """

@@ -24,6 +24,7 @@ the conventions.
 
 from __future__ import annotations
 
+import errno
 import json
 import math
 import os
@@ -35,6 +36,7 @@ import xarray as xr
 from .._version import __version__
 from ..engine.result import ContactEpisode, Result, SolverStats, Status
 from ..errors import AmbContactError
+from .atomic import WriteError, atomic_write, reason
 from .interrupts import interrupt_deferred
 from .serialize import scenario_from_dict, scenario_to_dict
 
@@ -43,8 +45,10 @@ __all__ = [
     "FORMAT_VERSION",
     "MAGNETS",
     "ResultsFileError",
+    "ResultsWriteError",
     "load_netcdf",
     "save_csv",
+    "save_dataset",
     "save_netcdf",
     "to_dataset",
 ]
@@ -97,7 +101,12 @@ _STATS = ("steps", "rejected_steps", "rhs_evaluations", "events", "wall_time_s")
 
 
 class ResultsFileError(AmbContactError, OSError):
-    """A results file is missing, unreadable or not an ambcontact results file."""
+    """A results file is missing, unreadable or not an ambcontact results file; or it could
+    not be written (then :class:`~ambcontact.files.atomic.WriteError`, which it is too)."""
+
+
+class ResultsWriteError(ResultsFileError, WriteError):
+    """A results file could not be written; an existing file of that name is unchanged."""
 
 
 def to_dataset(result: Result) -> xr.Dataset:
@@ -188,6 +197,43 @@ def _global_attributes(result: Result) -> dict:
     }
 
 
+def _free_bytes(folder: Path) -> float:
+    try:
+        st = os.statvfs(folder)
+    except OSError:
+        return math.inf
+    return st.f_bavail * st.f_frsize
+
+
+def save_dataset(ds: xr.Dataset, path: str | os.PathLike, what: str = "the NetCDF file") -> None:
+    """Write any Dataset to a NetCDF-4 file, atomically (:mod:`ambcontact.files.atomic`).
+
+    Ctrl-C waits for the write to finish. A failed write (disk full, quota,
+    I/O error) leaves an existing file of that name as it was.
+
+    Raises
+    ------
+    ResultsWriteError
+        With the reason (the NetCDF library reports a full disk as an HDF
+        error or as permission denied; the free space then says which it was).
+    """
+    try:
+        with interrupt_deferred(), atomic_write(path, what) as tmp:
+            try:
+                ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4")
+            except (OSError, RuntimeError) as exc:
+                # HDF5 reports a full disk as "NetCDF: HDF error" (RuntimeError, no errno)
+                # or as EACCES on creating the file: the free space tells which it was
+                if _free_bytes(tmp.parent) < 1 << 20:
+                    raise OSError(errno.ENOSPC, f"No space left on device (the NetCDF "
+                                                f"library said: {reason(exc)})") from exc
+                if isinstance(exc, OSError):
+                    raise
+                raise OSError(reason(exc)) from exc
+    except WriteError as exc:
+        raise ResultsWriteError(str(exc)) from exc.__cause__
+
+
 def save_netcdf(result: Result, path: str | os.PathLike) -> None:
     """Write ``result`` to a NetCDF-4 file (engine ``netcdf4``).
 
@@ -195,15 +241,16 @@ def save_netcdf(result: Result, path: str | os.PathLike) -> None:
     ----------
     result : Result
     path : str or path-like
-        Overwritten if it exists. :func:`load_netcdf` reads it back.
+        Replaced if it exists, only once the new file is complete (written
+        to a temporary file beside it, then renamed). :func:`load_netcdf`
+        reads it back.
+
+    Raises
+    ------
+    ResultsWriteError
+        The file could not be written; an existing file is unchanged.
     """
-    ds = to_dataset(result)
-    try:
-        with interrupt_deferred():
-            ds.to_netcdf(Path(path), engine="netcdf4", format="NETCDF4")
-    except OSError as exc:
-        raise ResultsFileError(f"cannot write the results file {os.fspath(path)!r}: {exc}") \
-            from exc
+    save_dataset(to_dataset(result), path, "the results file")
 
 
 def _complex(ds: xr.Dataset, x: str, y: str) -> np.ndarray:
@@ -301,6 +348,12 @@ def save_csv(result: Result, path: str | os.PathLike) -> None:
     ----------
     result : Result
     path : str or path-like
+        Replaced, like :func:`save_netcdf`, only once the new file is complete.
+
+    Raises
+    ------
+    ResultsWriteError
+        The file could not be written; an existing file is unchanged.
     """
     ds = to_dataset(result)
     names = [f"time_{ds['time'].attrs['units']}"]
@@ -315,8 +368,8 @@ def save_csv(result: Result, path: str | os.PathLike) -> None:
             columns.append(ds["coil_current"].values[:, k])
     table = np.column_stack(columns)
     try:
-        np.savetxt(Path(path), table, delimiter=",", header=",".join(names), comments="",
-                   fmt="%.17g")
-    except OSError as exc:
-        raise ResultsFileError(f"cannot write the CSV file {os.fspath(path)!r}: {exc}") \
-            from exc
+        with atomic_write(path, "the CSV file") as tmp:
+            np.savetxt(tmp, table, delimiter=",", header=",".join(names), comments="",
+                       fmt="%.17g")
+    except WriteError as exc:
+        raise ResultsWriteError(str(exc)) from exc.__cause__

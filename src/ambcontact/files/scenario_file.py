@@ -24,6 +24,7 @@ from typing import Any
 from .._version import __version__
 from ..engine.model import NonlinearAMB, Scenario
 from ..errors import AmbContactError
+from .atomic import write_text
 from .serialize import scenario_from_dict, scenario_to_dict
 
 HEADER = """\
@@ -85,6 +86,10 @@ def from_toml(text: str, source: str = "scenario") -> Scenario:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
         raise ScenarioFileError(f"{source}: not valid TOML: {err}") from None
+    except RecursionError:  # tomllib parses nested arrays and inline tables recursively
+        raise ScenarioFileError(f"{source}: arrays or tables nested too deeply") from None
+    except ValueError as err:  # e.g. an integer of more than 4300 digits
+        raise ScenarioFileError(f"{source}: a value TOML cannot read: {err}") from None
     return scenario_from_dict(data)
 
 
@@ -101,7 +106,7 @@ def load_scenario(path: str | os.PathLike) -> Scenario:
 
 
 def save_scenario(scenario: Scenario, path: str | os.PathLike) -> Path:
-    """Write a scenario file; returns its path."""
+    """Write a scenario file (atomically: :mod:`ambcontact.files.atomic`); returns its path."""
     p = Path(path)
-    p.write_text(to_toml(scenario), encoding="utf-8")
+    write_text(p, to_toml(scenario), "the scenario file")
     return p

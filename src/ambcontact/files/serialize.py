@@ -43,7 +43,7 @@ from ..engine.model import (
     System,
     TDBWhirl,
 )
-from ..errors import ParameterError
+from ..errors import MISSING, ParameterError
 
 __all__ = ["AMB_MODELS", "SECTIONS", "scenario_from_dict", "scenario_to_dict"]
 
@@ -147,8 +147,9 @@ def _build_amb(table: Any) -> LinearAMB | NonlinearAMB:
     if not isinstance(table, Mapping):
         raise ParameterError("amb", table, "a table of AMB fields with a 'model' key")
     if _MODEL_KEY not in table:
-        raise ParameterError(f"amb.{_MODEL_KEY}", None,
-                             "given: " + " or ".join(repr(m) for m in AMB_MODELS))
+        raise ParameterError(f"amb.{_MODEL_KEY}", MISSING,
+                             'write model = "nonlinear" (the 8-pole AMB under PID) or '
+                             'model = "linear" (the linearised AMB) in [amb]')
     model = table[_MODEL_KEY]
     if not isinstance(model, str) or model not in AMB_MODELS:
         raise ParameterError(f"amb.{_MODEL_KEY}", model,

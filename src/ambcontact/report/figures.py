@@ -30,12 +30,16 @@ from matplotlib.lines import Line2D
 
 from ..engine.result import Result
 from ..errors import ParameterError
+from ..files.atomic import atomic_write
+from ..files.output_paths import OutputPathError, check_output_file
 
 __all__ = [
     "ROTATING_FRAME_LABEL",
+    "check_figure_path",
     "contact_force",
     "contact_force_figure",
     "describe",
+    "figure_formats",
     "orbit_fixed",
     "orbit_rotating",
     "orbits",
@@ -403,14 +407,85 @@ def tdb_motion(result: Result, title: str | None = None) -> Figure:
     return fig
 
 
+#: Formats matplotlib writes through Pillow (present only if this Pillow can save them).
+_PILLOW_FORMATS = {"avif", "gif", "jpeg", "jpg", "tif", "tiff", "webp"}
+
+
+def figure_formats() -> list[str]:
+    """The file suffixes (without the dot) :func:`save` can write on this machine.
+
+    matplotlib's formats, less those whose helper is missing: ``pgf`` needs
+    the TeX program of ``rcParams["pgf.texsystem"]``, the Pillow formats a
+    Pillow that saves them.
+
+    >>> {"png", "pdf", "svg"} <= set(figure_formats())
+    True
+    """
+    import shutil
+
+    import matplotlib
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    out = []
+    for fmt in FigureCanvasBase.get_supported_filetypes():
+        if fmt == "pgf" and shutil.which(matplotlib.rcParams["pgf.texsystem"]) is None:
+            continue
+        if fmt in _PILLOW_FORMATS and not _pillow_saves(fmt):
+            continue
+        out.append(fmt)
+    return sorted(out)
+
+
+def _pillow_saves(fmt: str) -> bool:
+    from PIL import Image
+
+    Image.init()
+    return Image.registered_extensions().get(f".{fmt}") in Image.SAVE
+
+
+def _figure_path(path: str | os.PathLike) -> tuple[Path, bool]:
+    """The file a figure goes to (``.png`` added to a name without suffix), and whether
+    its format is one of :func:`figure_formats`."""
+    out = Path(path)
+    if not out.suffix:
+        out = out.with_suffix(".png")
+    return out, out.suffix[1:].lower() in figure_formats()
+
+
+def _suffixes() -> str:
+    return ", ".join("." + f for f in figure_formats())
+
+
+def check_figure_path(path: str | os.PathLike, option: str) -> Path:
+    """Check, before any work, that a figure can be saved at ``path``; return the file.
+
+    Raises
+    ------
+    ~ambcontact.files.output_paths.OutputPathError
+        An unsupported format, a missing or read-only folder, ... (named).
+    """
+    if Path(path).is_dir():  # not DIR.png beside it: the user meant a file in DIR
+        raise OutputPathError(option, path, "is a directory; give a file name")
+    out, known = _figure_path(path)
+    if not known:
+        raise OutputPathError(option, path, f"figures are written as {_suffixes()}; "
+                                            f"{out.suffix!r} is not supported")
+    return check_output_file(out, option)
+
+
 def save(fig: Figure, path: str | os.PathLike, dpi: int = 150) -> Path:
     """Write ``fig`` as PNG (or the format of the suffix) and close it.
+
+    The file is written beside its place and renamed into it when complete
+    (:mod:`ambcontact.files.atomic`), so a failed write leaves an existing
+    file as it was.
 
     Parameters
     ----------
     fig : Figure
     path : str or path-like
-        A missing suffix becomes ``.png``.
+        A missing suffix becomes ``.png``; other suffixes must be one of
+        :func:`figure_formats`.
     dpi : int
         Resolution (150 gives about 1500 x 780 pixels for :func:`orbits`).
 
@@ -418,15 +493,26 @@ def save(fig: Figure, path: str | os.PathLike, dpi: int = 150) -> Path:
     -------
     Path
         Where the figure went.
+
+    Raises
+    ------
+    ParameterError
+        An unsupported format.
+    ~ambcontact.files.atomic.WriteError
+        The file could not be written (disk full, permission, ...).
     """
     if not isinstance(fig, Figure):
         raise TypeError(f"save() takes a matplotlib Figure, not {type(fig).__name__}")
-    out = Path(path)
-    if not out.suffix:
-        out = out.with_suffix(".png")
-    fig.savefig(out, dpi=dpi)
-    if getattr(fig.canvas, "manager", None) is not None:  # created through pyplot
-        import matplotlib.pyplot as plt
+    out, known = _figure_path(path)
+    try:
+        if not known:
+            raise ParameterError("figure file", os.fspath(out),
+                                 f"a file name ending in one of {_suffixes()}")
+        with atomic_write(out, "the figure") as tmp:
+            fig.savefig(tmp, dpi=dpi, format=out.suffix[1:].lower())
+    finally:
+        if getattr(fig.canvas, "manager", None) is not None:  # created through pyplot
+            import matplotlib.pyplot as plt
 
-        plt.close(fig)
+            plt.close(fig)
     return out

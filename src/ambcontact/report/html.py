@@ -18,6 +18,7 @@ from matplotlib.figure import Figure
 from .._version import __version__
 from ..engine.analysis import CONVENTIONS, summary
 from ..engine.result import Result
+from ..files.atomic import write_text
 from ..files.serialize import scenario_to_dict
 
 _STYLE = """
@@ -94,7 +95,8 @@ def _numbers(result: Result) -> str:
              s["mean_contact_force_last_10_revs_N"]),
             ("rotating frame, final: u, v (mm)", f"{w['u_mm']:.4f}, {w['v_mm']:.4f}"),
             ("rotating frame, mean of last 10 revolutions: radius (mm), angle (deg)",
-             f"{mean['radius_mm']:.4f}, {mean['angle_deg']:.2f}"),
+             "-" if mean["radius_mm"] is None  # a run that stopped early: no such window
+             else f"{mean['radius_mm']:.4f}, {mean['angle_deg']:.2f}"),
             ("AMB force amplitude at last loss of contact (N)",
              s["amb_force_at_last_contact_loss_N"]),
             ("steps / wall time (s)", f"{s['steps']} / {s['wall_time_s']:.3f}")]
@@ -119,9 +121,14 @@ def results_report(results: Sequence[Result], labels: Sequence[str] | None = Non
 
 
 def write(text: str, path: str | os.PathLike) -> Path:
-    """Write a page; returns its path."""
+    """Write a page (UTF-8); returns its path.
+
+    The page is written beside its place and renamed into it when complete
+    (:mod:`ambcontact.files.atomic`): a failed write leaves an existing page
+    as it was and raises :class:`~ambcontact.files.atomic.WriteError`.
+    """
     p = Path(path)
-    p.write_text(text, encoding="utf-8")
+    write_text(p, text, "the HTML page")
     return p
 
 

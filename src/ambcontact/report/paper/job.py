@@ -1,10 +1,16 @@
-"""``ambcontact paper``: compute every case, draw, and write the report files."""
+"""``ambcontact paper``: compute every case, draw, and write the report files.
+
+Every file is written atomically (:mod:`ambcontact.files.atomic`): a failed
+write leaves the file of an earlier run as it was.
+"""
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
+from ...files.atomic import write_text
+from ...files.json_safe import to_json
+from ...files.output_paths import check_output_folder
 from ...files.results import save_netcdf
 from ..html import from_report_markdown, write
 from .cases import N_RUNS, compute
@@ -20,10 +26,14 @@ def write_results(results: dict, out: Path) -> None:
 
 
 def run_paper(out: str | Path, quiet: bool = False) -> int:
-    """Run the paper job into folder ``out``; return the exit code."""
+    """Run the paper job into folder ``out``; return the exit code.
+
+    ``out`` is checked (a folder that takes files, or can be created) before
+    anything is computed.
+    """
     from tqdm import tqdm
 
-    out = Path(out)
+    out = check_output_folder(out, "--out", files=("summary.json", "report.md", "report.html"))
     out.mkdir(parents=True, exist_ok=True)
     with tqdm(total=N_RUNS, desc="paper", disable=True if quiet else None, unit="run",
               leave=False) as bar:
@@ -34,9 +44,9 @@ def run_paper(out: str | Path, quiet: bool = False) -> int:
         numbers, results = compute(tick)
     figures = draw(results, out)
     write_results(results, out)
-    (out / "summary.json").write_text(json.dumps(numbers, indent=2) + "\n")
+    write_text(out / "summary.json", to_json(numbers) + "\n", "the summary")
     markdown = report_markdown(numbers, figures)
-    (out / "report.md").write_text(markdown)
+    write_text(out / "report.md", markdown, "the report")
     write(from_report_markdown(markdown, out), out / "report.html")
     if not quiet:
         print(f"wrote {len(figures)} figures, report.md, report.html and summary.json "
