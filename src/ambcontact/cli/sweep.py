@@ -4,6 +4,12 @@ Every study writes to ``--out DIR``: the dataset (``STUDY.nc``), its figure
 (``STUDY.png``), ``summary.json``, and the store of finished batches
 (``DIR/store`` unless ``--store`` says otherwise), from which an
 interrupted study continues with ``--resume``.
+
+A study is sized from its axis lengths before anything is built
+(:mod:`ambcontact.sweep.limits`): past a limit (cases, memory, batches,
+disk) it is refused with exit code 2 and its size. Notes (fewer workers
+than asked for, the size of a large study, a wait for a Dask worker) go
+to stderr as ``ambcontact: note: ...``.
 """
 
 from __future__ import annotations
@@ -14,9 +20,12 @@ import sys
 from pathlib import Path
 
 from ..errors import ParameterError
-from ..files.interrupts import interrupt_deferred
 
 STUDIES = ("recovery", "tdb-recovery", "basin", "bistability", "custom")
+# the sweep layer is imported only when a study runs (it loads xarray); these restate its
+# defaults for --help (sweep.executors CONNECT_TIMEOUT, WORKER_TIMEOUT; sweep.limits
+# MAX_BATCH_SIZE, MAX_CASES), and tests/test_faults_sweep.py checks that they agree
+_HELP_DEFAULTS = {"connect_s": 20.0, "worker_s": 60.0, "batch": 10_000, "cases": 1_000_000}
 
 
 def _range(text: str) -> tuple[float, float, int]:
@@ -39,7 +48,13 @@ def _common(p) -> None:
                    help="local worker processes (default: every core)")
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
                    help="run on this Dask distributed scheduler instead")
-    p.add_argument("--batch-size", type=int, metavar="N", help="cases per task")
+    p.add_argument("--scheduler-timeout", type=float, metavar="S",
+                   help="seconds to wait for the Dask scheduler and for a worker (default "
+                        f"{_HELP_DEFAULTS['connect_s']:g} and {_HELP_DEFAULTS['worker_s']:g})")
+    p.add_argument("--batch-size", type=int, metavar="N",
+                   help=f"cases per task (at most {_HELP_DEFAULTS['batch']:,})")
+    p.add_argument("--max-cases", type=int, metavar="N",
+                   help=f"largest study allowed (default {_HELP_DEFAULTS['cases']:,} cases)")
     p.add_argument("--n", type=int, metavar="N", help="points per axis (default 32; 24 for "
                    "bistability)")
     p.add_argument("--t-end", type=float, metavar="S", help="simulated time per case")
@@ -97,16 +112,60 @@ def _circle(num: int | None, start: float):
     return full_circle(num, start)
 
 
+def limits_of(args: argparse.Namespace):
+    """The :class:`~ambcontact.sweep.limits.Limits` of a study: the defaults, ``--max-cases``."""
+    from ..sweep.limits import Limits
+
+    max_cases = getattr(args, "max_cases", None)
+    if max_cases is None:
+        return Limits()
+    if max_cases < 1:
+        raise ParameterError("--max-cases", max_cases, "a whole number >= 1")
+    return Limits(max_cases=max_cases)
+
+
+def _axis_lengths(args: argparse.Namespace) -> list[int]:
+    """The axis lengths of a built-in study, from the options alone (nothing is made)."""
+    import inspect
+
+    from ..sweep import builtin
+
+    default = inspect.signature(builtin.BUILTIN[args.study]).parameters["n"].default
+    n = default if args.n is None else args.n
+
+    def num(spec: tuple[float, float, int] | None) -> int:
+        return n if spec is None else spec[2]
+
+    def count(value: int | None) -> int:
+        return n if value is None else value
+
+    if args.study == "recovery":
+        return [num(args.amplitudes), count(args.phases)]
+    if args.study == "tdb-recovery":
+        return [num(args.radii), count(args.phases)]
+    if args.study == "basin":
+        return [num(args.kick_speeds), count(args.directions)]
+    return [num(args.speeds), num(args.unbalances), len(builtin.STARTS)]
+
+
 def build_study(args: argparse.Namespace):
-    """The study the options describe."""
+    """The study the options describe (its size checked before its axes are made)."""
+    import math
+
     from ..sweep import builtin
     from ..sweep.config import load_study
+    from ..sweep.limits import check_cases
 
     size = {} if args.n is None else {"n": args.n}
     if args.n is not None and args.n < 1:
         raise ParameterError("--n", args.n, "a whole number >= 1")
+    limits = limits_of(args)
+    if args.study != "custom":
+        lengths = _axis_lengths(args)
+        if min(lengths) >= 1:  # smaller ones are refused below, each by its option
+            check_cases(math.prod(lengths), limits, lengths)
     if args.study == "custom":
-        study = load_study(args.config)
+        study = load_study(args.config, limits)
     elif args.study == "recovery":
         study = builtin.amb_recovery(_linspace(args.amplitudes), _circle(args.phases, 0.0),
                                      **size)
@@ -159,21 +218,34 @@ def store_of(args: argparse.Namespace, out: Path) -> Path:
     return Path(args.store) if args.store else out / "store"
 
 
+def note(text: str) -> None:
+    """One line on stderr, ``ambcontact: note: ...`` (above the progress bar, if any)."""
+    from tqdm import tqdm
+
+    tqdm.write(f"ambcontact: note: {text}", file=sys.stderr)
+
+
 def run_cli_study(study, args: argparse.Namespace, out: Path):
-    """Run ``study`` as the options say (executor, store, progress bar).
+    """Run ``study`` as the options say (executor, store, limits, progress bar).
 
     Returns the :class:`~ambcontact.sweep.StudyRun`, or None when the user
     interrupted it (after saying how to resume).
     """
     from ..sweep import make_executor, run_study
+    from ..sweep.executors import ExecutorError
 
     store = store_of(args, out)
-    executor = make_executor(args.workers, args.scheduler)
+    executor = make_executor(args.workers, args.scheduler,
+                             getattr(args, "scheduler_timeout", None), note)
     bar, tick = _progress(args.quiet, study.name)
     try:
         with bar:
             return run_study(study, store=str(store), resume=args.resume, executor=executor,
-                             batch_size=args.batch_size, progress=None if bar.disable else tick)
+                             batch_size=args.batch_size, progress=None if bar.disable else tick,
+                             limits=limits_of(args), notify=note)
+    except ExecutorError as exc:  # the cluster was lost during the study
+        raise ExecutorError(f"{exc}; finished batches are kept in {store}: run the same "
+                            "command with --resume to compute only the rest") from None
     except KeyboardInterrupt:
         print(f"ambcontact: interrupted; finished batches are kept in {store}: run the same "
               "command with --resume to compute only the rest", file=sys.stderr)
@@ -188,6 +260,7 @@ def run_sweep(args: argparse.Namespace) -> int:
     """Run the study, write its files, print the summary."""
     from ..report.figures import save
     from ..report.sweep_figures import figure_for
+    from ..sweep.store import write_netcdf
 
     study = build_study(args)
     out = Path(args.out or f"sweep-{args.study}")
@@ -196,8 +269,7 @@ def run_sweep(args: argparse.Namespace) -> int:
         return 130
     ds = run.dataset
     out.mkdir(parents=True, exist_ok=True)
-    with interrupt_deferred():
-        ds.to_netcdf(out / f"{study.name}.nc")
+    write_netcdf(ds, out / f"{study.name}.nc")  # a full disk: exit 2 with the reason
     save(figure_for(ds), out / f"{study.name}.png")
     info = run.summary()
     info["files"] = [f"{study.name}.nc", f"{study.name}.png", "summary.json"]

@@ -25,6 +25,7 @@ import xarray as xr
 from ..engine.model import Scenario
 from ..errors import ParameterError
 from ..presets import paper
+from ..sweep.limits import Limits, check_cases
 from ..sweep.outcomes import case_outcomes
 from ..sweep.parameters import with_parameters
 from ..sweep.spaces import CaseList, RandomSample
@@ -69,13 +70,21 @@ def supervised_case(scenario: Scenario, values: Mapping[str, Any]) -> dict:
 
 def campaign_study(draws: int = 60, seed: int = 0, policies: Sequence[str] = tuple(POLICIES),
                    ranges: Mapping[str, Any] | None = None, noise_m: float = 1e-6,
-                   t_end: float = T_END) -> Study:
-    """``draws`` random machine states x ``policies``, as a :class:`~ambcontact.sweep.Study`."""
+                   t_end: float = T_END, limits: Limits | None = None) -> Study:
+    """``draws`` random machine states x ``policies``, as a :class:`~ambcontact.sweep.Study`.
+
+    A policy named twice is run once (the first place kept). The number of
+    cases (``draws`` x policies) is checked against ``limits`` (default
+    :class:`~ambcontact.sweep.limits.Limits`) before any case is made.
+    """
+    policies = list(dict.fromkeys(policies))  # duplicates would count their draws twice
     unknown = [p for p in policies if p not in POLICIES]
     if unknown or not policies:
         raise ParameterError("policies", list(policies), "names among " + ", ".join(POLICIES))
     if isinstance(draws, bool) or not isinstance(draws, int) or draws < 1:
         raise ParameterError("draws", draws, "a whole number >= 1")
+    check_cases(draws * len(policies), Limits() if limits is None else limits,
+                (draws, len(policies)))
     sample = RandomSample(dict(RANGES if ranges is None else ranges), n=draws, seed=seed)
     cases = [{**sample.case(i), "draw": i, "noise_m": noise_m, "policy": name}
              for i in range(draws) for name in policies]

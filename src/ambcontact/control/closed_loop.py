@@ -19,6 +19,8 @@ of command. Works for both AMB models.
 
 from __future__ import annotations
 
+import dataclasses
+import logging
 import math
 import time
 from dataclasses import dataclass
@@ -27,7 +29,7 @@ import numpy as np
 import xarray as xr
 
 from ..engine import integrator
-from ..engine.model import Scenario
+from ..engine.model import MAX_OUTPUT_SAMPLES, Scenario
 from ..engine.packing import Packed, pack
 from ..engine.result import Result
 from ..engine.runs import RunBuilder, RunState, collect, fresh_start, output_times
@@ -39,6 +41,13 @@ from .estimator import MachineModel
 from .policies import RecoveryPolicy
 from .sensors import Sensors
 from .supervisor import Command, Supervisor
+
+log = logging.getLogger(__name__)
+
+#: A supervisor sampling this many times faster than the default sensors (5 kHz) is warned
+#: of before the run starts: every sample restarts the integrator, so the run's cost grows
+#: with the rate (0.05 s of the Fig 4 rub: 15 ms at 5 kHz, 0.21 s at 100 kHz, 2.9 s at 1 MHz).
+SLOW_RATE_FACTOR = 20.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -82,6 +91,45 @@ def _check(scenario: Scenario) -> None:
                              "left at zero: the supervisor commands them")
 
 
+def check_sample_count(scenario: Scenario, sensors: Sensors) -> None:
+    """Refuse a run of more supervisor samples than a result may hold (``MAX_OUTPUT_SAMPLES``)."""
+    samples = scenario.solver.t_end * sensors.sample_rate_hz
+    if samples > MAX_OUTPUT_SAMPLES:
+        raise ParameterError("sensors.sample_rate_hz", sensors.sample_rate_hz,
+                             f"low enough for at most {MAX_OUTPUT_SAMPLES:.0e} supervisor samples "
+                             f"in the run (this one would take {samples:.2e})")
+
+
+def sample_rate_warning(scenario: Scenario, sensors: Sensors) -> str | None:
+    """Why a closed-loop run of ``scenario`` with ``sensors`` will be slow, or None.
+
+    Each supervisor sample restarts the integrator; at :data:`SLOW_RATE_FACTOR`
+    times the default rate or more the run costs about that many times as
+    much as usual.
+
+    :func:`simulate_supervised` logs it as a warning before the run starts.
+
+    >>> from ambcontact import presets
+    >>> case = presets.paper("fig4").with_solver(t_end=0.7)
+    >>> sample_rate_warning(case, Sensors()) is None
+    True
+    >>> print(sample_rate_warning(case, Sensors(sample_rate_hz=5e6)))
+    ... # doctest: +NORMALIZE_WHITESPACE
+    supervisor sample rate 5e+06 Hz is 1000 times the default 5000 Hz: the integrator restarts
+    at each of the run's 3,500,000 samples, so expect the run to take roughly 1000 times as long
+    as usual
+    """
+    default = next(f.default for f in dataclasses.fields(Sensors) if f.name == "sample_rate_hz")
+    factor = sensors.sample_rate_hz / default
+    if factor < SLOW_RATE_FACTOR:
+        return None
+    samples = math.ceil(scenario.solver.t_end * sensors.sample_rate_hz - 1e-9)
+    return (f"supervisor sample rate {sensors.sample_rate_hz:g} Hz is {factor:.0f} times the "
+            f"default {default:g} Hz: the integrator restarts at each of the run's "
+            f"{samples:,} samples, so expect the run to take roughly {factor:.0f} times as long "
+            "as usual")
+
+
 def simulate_supervised(scenario: Scenario, policy: RecoveryPolicy, sensors: Sensors | None = None,
                         detector: ContactDetector | None = None,
                         model: MachineModel | None = None) -> SupervisedRun:
@@ -101,6 +149,10 @@ def simulate_supervised(scenario: Scenario, policy: RecoveryPolicy, sensors: Sen
     """
     _check(scenario)
     sensors = Sensors() if sensors is None else sensors
+    check_sample_count(scenario, sensors)
+    slow = sample_rate_warning(scenario, sensors)
+    if slow is not None:
+        log.warning(slow)  # before the run; a command line prints sample_rate_warning()
     model = MachineModel.from_system(scenario.system) if model is None else model
     supervisor = Supervisor(model, policy, detector)
     packed = pack(scenario)

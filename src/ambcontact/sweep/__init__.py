@@ -9,13 +9,15 @@
 [False, True]
 """
 
-from .executors import DaskCluster, InProcess, LocalProcesses, make_executor
+from .executors import DaskCluster, ExecutorError, InProcess, LocalProcesses, make_executor
+from .limits import LimitError, Limits
 from .outcomes import OUTCOMES, case_outcomes
 from .parameters import DERIVED, with_parameters
 from .spaces import CaseList, Grid, RandomSample, space_from_dict
 from .store import StoreError, StudyStore
 from .study import Study, StudyRun, run_study
 
-__all__ = ["DERIVED", "OUTCOMES", "CaseList", "DaskCluster", "Grid", "InProcess",
-           "LocalProcesses", "RandomSample", "StoreError", "Study", "StudyRun", "StudyStore",
-           "case_outcomes", "make_executor", "run_study", "space_from_dict", "with_parameters"]
+__all__ = ["DERIVED", "OUTCOMES", "CaseList", "DaskCluster", "ExecutorError", "Grid",
+           "InProcess", "LimitError", "Limits", "LocalProcesses", "RandomSample", "StoreError",
+           "Study", "StudyRun", "StudyStore", "case_outcomes", "make_executor", "run_study",
+           "space_from_dict", "with_parameters"]

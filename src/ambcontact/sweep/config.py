@@ -16,7 +16,9 @@ A study file names its base scenario and its cases::
     # ... or [sample] with n, seed and [sample.ranges], or [[cases]] tables.
 
 Parameter names are those of :mod:`ambcontact.sweep.parameters`. Every
-error names the key in the file.
+error names the key in the file. The number of cases is checked against
+the limits (:mod:`ambcontact.sweep.limits`) from the axis lengths, before
+any axis is made.
 
 >>> study = study_from_toml('''
 ... [base]
@@ -32,6 +34,7 @@ error names the key in the file.
 
 from __future__ import annotations
 
+import math
 import os
 import tomllib
 from collections.abc import Mapping
@@ -43,13 +46,15 @@ import numpy as np
 from ..errors import ParameterError
 from ..files.serialize import scenario_from_dict, scenario_to_dict
 from ..presets import PAPER_CASES, paper
+from .limits import Limits, check_cases
 from .spaces import CaseList, Grid, RandomSample
 from .study import Study
 
 _TOP_KEYS = ("name", "base", "grid", "sample", "cases")
 
 
-def _axis_values(name: str, spec: Any) -> Any:
+def _axis_length(name: str, spec: Any) -> int:
+    """How many values an axis of ``[grid]`` has, without making them."""
     if isinstance(spec, Mapping):
         unknown = set(spec) - {"start", "stop", "num"}
         if unknown or not {"start", "stop", "num"} <= set(spec):
@@ -58,6 +63,13 @@ def _axis_values(name: str, spec: Any) -> Any:
         num = spec["num"]
         if isinstance(num, bool) or not isinstance(num, int) or num < 1:
             raise ParameterError(f"grid.{name}.num", num, "a whole number >= 1")
+        return num
+    return len(spec) if isinstance(spec, (list, tuple)) else 1
+
+
+def _axis_values(name: str, spec: Any) -> Any:
+    if isinstance(spec, Mapping):
+        num = _axis_length(name, spec)
         try:
             return np.linspace(float(spec["start"]), float(spec["stop"]), num)
         except (TypeError, ValueError):
@@ -96,7 +108,7 @@ def _base(table: Any, folder: Path) -> Any:
     return scenario_from_dict(tables)
 
 
-def _space(doc: Mapping[str, Any]) -> Grid | CaseList | RandomSample:
+def _space(doc: Mapping[str, Any], limits: Limits) -> Grid | CaseList | RandomSample:
     given = [k for k in ("grid", "sample", "cases") if k in doc]
     if len(given) != 1:
         raise ParameterError("study", given or None,
@@ -106,6 +118,8 @@ def _space(doc: Mapping[str, Any]) -> Grid | CaseList | RandomSample:
     if kind == "grid":
         if not isinstance(spec, Mapping):
             raise ParameterError("grid", spec, "a table of parameter = values")
+        shape = [_axis_length(k, v) for k, v in spec.items()]
+        check_cases(math.prod(shape), limits, shape)
         try:
             return Grid({k: _axis_values(k, v) for k, v in spec.items()})
         except ParameterError as exc:
@@ -113,14 +127,23 @@ def _space(doc: Mapping[str, Any]) -> Grid | CaseList | RandomSample:
                 raise
             raise ParameterError(f"grid.{exc.field}", exc.value, exc.allowed) from None
     if kind == "cases":
+        if isinstance(spec, list):
+            check_cases(len(spec), limits)
         return CaseList(spec)
     if not isinstance(spec, Mapping) or set(spec) - {"n", "seed", "ranges"}:
         raise ParameterError("sample", spec, "a table with n, seed and [sample.ranges]")
-    return RandomSample(spec.get("ranges"), spec.get("n"), spec.get("seed", 0))
+    sample = RandomSample(spec.get("ranges"), spec.get("n"), spec.get("seed", 0))
+    check_cases(sample.n_cases, limits)  # the values are drawn only when used
+    return sample
 
 
-def study_from_toml(text: str, folder: str | os.PathLike = ".") -> Study:
-    """The study a TOML study file describes (``folder`` anchors relative paths)."""
+def study_from_toml(text: str, folder: str | os.PathLike = ".",
+                    limits: Limits | None = None) -> Study:
+    """The study a TOML study file describes (``folder`` anchors relative paths).
+
+    ``limits`` (default :class:`~ambcontact.sweep.limits.Limits`) bound its
+    number of cases, checked before its axes are made.
+    """
     try:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -131,10 +154,11 @@ def study_from_toml(text: str, folder: str | os.PathLike = ".") -> Study:
     name = doc.get("name", "custom")
     if not isinstance(name, str) or not name:
         raise ParameterError("name", name, "a non-empty string")
-    return Study(name, _base(doc.get("base"), Path(folder)), _space(doc))
+    space = _space(doc, Limits() if limits is None else limits)
+    return Study(name, _base(doc.get("base"), Path(folder)), space)
 
 
-def load_study(path: str | os.PathLike) -> Study:
+def load_study(path: str | os.PathLike, limits: Limits | None = None) -> Study:
     """Read a study file (see the module notes)."""
     path = Path(path)
-    return study_from_toml(path.read_text(), path.parent)
+    return study_from_toml(path.read_text(), path.parent, limits)

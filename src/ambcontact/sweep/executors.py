@@ -7,16 +7,27 @@ memory) is run again, up to ``retries`` more times; after that it is
 yielded as a :class:`Lost` marker so that the study records its cases
 instead of stopping.
 
+Local workers never outlive the process that started them: each asks the
+kernel for SIGKILL when its parent dies (Linux ``PR_SET_PDEATHSIG``) and
+also watches its parent's process id, so that a coordinator killed by any
+signal, SIGKILL included, leaves no worker behind. A Dask executor waits a
+bounded time for a worker (:data:`WORKER_TIMEOUT`) and says so while it
+waits, instead of waiting silently for ever.
+
 >>> list(InProcess().map_unordered(abs, [-1, 2]))
 [1, 2]
 """
 
 from __future__ import annotations
 
+import ctypes
 import logging
 import multiprocessing
 import os
 import signal
+import sys
+import threading
+import time
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -27,6 +38,15 @@ from ..errors import AmbContactError, ParameterError
 from . import worker
 
 log = logging.getLogger(__name__)
+
+#: How often a local worker checks that its parent is alive (s).
+PARENT_POLL_S = 0.5
+#: Seconds a Dask executor waits, by default, for the scheduler to answer, and for a worker
+#: (at the start, and whenever the cluster is left with none).
+CONNECT_TIMEOUT = 20.0
+WORKER_TIMEOUT = 60.0
+#: ``prctl`` option: the signal this process gets when its parent dies (linux/prctl.h).
+_PR_SET_PDEATHSIG = 1
 
 
 class ExecutorError(AmbContactError):
@@ -60,7 +80,38 @@ class InProcess:
             yield fn(task)
 
 
-def _init_local_worker() -> None:
+def _watch_parent(parent: int) -> None:
+    while True:
+        time.sleep(PARENT_POLL_S)
+        if os.getppid() != parent:
+            os._exit(1)
+
+
+def die_with_parent(parent: int) -> bool:
+    """Make this process end when process ``parent`` (its parent) ends, however it ends.
+
+    Two guards: on Linux the kernel sends SIGKILL when the parent dies
+    (``prctl(PR_SET_PDEATHSIG)``; a no-op elsewhere), and everywhere a
+    daemon thread exits once the parent process id changes (the orphan is
+    adopted by another process). Returns whether the kernel guard is set.
+    """
+    armed = False
+    if sys.platform.startswith("linux"):
+        try:
+            libc = ctypes.CDLL(None, use_errno=True)
+            args = (ctypes.c_ulong(int(signal.SIGKILL)),) + (ctypes.c_ulong(0),) * 3
+            armed = libc.prctl(ctypes.c_int(_PR_SET_PDEATHSIG), *args) == 0
+        except (OSError, AttributeError):
+            armed = False
+    if os.getppid() != parent:  # it died before the guard was set
+        os._exit(1)
+    threading.Thread(target=_watch_parent, args=(parent,), daemon=True,
+                     name="ambcontact-parent-watch").start()
+    return armed
+
+
+def _init_local_worker(parent: int) -> None:
+    die_with_parent(parent)
     # Ctrl-C goes to the whole process group: the coordinator handles it
     # and stops the workers, so they ignore it rather than print tracebacks.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
@@ -96,7 +147,10 @@ class LocalProcesses:
     Parameters
     ----------
     workers : int, optional
-        Number of processes (default: every core this process may use).
+        Number of processes (default: every core this process may use). More
+        than the cores are not started: ``requested`` keeps the number asked
+        for (None for the default), ``workers`` the number used, and no more
+        processes start than there are tasks.
     retries : int
         How many more times a task lost with a dead worker is tried.
     """
@@ -104,11 +158,12 @@ class LocalProcesses:
     name = "local processes"
 
     def __init__(self, workers: int | None = None, retries: int = 2):
+        self.requested = workers
         if workers is None:
             workers = available_cores()
         if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
             raise ParameterError("workers", workers, "a whole number >= 1")
-        self.workers = workers
+        self.workers = min(workers, available_cores())
         self.retries = retries
 
     def map_unordered(self, fn: Callable, tasks: Iterable) -> Iterator:
@@ -116,8 +171,9 @@ class LocalProcesses:
         attempts = dict.fromkeys(pending, 0)
         while pending:
             worker.warm_up()
-            pool = ProcessPoolExecutor(self.workers, mp_context=_context(),
-                                       initializer=_init_local_worker)
+            pool = ProcessPoolExecutor(min(self.workers, len(pending)), mp_context=_context(),
+                                       initializer=_init_local_worker,
+                                       initargs=(os.getpid(),))
             broken = False
             try:
                 futures = {pool.submit(fn, task): key for key, task in pending.items()}
@@ -155,6 +211,13 @@ class DaskCluster:
         An existing client (instead of ``address``).
     timeout : float
         Seconds to wait for the scheduler.
+    worker_timeout : float
+        Seconds to wait for at least one worker, at the start and whenever the
+        cluster has none during a study (default :data:`WORKER_TIMEOUT`); then
+        :class:`ExecutorError`.
+    notify : callable, optional
+        ``notify(text)`` when waiting for a worker begins (default: a log
+        warning).
 
     Notes
     -----
@@ -167,13 +230,21 @@ class DaskCluster:
     name = "dask"
 
     def __init__(self, address: str | None = None, *, client: Any = None,
-                 timeout: float = 20.0):
+                 timeout: float = CONNECT_TIMEOUT, worker_timeout: float = WORKER_TIMEOUT,
+                 notify: Callable[[str], None] | None = None):
         try:
             import distributed
         except ImportError:
             raise ExecutorError("running on Dask needs the 'distributed' package: "
                                 "pip install 'ambcontact[dask]'") from None
+        for label, value in (("scheduler timeout", timeout), ("worker timeout", worker_timeout)):
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
+                    0 < value < float("inf")):
+                raise ParameterError(label, value, "a number of seconds > 0")
         self._distributed = distributed
+        self.worker_timeout = float(worker_timeout)
+        self._notify = log.warning if notify is None else notify
+        own = client is None
         if client is None:
             if not isinstance(address, str) or "://" not in address:
                 raise ParameterError("scheduler", address, "an address such as "
@@ -184,23 +255,71 @@ class DaskCluster:
                 raise ExecutorError(f"cannot reach the Dask scheduler at {address}: {exc}"
                                     ) from None
         self.client = client
-        self.client.run(worker.warm_up)
+        try:
+            self._wait_for_a_worker()
+            self.client.run(worker.warm_up)
+        except BaseException:
+            if own:
+                self.client.close()
+            raise
+
+    @property
+    def address(self) -> str:
+        return str(getattr(self.client.scheduler, "address", "") or "the scheduler")
+
+    def _threads(self) -> int:
+        try:
+            return sum(self.client.nthreads().values())
+        except (OSError, TimeoutError):
+            return 0
+
+    def _no_workers(self, waited: float) -> ExecutorError:
+        return ExecutorError(f"the Dask scheduler at {self.address} has had no workers for "
+                             f"{waited:g} s: start some with 'dask worker {self.address} "
+                             "--nthreads 1' (or wait longer: --scheduler-timeout)")
+
+    def _wait_for_a_worker(self) -> None:
+        if self._threads():
+            return
+        self._notify(f"the Dask scheduler at {self.address} has no workers; waiting up to "
+                     f"{self.worker_timeout:g} s for one")
+        try:
+            self.client.wait_for_workers(1, timeout=self.worker_timeout)
+        except TimeoutError:
+            raise self._no_workers(self.worker_timeout) from None
 
     @property
     def workers(self) -> int:
-        return max(1, sum(self.client.nthreads().values()))
+        return max(1, self._threads())
 
     def map_unordered(self, fn: Callable, tasks: Iterable) -> Iterator:
         tasks = list(tasks)
         futures = self.client.map(fn, tasks, pure=False)
         key_of = {f.key: i for i, f in enumerate(futures)}
+        done = self._distributed.as_completed(futures, with_results=True, raise_errors=False)
+        checked = time.monotonic()
+        idle_since: float | None = None
         try:
-            for fut, result in self._distributed.as_completed(futures, with_results=True,
-                                                              raise_errors=False):
-                if isinstance(result, BaseException):
-                    yield Lost(tasks[key_of[fut.key]], f"{type(result).__name__}: {result}")
-                else:
-                    yield result
+            while not done.is_empty():
+                ready = done.next_batch(block=False)
+                for fut, result in ready:
+                    if isinstance(result, BaseException):
+                        yield Lost(tasks[key_of[fut.key]], f"{type(result).__name__}: {result}")
+                    else:
+                        yield result
+                if ready:
+                    idle_since = None
+                    continue
+                now = time.monotonic()
+                if now - checked >= 1.0:  # a cluster left with no workers would wait for ever
+                    checked = now
+                    if self._threads():
+                        idle_since = None
+                    elif idle_since is None:
+                        idle_since = now
+                    elif now - idle_since >= self.worker_timeout:
+                        raise self._no_workers(round(now - idle_since))
+                time.sleep(0.02)
         finally:
             self.client.cancel(futures)
 
@@ -208,9 +327,18 @@ class DaskCluster:
         self.client.close()
 
 
-def make_executor(workers: int | None = None, scheduler: str | None = None
+def make_executor(workers: int | None = None, scheduler: str | None = None,
+                  scheduler_timeout: float | None = None,
+                  notify: Callable[[str], None] | None = None
                   ) -> InProcess | LocalProcesses | DaskCluster:
-    """The executor the command line asks for: Dask if ``scheduler``, else local processes."""
+    """The executor the command line asks for: Dask if ``scheduler``, else local processes.
+
+    ``scheduler_timeout`` bounds the wait for the scheduler and for a worker
+    (default :data:`CONNECT_TIMEOUT` and :data:`WORKER_TIMEOUT`).
+    """
     if scheduler is not None:
-        return DaskCluster(scheduler)
+        if scheduler_timeout is None:
+            return DaskCluster(scheduler, notify=notify)
+        return DaskCluster(scheduler, timeout=scheduler_timeout,
+                           worker_timeout=scheduler_timeout, notify=notify)
     return LocalProcesses(workers)

@@ -16,6 +16,7 @@ True
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -179,7 +180,12 @@ class RandomSample:
         for name, spec in self.ranges.items():
             _check_label(name)
             _range_or_choices(name, spec)
-        object.__setattr__(self, "_values", self._draw())
+
+    @functools.cached_property
+    def _values(self) -> dict[str, np.ndarray]:
+        # drawn on first use, so that a sample too large to run is refused
+        # (by the study's limits) before its values are made
+        return self._draw()
 
     def _draw(self) -> dict[str, np.ndarray]:
         rng = np.random.default_rng(self.seed)
@@ -203,11 +209,11 @@ class RandomSample:
         return self.n
 
     def case(self, index: int) -> dict[str, Any]:
-        return {k: _scalar(v[index]) for k, v in self._values.items()}  # type: ignore[attr-defined]
+        return {k: _scalar(v[index]) for k, v in self._values.items()}
 
     def coords(self) -> dict[str, tuple]:
         return {CASE_DIM: (CASE_DIM, np.arange(self.n)),
-                **{k: (CASE_DIM, v) for k, v in self._values.items()}}  # type: ignore[attr-defined]
+                **{k: (CASE_DIM, v) for k, v in self._values.items()}}
 
     @property
     def names(self) -> tuple[str, ...]:

@@ -8,8 +8,12 @@ Layout of a store directory::
 A batch file is written under a temporary name and renamed into place
 (an atomic step on POSIX file systems), so a study killed at any moment
 leaves only whole batches behind. :meth:`StudyStore.open` with
-``resume=True`` refuses a store made for a different study, and the study
-then computes only the batches that are missing.
+``resume=True`` refuses a store made for a different study (and says which
+parts of the study differ), and the study then computes only the batches
+that are missing. Each batch file records its batch number and the study's
+identity; a file that holds another batch's cases, or another study's, is
+refused when the store is read. A write that fails (a full disk included)
+raises :class:`StoreError` with the reason and leaves no partial file.
 
 >>> import tempfile
 >>> folder = tempfile.mkdtemp()
@@ -22,9 +26,11 @@ then computes only the batches that are missing.
 from __future__ import annotations
 
 import contextlib
+import errno
 import hashlib
 import json
 import os
+import re
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -33,15 +39,36 @@ import numpy as np
 import xarray as xr
 
 from ..errors import AmbContactError, ParameterError
-from ..files.interrupts import interrupt_deferred
+from ..files.atomic import WriteError as FileWriteError
+from ..files.atomic import write_text
+from ..files.results import save_dataset
+from .limits import cases_of_batch, free_bytes, n_batches, size_text
 
 FORMAT = 1
 _MANIFEST = "study.json"
 _BATCHES = "batches"
+_BATCH_FILE = re.compile(r"b(\d{6,})\.nc")
+#: Free space (bytes) below which a failed write is put down to a full disk.
+LOW_SPACE = 1_000_000
+#: Differences of identity named in the message of a refused resume.
+_SHOWN_DIFFERENCES = 6
 
 
 class StoreError(AmbContactError):
     """The store cannot be used for this study (wrong study, not a store, unreadable)."""
+
+
+class WriteError(StoreError):
+    """A file could not be written; ``disk_full`` says if its disk had no room left."""
+
+    def __init__(self, message: str, disk_full: bool):
+        super().__init__(message)
+        self.disk_full = disk_full
+
+
+def has_manifest(path: str | os.PathLike) -> bool:
+    """Whether ``path`` already holds a study store."""
+    return (Path(path) / _MANIFEST).exists()
 
 
 def identity_hash(identity: Mapping[str, Any]) -> str:
@@ -82,8 +109,7 @@ class StudyStore:
             manifest = _read_manifest(manifest_path)
             store = cls(path, manifest)
             if manifest.get("identity_hash") != digest:
-                raise StoreError(f"{path} holds a different study (its study.json does not "
-                                 "match this one); use another --store directory")
+                raise StoreError(_different_study(path, manifest.get("identity"), identity))
             if not resume and store.completed():
                 raise StoreError(f"{path} already holds {len(store.completed())} finished "
                                  "batches of this study: add --resume to continue it, or use "
@@ -98,12 +124,30 @@ class StudyStore:
         _atomic_write_text(manifest_path, json.dumps(manifest, indent=1, default=str))
         return cls(path, manifest)
 
+    @property
+    def n_batches(self) -> int:
+        return n_batches(int(self.manifest["n_cases"]), self.batch_size)
+
     def _batch_path(self, index: int) -> Path:
         return self.path / _BATCHES / f"b{index:06d}.nc"
 
     def completed(self) -> set[int]:
-        """Indices of the batches already stored."""
-        return {int(p.stem[1:]) for p in (self.path / _BATCHES).glob("b*.nc")}
+        """Indices of the batches already stored.
+
+        Raises
+        ------
+        StoreError
+            For a file in ``batches/`` that cannot be a batch of this store.
+        """
+        count = self.n_batches
+        done = set()
+        for p in (self.path / _BATCHES).glob("*.nc"):
+            match = _BATCH_FILE.fullmatch(p.name)
+            if match is None or int(match.group(1)) >= count:
+                raise StoreError(f"{p} is not a batch file of this store (its batches are "
+                                 f"b000000.nc to b{count - 1:06d}.nc): move it away")
+            done.add(int(match.group(1)))
+        return done
 
     def _clean_partial(self) -> None:
         for tmp in (self.path / _BATCHES).glob(".*.tmp*"):
@@ -115,28 +159,147 @@ class StudyStore:
         """Write one finished batch (atomically)."""
         names = list(records[0])
         data = {n: ("case", _column([r.get(n) for r in records])) for n in names}
+        attrs = {**attrs, "batch": index, "identity_hash": self.manifest["identity_hash"]}
         ds = xr.Dataset(data, coords={"case": ("case", np.asarray(cases, dtype=np.int64))},
-                        attrs=dict(attrs))
-        final = self._batch_path(index)
-        tmp = final.with_name(f".{final.name}.tmp{os.getpid()}")
-        with interrupt_deferred():
-            ds.to_netcdf(tmp)
-            os.replace(tmp, final)
+                        attrs=attrs)
+        try:
+            write_netcdf(ds, self._batch_path(index))
+        except WriteError as exc:
+            kept = len(self.completed())
+            then = "make room on its disk" if exc.disk_full else "fix that"
+            raise WriteError(f"{exc}; the {kept} batches finished so far are kept in "
+                             f"{self.path}: {then} and run the same command with --resume",
+                             exc.disk_full) from None
 
     def load_records(self) -> dict[int, dict]:
-        """Every stored case's outcomes, by case number."""
+        """Every stored case's outcomes, by case number.
+
+        Raises
+        ------
+        StoreError
+            For a batch file that cannot be read, or that holds the cases of
+            another batch or of another study.
+        """
         out: dict[int, dict] = {}
         for index in sorted(self.completed()):
+            path = self._batch_path(index)
             try:
-                with xr.open_dataset(self._batch_path(index)) as ds:
+                with xr.open_dataset(path) as ds:
                     ds = ds.load()
-            except (OSError, ValueError) as exc:
-                raise StoreError(f"cannot read {self._batch_path(index)}: {exc} (delete it "
-                                 "to have the batch recomputed)") from None
+            except (OSError, ValueError, RuntimeError) as exc:
+                raise StoreError(f"cannot read {path}: {exc} (delete it to have the batch "
+                                 "recomputed)") from None
+            self._check_batch(index, path, ds)
             columns = {n: ds[n].values for n in ds.data_vars}
             for j, case in enumerate(ds["case"].values):
                 out[int(case)] = {n: _plain(v[j]) for n, v in columns.items()}
         return out
+
+    def _check_batch(self, index: int, path: Path, ds: xr.Dataset) -> None:
+        """Refuse a batch file that is not batch ``index`` of this study."""
+        fix = f"delete it to have batch {index} recomputed"
+        digest = ds.attrs.get("identity_hash")
+        if digest is not None and str(digest) != self.manifest["identity_hash"]:
+            raise StoreError(f"{path} is a batch of another study (identity {digest}, this "
+                             f"store's is {self.manifest['identity_hash']}): {fix}")
+        number = ds.attrs.get("batch")
+        if number is not None and int(number) != index:
+            raise StoreError(f"{path} holds batch {int(number)}, not batch {index} (a file "
+                             f"moved or copied under another name): {fix}")
+        if "case" not in ds.coords or ds["case"].ndim != 1:
+            raise StoreError(f"{path} is not a batch of a study (no case numbers): {fix}")
+        expected = cases_of_batch(index, int(self.manifest["n_cases"]), self.batch_size)
+        found = tuple(int(c) for c in ds["case"].values)
+        if found != expected:
+            raise StoreError(f"{path} holds cases {_few(found)}, not those of batch {index} "
+                             f"({_few(expected)}): it belongs to another batch; {fix}")
+
+
+def _few(cases: tuple[int, ...]) -> str:
+    """Case numbers, at most four of them shown."""
+    shown = ", ".join(map(str, cases[:4]))
+    return shown + (f", ... ({len(cases)} cases)" if len(cases) > 4 else "")
+
+
+def _join(path: str, key: str) -> str:
+    if "." in key or not key:
+        return f'{path}["{key}"]'
+    return f"{path}.{key}" if path else key
+
+
+def _short(value: Any) -> str:
+    """A value of an identity, short enough for one line."""
+    if isinstance(value, list) and len(value) > 4:
+        return f"{len(value)} values from {_short(value[0])} to {_short(value[-1])}"
+    if isinstance(value, dict):
+        return "a table"
+    text = json.dumps(value, default=str)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _walk(stored: Any, current: Any, path: str, out: list[str]) -> None:
+    if isinstance(stored, dict) and isinstance(current, dict):
+        for key in [*stored, *(k for k in current if k not in stored)]:
+            where = _join(path, str(key))
+            if key not in current:
+                out.append(f"{where} only in the store")
+            elif key not in stored:
+                out.append(f"{where} not in the store")
+            else:
+                _walk(stored[key], current[key], where, out)
+    elif stored != current:
+        out.append(f"{path or 'the study'} ({_short(stored)} in the store, {_short(current)} "
+                   "now)")
+
+
+def identity_differences(stored: Any, current: Mapping[str, Any]) -> list[str]:
+    """Where two study identities differ, one entry a differing key (dotted paths).
+
+    >>> identity_differences({"version": "0.1", "base": {"rotor": {"speed": 1.0}}},
+    ...                      {"version": "0.2", "base": {"rotor": {"speed": 1.0}}})
+    ['version ("0.1" in the store, "0.2" now)']
+    """
+    out: list[str] = []
+    _walk(stored, json.loads(json.dumps(current, default=str)), "", out)
+    return out
+
+
+def _different_study(path: Path, stored: Any, current: Mapping[str, Any]) -> str:
+    differences = identity_differences(stored, current) if isinstance(stored, dict) else []
+    if not differences:
+        what = "its study.json does not match this study"
+    else:
+        what = "; ".join(differences[:_SHOWN_DIFFERENCES])
+        if len(differences) > _SHOWN_DIFFERENCES:
+            what += f"; and {len(differences) - _SHOWN_DIFFERENCES} more"
+    return (f"{path} holds a different study: {what}. Use another --store directory, or "
+            "run the study that is in it")
+
+
+def _write_error(path: Path, exc: BaseException, free: int | None) -> WriteError:
+    full = (isinstance(exc, OSError) and exc.errno in (errno.ENOSPC, errno.EDQUOT)) or (
+        free is not None and free < LOW_SPACE)
+    if full:
+        left = "" if free is None else f" ({size_text(free)} free)"
+        return WriteError(f"cannot write {path}: no space left on its disk{left}", True)
+    reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+    return WriteError(f"cannot write {path}: {reason}", False)
+
+
+def write_netcdf(ds: xr.Dataset, path: str | os.PathLike) -> None:
+    """Write ``ds`` to ``path`` atomically (:func:`ambcontact.files.results.save_dataset`).
+
+    Raises
+    ------
+    WriteError
+        With the reason (a full disk named as such; the NetCDF library itself
+        reports one only as an "HDF error"); no partial file is left.
+    """
+    path = Path(path)
+    try:
+        save_dataset(ds, path, f"the study file {path.name}")
+    except FileWriteError as exc:
+        raise _write_error(path, exc.__cause__ or exc, free_bytes(path.parent)) from None
 
 
 def _column(values: list) -> np.ndarray:
@@ -156,13 +319,15 @@ def _read_manifest(path: Path) -> dict:
         raise StoreError(f"cannot read {path}: {exc}") from None
     if not isinstance(manifest, dict) or manifest.get("format") != FORMAT:
         raise StoreError(f"{path} is not a study store of this version of ambcontact")
-    batch = manifest.get("batch_size")
-    if isinstance(batch, bool) or not isinstance(batch, int) or batch < 1:
-        raise ParameterError("study.json batch_size", batch, "a whole number >= 1")
+    for key in ("batch_size", "n_cases"):
+        value = manifest.get(key)
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            raise ParameterError(f"study.json {key}", value, "a whole number >= 1")
     return manifest
 
 
 def _atomic_write_text(path: Path, text: str) -> None:
-    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
-    tmp.write_text(text)
-    os.replace(tmp, path)
+    try:
+        write_text(path, text, f"the store file {path.name}")
+    except FileWriteError as exc:
+        raise _write_error(path, exc.__cause__ or exc, free_bytes(path.parent)) from None

@@ -19,7 +19,9 @@ batches and gives the same dataset as an uninterrupted one.
 from __future__ import annotations
 
 import json
+import logging
 import math
+import re
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -34,13 +36,31 @@ from ..engine.model import Scenario
 from ..errors import ParameterError
 from ..files.serialize import scenario_to_dict
 from .executors import LocalProcesses, Lost
+from .limits import (
+    ANNOUNCE_CASES,
+    DEFAULT_MAX_BATCH,
+    EXTRA_VALUES,
+    Limits,
+    batch_cases,
+    check_batching,
+    check_cases,
+    check_disk,
+    check_memory,
+    default_batch_size,
+    size_text,
+)
 from .outcomes import OUTCOMES, STATUS_LOST, Outcome, failed_outcomes
 from .parameters import check_names, with_parameters
 from .spaces import CaseList, Grid, RandomSample
-from .store import StudyStore
+from .store import StudyStore, has_manifest
 from .worker import BatchResult, BatchTask, Builder, ExtraOutcomes, Runner, run_batch
 
-MAX_BATCH = 64
+log = logging.getLogger(__name__)
+
+#: Largest default batch (kept under its old name; see :mod:`.limits`).
+MAX_BATCH = DEFAULT_MAX_BATCH
+#: What a study name may be: one plain file name (the study writes NAME.nc and NAME.png).
+_NAME = re.compile(r"\w[\w.+-]{0,99}")
 
 
 @dataclass(frozen=True, eq=False)
@@ -50,7 +70,10 @@ class Study:
     Parameters
     ----------
     name : str
-        Short name, kept in the dataset's attributes.
+        Short name, kept in the dataset's attributes and used for the files of
+        the command line (``NAME.nc``, ``NAME.png``): a plain file name of
+        letters, digits and ``_ . + -``, not starting with ``.``, ``+`` or ``-``
+        (see :func:`check_name`).
     base : Scenario
         The scenario every case starts from.
     space : Grid, CaseList or RandomSample
@@ -79,6 +102,7 @@ class Study:
     runner: Runner | None = None
 
     def __post_init__(self) -> None:
+        check_name(self.name)
         if not isinstance(self.base, Scenario):
             raise ParameterError("base", type(self.base).__name__, "a Scenario")
         if not isinstance(self.space, (Grid, CaseList, RandomSample)):
@@ -91,6 +115,12 @@ class Study:
     def n_cases(self) -> int:
         return self.space.n_cases
 
+    @property
+    def n_values(self) -> int:
+        """Values kept per case: the outcomes, the parameters, and room for a runner's own."""
+        extra = EXTRA_VALUES if self.runner is not None or self.extra_outcomes is not None else 0
+        return len(OUTCOMES) + len(self.space.names) + extra
+
     def scenario(self, index: int) -> Scenario:
         """The scenario of case ``index`` (raises ParameterError if it is invalid)."""
         return self.builder(self.base, self.space.case(index))
@@ -101,6 +131,27 @@ class Study:
                 "space": self.space.to_dict(), "builder": _qualname(self.builder),
                 "extra_outcomes": _qualname(self.extra_outcomes),
                 "runner": _qualname(self.runner), "version": __version__}
+
+
+def check_name(name: Any) -> str:
+    """``name`` if it can name a study; a :class:`ParameterError` otherwise.
+
+    A study's files are ``NAME.nc`` and ``NAME.png`` in its output folder,
+    so the name must be one plain file name: no folder part (``a/b``,
+    ``../x``, ``/tmp/x``), nothing hidden.
+
+    >>> check_name("recovery-amb")
+    'recovery-amb'
+    >>> check_name("../x")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ambcontact.errors.ParameterError: name = '../x': must be a plain file name ...
+    """
+    if not isinstance(name, str) or _NAME.fullmatch(name) is None:
+        raise ParameterError("name", name, "a plain file name (letters, digits and _ . + -, "
+                             "not starting with . + or -, at most 100 characters): the study "
+                             "writes NAME.nc and NAME.png inside its output folder")
+    return name
 
 
 def _qualname(fn: Callable | None) -> str | None:
@@ -150,30 +201,6 @@ class StudyRun:
         return out
 
 
-def default_batch_size(n_cases: int, workers: int) -> int:
-    """About eight batches per worker, at most :data:`MAX_BATCH` cases each.
-
-    Small enough to balance the load and lose little to a kill, large
-    enough that the per-task cost (pickling, scheduling, one file write)
-    stays small beside some tens of compiled runs.
-    """
-    return max(1, min(MAX_BATCH, math.ceil(n_cases / (8 * max(1, workers)))))
-
-
-def batch_cases(n_cases: int, batch_size: int) -> list[tuple[int, ...]]:
-    """Case numbers of each batch: every ``n_batches``-th case, not a consecutive run.
-
-    Neighbouring cases of a grid cost about the same (a whole row of a
-    recovery map may rub to the end); spreading each batch across the grid
-    makes the batches cost alike, so the workers finish together.
-
-    >>> batch_cases(5, 2)
-    [(0, 3), (1, 4), (2,)]
-    """
-    n_batches = math.ceil(n_cases / batch_size)
-    return [tuple(range(k, n_cases, n_batches)) for k in range(n_batches)]
-
-
 def _tasks(study: Study, batch_size: int, skip: set[int]) -> list[BatchTask]:
     tasks = []
     for index, cases in enumerate(batch_cases(study.n_cases, batch_size)):
@@ -194,7 +221,9 @@ def _lost_result(lost: Lost) -> BatchResult:
 
 def run_study(study: Study, *, store: str | None = None, resume: bool = False,
               executor: Any = None, batch_size: int | None = None,
-              progress: Callable[[int, int], None] | None = None) -> StudyRun:
+              progress: Callable[[int, int], None] | None = None,
+              limits: Limits | None = None,
+              notify: Callable[[str], None] | None = None) -> StudyRun:
     """Run ``study`` and return its dataset.
 
     Parameters
@@ -209,42 +238,93 @@ def run_study(study: Study, *, store: str | None = None, resume: bool = False,
         :class:`~.executors.LocalProcesses` (the default, every core),
         :class:`~.executors.DaskCluster` or :class:`~.executors.InProcess`.
     batch_size : int, optional
-        Cases per task (default :func:`default_batch_size`; a resumed study
-        keeps the batch size it was started with).
+        Cases per task (default :func:`~.limits.default_batch_size`; a resumed
+        study keeps the batch size it was started with).
     progress : callable, optional
         ``progress(done, total)`` after every batch (cases).
+    limits : Limits, optional
+        What the study is sized against before it starts (:mod:`.limits`;
+        default :class:`~.limits.Limits`).
+    notify : callable, optional
+        ``notify(text)`` for notes before the start (fewer workers than asked
+        for, the size of a large study); default a log warning.
+
+    Raises
+    ------
+    LimitError
+        If the study is past a limit (cases, memory, batches, disk); nothing
+        has been computed or written then.
+    StoreError
+        If the store cannot be used or written (a full disk included).
     """
+    limits = Limits() if limits is None else limits
+    notify = log.warning if notify is None else notify
+    n = study.n_cases
+    check_cases(n, limits, study.space.shape)  # from the axis lengths, before anything is made
+    memory = check_memory(n, study.n_values, limits)
     executor = LocalProcesses() if executor is None else executor
     if batch_size is None:
-        batch_size = default_batch_size(study.n_cases, executor.workers)
+        batch_size = default_batch_size(n, executor.workers, limits.max_batches)
     elif isinstance(batch_size, bool) or not isinstance(batch_size, int) or batch_size < 1:
         raise ParameterError("batch_size", batch_size, "a whole number >= 1")
+    n_batches = check_batching(n, batch_size, limits)
     clock = time.perf_counter()
     records: dict[int, dict] = {}
     saved: StudyStore | None = None
     if store is not None:
-        saved = StudyStore.open(store, study.identity(), batch_size, study.n_cases, resume)
+        fresh = not has_manifest(store)
+        if fresh and limits.check_disk:
+            check_disk(store, n, n_batches)
+        saved = StudyStore.open(store, study.identity(), batch_size, n, resume)
         batch_size = saved.batch_size
+        n_batches = check_batching(n, batch_size, limits)
         records = saved.load_records()
+        if not fresh and limits.check_disk:
+            missing = n_batches - len(saved.completed())
+            check_disk(store, n - len(records), missing)
     reused = len(records)
     skip = saved.completed() if saved is not None else set()
     tasks = _tasks(study, batch_size, skip)
+    used = max(1, min(executor.workers, len(tasks)))
+    _note_workers(executor, used, len(tasks), notify)
+    if n >= ANNOUNCE_CASES:
+        notify(f"study {study.name}: {n:,} cases in {n_batches:,} batches of up to "
+               f"{batch_size:,} on {used} workers; about {size_text(memory)} of memory")
     if progress is not None:
-        progress(reused, study.n_cases)
+        progress(reused, n)
     computed = 0
-    for result in executor.map_unordered(run_batch, tasks):
-        if isinstance(result, Lost):
-            result = _lost_result(result)
-        if saved is not None:
-            saved.save(result.index, result.cases, result.records,
-                       {"wall_time_s": result.wall_time_s, "pid": result.pid})
-        records.update(zip(result.cases, result.records, strict=True))
-        computed += len(result.cases)
-        if progress is not None:
-            progress(len(records), study.n_cases)
+    results = executor.map_unordered(run_batch, tasks)
+    try:
+        for result in results:
+            if isinstance(result, Lost):
+                result = _lost_result(result)
+            if saved is not None:
+                saved.save(result.index, result.cases, result.records,
+                           {"wall_time_s": result.wall_time_s, "pid": result.pid})
+            records.update(zip(result.cases, result.records, strict=True))
+            computed += len(result.cases)
+            if progress is not None:
+                progress(len(records), n)
+    finally:
+        close = getattr(results, "close", None)
+        if close is not None:
+            close()  # stops the workers at once if the loop ended early (an error, Ctrl-C)
     dataset = assemble(study, records)
-    return StudyRun(dataset, computed, reused, time.perf_counter() - clock, executor.workers,
+    return StudyRun(dataset, computed, reused, time.perf_counter() - clock, used,
                     getattr(executor, "name", type(executor).__name__))
+
+
+def _note_workers(executor: Any, used: int, batches: int, notify: Callable[[str], None]) -> None:
+    """Say so when fewer workers run than were asked for (explicitly), and why."""
+    requested = getattr(executor, "requested", None)
+    if requested is None or requested <= used or batches == 0:
+        return
+    why = []
+    if executor.workers < requested:
+        why.append(f"{executor.workers} cores this process may use")
+    if batches < executor.workers:
+        why.append(f"{batches} batch{'' if batches == 1 else 'es'} to run")
+    notify(f"{requested} workers asked for; using {used} ({' and '.join(why)})")
 
 
 def _dtype_of(values: list) -> str:
