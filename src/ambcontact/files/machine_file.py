@@ -18,7 +18,6 @@ True
 from __future__ import annotations
 
 import os
-import tomllib
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -26,7 +25,15 @@ from typing import Any
 from .._version import __version__
 from ..errors import MISSING, AmbContactError, ParameterError
 from ..machine import AMBStation, Machine, RigidBodyRotor, RigidDiskRotor, TDBStation, Unbalance
-from .tables import build, commented_table, field_comments, to_table, unknown_key
+from .tables import (
+    build,
+    commented_table,
+    field_comments,
+    parse_toml,
+    read_text,
+    to_table,
+    unknown_key,
+)
 
 ROTOR_KINDS: dict[str, type] = {"rigid-body": RigidBodyRotor, "disk": RigidDiskRotor}
 STATIONS: dict[str, type] = {"amb": AMBStation, "tdb": TDBStation, "unbalance": Unbalance}
@@ -119,14 +126,7 @@ def machine_to_toml(m: Machine) -> str:
 
 def machine_from_toml(text: str, source: str = "machine") -> Machine:
     """Parse a TOML machine (errors name the key's path)."""
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as err:
-        raise MachineFileError(f"{source}: not valid TOML: {err}") from None
-    except RecursionError:
-        raise MachineFileError(f"{source}: arrays or tables nested too deeply") from None
-    except ValueError as err:
-        raise MachineFileError(f"{source}: a value TOML cannot read: {err}") from None
+    data = parse_toml(text, source, MachineFileError)
     return machine_from_dict(data)
 
 
@@ -138,10 +138,5 @@ def is_machine_document(data: Mapping[str, Any]) -> bool:
 def load_machine(path: str | os.PathLike) -> Machine:
     """Read a machine file."""
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise MachineFileError(f"{p}: no such machine file") from None
-    except (OSError, UnicodeDecodeError) as err:
-        raise MachineFileError(f"{p}: cannot be read: {err}") from None
+    text = read_text(p, MachineFileError, "machine")
     return machine_from_toml(text, str(p))

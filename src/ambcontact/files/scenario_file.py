@@ -15,17 +15,15 @@ True
 
 from __future__ import annotations
 
-import dataclasses
 import os
-import tomllib
 from pathlib import Path
-from typing import Any
 
 from .._version import __version__
 from ..engine.model import NonlinearAMB, Scenario
 from ..errors import AmbContactError
 from .atomic import write_text
 from .serialize import scenario_from_dict, scenario_to_dict
+from .tables import commented_table, field_comments, parse_toml, read_text
 
 HEADER = """\
 # ambcontact scenario (version {version})
@@ -39,24 +37,6 @@ class ScenarioFileError(AmbContactError):
     """A scenario file cannot be read (missing, not UTF-8, not TOML)."""
 
 
-def _value(value: Any) -> str:
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, str):
-        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
-    if isinstance(value, list):
-        return "[" + ", ".join(_value(v) for v in value) + "]"
-    return repr(value)
-
-
-def _comments(obj: Any) -> dict[str, str]:
-    out = {}
-    for f in dataclasses.fields(obj):
-        doc, unit = f.metadata.get("doc", ""), f.metadata.get("unit", "")
-        out[f.name] = f"{doc} ({unit})" if unit else doc
-    return out
-
-
 def to_toml(scenario: Scenario) -> str:
     """The scenario as a commented TOML document."""
     tables = scenario_to_dict(scenario)
@@ -65,43 +45,26 @@ def to_toml(scenario: Scenario) -> str:
                                                      "solver")}}
     lines = [HEADER.format(version=__version__)]
     for name, table in tables.items():
-        notes = _comments(objects[name])
-        lines.append(f"[{name}]")
+        notes = field_comments(objects[name])
         if name == "amb":
             notes["model"] = ('"nonlinear": 8-pole AMB under PID; "linear": '
                               "-m wn^2 z - 2 xi wn m dz/dt")
             if isinstance(scenario.system.amb, NonlinearAMB):
                 notes["model"] += " (nonlinear keys below)"
-        width = max(len(f"{k} = {_value(v)}") for k, v in table.items())
-        for key, value in table.items():
-            entry = f"{key} = {_value(value)}"
-            lines.append(f"{entry:<{width}}  # {notes.get(key, '')}".rstrip())
-        lines.append("")
+        lines += commented_table(f"[{name}]", table, notes)
     return "\n".join(lines)
 
 
 def from_toml(text: str, source: str = "scenario") -> Scenario:
     """Parse a TOML scenario (errors name the key's dotted path)."""
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as err:
-        raise ScenarioFileError(f"{source}: not valid TOML: {err}") from None
-    except RecursionError:  # tomllib parses nested arrays and inline tables recursively
-        raise ScenarioFileError(f"{source}: arrays or tables nested too deeply") from None
-    except ValueError as err:  # e.g. an integer of more than 4300 digits
-        raise ScenarioFileError(f"{source}: a value TOML cannot read: {err}") from None
+    data = parse_toml(text, source, ScenarioFileError)
     return scenario_from_dict(data)
 
 
 def load_scenario(path: str | os.PathLike) -> Scenario:
     """Read a scenario file."""
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ScenarioFileError(f"{p}: no such scenario file") from None
-    except (OSError, UnicodeDecodeError) as err:
-        raise ScenarioFileError(f"{p}: cannot be read: {err}") from None
+    text = read_text(p, ScenarioFileError, "scenario")
     return from_toml(text, str(p))
 
 

@@ -26,7 +26,6 @@ True
 from __future__ import annotations
 
 import dataclasses
-import difflib
 from collections.abc import Mapping
 from typing import Any
 
@@ -44,6 +43,7 @@ from ..engine.model import (
     TDBWhirl,
 )
 from ..errors import MISSING, ParameterError
+from .tables import build, to_table, unknown_key
 
 __all__ = ["AMB_MODELS", "SECTIONS", "scenario_from_dict", "scenario_to_dict"]
 
@@ -58,17 +58,6 @@ SECTIONS: tuple[str, ...] = (*_SYSTEM_SECTIONS, *_RUN_SECTIONS)
 #: Values of ``amb.model`` and the AMB type each one selects.
 AMB_MODELS: dict[str, type] = {"linear": LinearAMB, "nonlinear": NonlinearAMB}
 _MODEL_KEY = "model"
-
-
-def _plain(value: Any) -> Any:
-    """A JSON/TOML-safe copy of one field value (tuples become lists)."""
-    if isinstance(value, (tuple, list)):
-        return [_plain(v) for v in value]
-    return value
-
-
-def _table(obj: Any) -> dict[str, Any]:
-    return {f.name: _plain(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
 
 
 def scenario_to_dict(scenario: Scenario) -> dict[str, dict[str, Any]]:
@@ -101,46 +90,11 @@ def scenario_to_dict(scenario: Scenario) -> dict[str, dict[str, Any]]:
     system = scenario.system
     out: dict[str, dict[str, Any]] = {}
     for name in _SYSTEM_SECTIONS:
-        out[name] = _table(getattr(system, name))
+        out[name] = to_table(getattr(system, name))
     out["amb"] = {_MODEL_KEY: system.amb.kind, **out["amb"]}
     for name in _RUN_SECTIONS:
-        out[name] = _table(getattr(scenario, name))
+        out[name] = to_table(getattr(scenario, name))
     return out
-
-
-def _unknown(path: str, value: Any, key: str, known: list[str], where: str,
-             hint: str = "", what: str = "key") -> ParameterError:
-    close = difflib.get_close_matches(key, known, n=1, cutoff=0.6)
-    guess = f"; did you mean {close[0]!r}?" if close else ""
-    return ParameterError(path, value,
-                          f"a known {what} of {where}{guess}{hint} (known: {', '.join(known)})")
-
-
-def _build(cls: type, section: str, table: Any, *, skip: tuple[str, ...] = (),
-           other: type | None = None, other_model: str = "") -> Any:
-    """One parameter object from its table, with errors that name the dotted path."""
-    if not isinstance(table, Mapping):
-        raise ParameterError(section, table, f"a table of {cls.__name__} fields")
-    names = [f.name for f in dataclasses.fields(cls)]
-    kwargs = {}
-    for key, value in table.items():
-        if key in skip:
-            continue
-        path = f"{section}.{key}"
-        if not isinstance(key, str):
-            raise ParameterError(path, value, f"a string key of [{section}]")
-        if key not in names:
-            hint = ""
-            if other is not None and key in {f.name for f in dataclasses.fields(other)}:
-                hint = f" (it belongs to {section}.{_MODEL_KEY} = {other_model!r})"
-            raise _unknown(path, value, key, [*skip, *names], f"[{section}]", hint)
-        kwargs[key] = value
-    try:
-        return cls(**kwargs)
-    except ParameterError:
-        raise
-    except (TypeError, ValueError) as exc:  # defensive: validators raise ParameterError
-        raise ParameterError(section, dict(table), f"a valid {cls.__name__} ({exc})") from exc
 
 
 def _build_amb(table: Any) -> LinearAMB | NonlinearAMB:
@@ -155,8 +109,12 @@ def _build_amb(table: Any) -> LinearAMB | NonlinearAMB:
         raise ParameterError(f"amb.{_MODEL_KEY}", model,
                              "one of " + ", ".join(repr(m) for m in AMB_MODELS))
     other_model = next(m for m in AMB_MODELS if m != model)
-    return _build(AMB_MODELS[model], "amb", table, skip=(_MODEL_KEY,),
-                  other=AMB_MODELS[other_model], other_model=other_model)
+    theirs = {f.name for f in dataclasses.fields(AMB_MODELS[other_model])}
+
+    def belongs_elsewhere(key: str) -> str:
+        return f" (it belongs to amb.{_MODEL_KEY} = {other_model!r})" if key in theirs else ""
+
+    return build(AMB_MODELS[model], "amb", table, skip=(_MODEL_KEY,), hint=belongs_elsewhere)
 
 
 def scenario_from_dict(d: Mapping[str, Any]) -> Scenario:
@@ -198,12 +156,12 @@ inner_radius, clearance, rigid)
         raise ParameterError("scenario", d, "a table (dict) of sections: " + ", ".join(SECTIONS))
     for key in d:
         if key not in SECTIONS:
-            raise _unknown(str(key), d[key], str(key), list(SECTIONS), "a scenario",
+            raise unknown_key(str(key), d[key], str(key), list(SECTIONS), "a scenario",
                            what="table")
     parts: dict[str, Any] = {}
     for name, cls in _SYSTEM_SECTIONS.items():
         if name in d:
-            parts[name] = _build_amb(d[name]) if name == "amb" else _build(cls, name, d[name])
+            parts[name] = _build_amb(d[name]) if name == "amb" else build(cls, name, d[name])
     system = System(**parts)
-    runs = {name: _build(cls, name, d[name]) for name, cls in _RUN_SECTIONS.items() if name in d}
+    runs = {name: build(cls, name, d[name]) for name, cls in _RUN_SECTIONS.items() if name in d}
     return Scenario(system=system, **runs)

@@ -19,7 +19,9 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
-from collections.abc import Mapping
+import tomllib
+from collections.abc import Callable, Mapping
+from pathlib import Path
 from typing import Any
 
 from ..errors import ParameterError
@@ -46,11 +48,13 @@ def unknown_key(path: str, value: Any, key: str, known: list[str], where: str,
                           f"a known {what} of {where}{guess}{hint} (known: {', '.join(known)})")
 
 
-def build(cls: type, path: str, table: Any, *, skip: tuple[str, ...] = ()) -> Any:
+def build(cls: type, path: str, table: Any, *, skip: tuple[str, ...] = (),
+          hint: Callable[[str], str] | None = None) -> Any:
     """One ``cls`` from ``table``; keys in ``skip`` are the caller's.
 
     Errors name the dotted path (``path.key``), also those the object's
     own checks raise for a field of a table in a list (``amb[1].position``).
+    ``hint(key)`` may add to the message for an unknown key.
     """
     if not isinstance(table, Mapping):
         raise ParameterError(path, table, f"a table of {cls.__name__} fields")
@@ -62,7 +66,8 @@ def build(cls: type, path: str, table: Any, *, skip: tuple[str, ...] = ()) -> An
         if not isinstance(key, str):
             raise ParameterError(f"{path}.{key}", value, f"a string key of [{path}]")
         if key not in names:
-            raise unknown_key(f"{path}.{key}", value, key, [*skip, *names], f"[{path}]")
+            raise unknown_key(f"{path}.{key}", value, key, [*skip, *names], f"[{path}]",
+                              hint(key) if hint else "")
         kwargs[key] = value
     try:
         return cls(**kwargs)
@@ -72,6 +77,8 @@ def build(cls: type, path: str, table: Any, *, skip: tuple[str, ...] = ()) -> An
             raise ParameterError(path + err.field[len(section):], err.value,
                                  err.allowed) from None
         raise
+    except (TypeError, ValueError) as exc:  # defensive: validators raise ParameterError
+        raise ParameterError(path, dict(table), f"a valid {cls.__name__} ({exc})") from exc
 
 
 def toml_value(value: Any) -> str:
@@ -102,3 +109,25 @@ def commented_table(header: str, table: dict[str, Any], notes: dict[str, str]) -
         entry = f"{key} = {toml_value(value)}"
         lines.append(f"{entry:<{width}}  # {notes.get(key, '')}".rstrip())
     return [*lines, ""]
+
+
+def parse_toml(text: str, source: str, error: type[Exception]) -> dict[str, Any]:
+    """``text`` as TOML; anything it cannot hold raises ``error`` with ``source`` and why."""
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise error(f"{source}: not valid TOML: {err}") from None
+    except RecursionError:  # tomllib parses nested arrays and inline tables recursively
+        raise error(f"{source}: arrays or tables nested too deeply") from None
+    except ValueError as err:  # e.g. an integer of more than 4300 digits
+        raise error(f"{source}: a value TOML cannot read: {err}") from None
+
+
+def read_text(path: Path, error: type[Exception], kind: str) -> str:
+    """The UTF-8 text of a ``kind`` file (e.g. "scenario"), or ``error`` saying why not."""
+    try:
+        return path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise error(f"{path}: no such {kind} file") from None
+    except (OSError, UnicodeDecodeError) as err:
+        raise error(f"{path}: cannot be read: {err}") from None
