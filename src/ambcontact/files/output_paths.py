@@ -50,6 +50,12 @@ class OutputPathError(ParameterError):
         AmbContactError.__init__(self, f"{option} {one_line(repr(shown))}: {why}")
 
 
+def _check_characters(path: str | os.PathLike, option: str) -> None:
+    """A NUL byte can be in no file name (the operating system refuses it)."""
+    if "\x00" in os.fspath(path):
+        raise OutputPathError(option, path, "a file name cannot hold a NUL character")
+
+
 def _stat(path: Path) -> tuple[os.stat_result | None, int]:
     """``(stat, 0)``, or ``(None, errno)`` when the path cannot be reached."""
     try:
@@ -152,6 +158,7 @@ def check_output_file(path: str | os.PathLike, option: str,
     p = Path(path)
     if not os.fspath(path):
         raise OutputPathError(option, path, "an empty file name")
+    _check_characters(path, option)
     st, _ = _stat(p)
     if st is not None and stat.S_ISDIR(st.st_mode):
         raise OutputPathError(option, path, "is a directory; give a file name")
@@ -180,6 +187,7 @@ def check_output_folder(path: str | os.PathLike, option: str,
     p = Path(path)
     if not os.fspath(path):
         raise OutputPathError(option, path, "an empty folder name")
+    _check_characters(path, option)
     st, _ = _stat(p)
     if st is not None:
         why = _writable_dir(p)
