@@ -23,7 +23,7 @@ ALLOWED = {
     "engine": {"physics", "errors"},
     "machine": {"engine", "errors"},
     "presets": {"engine", "machine", "errors"},
-    "theory": {"engine", "errors"},
+    "theory": {"engine", "machine", "errors"},
     "crosscheck": {"engine", "physics", "errors"},
     "files": {"engine", "machine", "errors", "_version"},
     "sweep": {"engine", "physics", "theory", "files", "presets", "errors", "_version"},

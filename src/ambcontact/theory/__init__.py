@@ -6,6 +6,8 @@
   (resilient TDB, linear contact);
 * :mod:`.recovery`: the synchronous AMB forces and TDB whirls that leave no
   steady rub;
+* :mod:`.machine_rub`: the rub of a whole machine at one TDB and its AMB
+  recovery force, paper form, from the closed-loop receptances;
 * :mod:`.maps`: the same over grids (speed x unbalance regions, recovery
   regions), as xarray Datasets.
 
@@ -21,6 +23,14 @@ import cmath
 import math
 
 from ..engine.model import System
+from .machine_rub import (
+    MachineRubBranch,
+    machine_amb_recovery_min_force,
+    machine_rub_branches,
+    machine_rub_min_response,
+    synchronous_receptance,
+    unbalance_response,
+)
 from .maps import REGIONS, amb_recovery_map, bistability_map, machine_maps, tdb_recovery_map
 from .orbit import contact_free_orbit, dynamic_stiffness, step_response_rotating
 from .recovery import (
@@ -45,6 +55,7 @@ from .rub import (
 __all__ = [
     "FORMS",
     "REGIONS",
+    "MachineRubBranch",
     "RubBranch",
     "amb_force_recovers",
     "amb_recovery_map",
@@ -53,7 +64,10 @@ __all__ = [
     "contact_free_max_unbalance",
     "contact_free_orbit",
     "dynamic_stiffness",
+    "machine_amb_recovery_min_force",
     "machine_maps",
+    "machine_rub_branches",
+    "machine_rub_min_response",
     "rotating_eigenvalues",
     "rub_branches",
     "rub_min_unbalance",
@@ -62,10 +76,12 @@ __all__ = [
     "rub_stiffness",
     "step_response_rotating",
     "summary",
+    "synchronous_receptance",
     "tdb_best_phase_deg",
     "tdb_recovery_map",
     "tdb_recovery_phase_window",
     "tdb_whirl_recovers",
+    "unbalance_response",
 ]
 
 MODELS = {
