@@ -69,3 +69,13 @@ def test_a_slow_sample_rate_is_announced_before_the_run(capsys):
     assert main(["supervise", "run", "--sample-rate", "2e5", "--t-end", "0.005", "--json"]) == 0
     err = capsys.readouterr().err
     assert err.startswith("ambcontact: warning: supervisor sample rate 200000 Hz is 40 times")
+
+
+def test_closed_loop_reports_its_progress():
+    from ambcontact import presets
+    from ambcontact.control import amb_phase_choosing, simulate_supervised
+
+    seen = []
+    simulate_supervised(presets.paper("fig4").with_solver(t_end=0.05), amb_phase_choosing(),
+                        progress=seen.append)
+    assert seen == sorted(seen) and 50 <= len(seen) <= 200 and seen[-1] == 1.0

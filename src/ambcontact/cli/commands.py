@@ -19,7 +19,7 @@ from ..errors import AmbContactError, ParameterError, one_line
 from ..files.json_safe import to_json
 from ..files.output_paths import CSV, HTML, NETCDF, check_output_file, check_output_folder
 from .modes import add_modes, run_modes
-from .options import amb_of, given
+from .options import amb_of, fraction_ticker, given, progress_bar
 from .supervise import add_supervise, run_supervise
 from .sweep import add_sweep, run_sweep
 
@@ -323,14 +323,6 @@ def scenario_from_args(args: argparse.Namespace) -> Scenario:
                       solver=solver)
 
 
-def _progress_bar(quiet: bool, total: float = 1.0, desc: str = "simulating"):
-    from tqdm import tqdm
-
-    return tqdm(total=total, desc=desc, disable=True if quiet else None, unit="run",
-                bar_format="{l_bar}{bar}| {n:.0%} [{elapsed}<{remaining}]", file=sys.stderr,
-                leave=False)
-
-
 def _check_simulate_outputs(args: argparse.Namespace) -> None:
     """Refuse, before the run, output paths of ``simulate`` that could not be written."""
     if args.out:
@@ -346,14 +338,9 @@ def _check_simulate_outputs(args: argparse.Namespace) -> None:
 def _run_simulate(args: argparse.Namespace) -> int:
     _check_simulate_outputs(args)
     scenario = scenario_from_args(args)
-    bar = _progress_bar(args.quiet)
-
-    def tick(fraction: float) -> None:
-        bar.n = fraction
-        bar.refresh()
-
+    bar = progress_bar(args.quiet)
     with bar:
-        result = simulate(scenario, progress=None if bar.disable else tick)
+        result = simulate(scenario, progress=fraction_ticker(bar))
     _write_outputs(result, args)
     info = summary(result)
     if args.json:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import sys
+
 from ..engine.model import LinearAMB, NonlinearAMB
 
 
@@ -27,3 +29,28 @@ def amb_of(kind: str | None, current: LinearAMB | NonlinearAMB) -> LinearAMB | N
     cls = LinearAMB if kind == "linear" else NonlinearAMB
     return cls(natural_frequency=current.natural_frequency,
                damping_ratio=current.damping_ratio)
+
+
+def progress_bar(quiet: bool, total: float = 1.0, desc: str = "simulating"):
+    """A tqdm bar on stderr for the fraction of a run done; off with ``quiet`` or off a terminal.
+
+    >>> progress_bar(True).disable
+    True
+    """
+    from tqdm import tqdm
+
+    return tqdm(total=total, desc=desc, disable=True if quiet else None, unit="run",
+                bar_format="{l_bar}{bar}| {n:.0%} [{elapsed}<{remaining}]", file=sys.stderr,
+                leave=False)
+
+
+def fraction_ticker(bar):
+    """A ``progress(fraction)`` callback that moves ``bar``, or None when the bar is off."""
+    if bar.disable:
+        return None
+
+    def tick(fraction: float) -> None:
+        bar.n = fraction
+        bar.refresh()
+
+    return tick

@@ -11,7 +11,7 @@ from ..errors import ParameterError
 from ..files.atomic import write_text
 from ..files.json_safe import to_json
 from ..files.output_paths import check_output_folder
-from .options import amb_of, given
+from .options import amb_of, fraction_ticker, given, progress_bar
 
 #: The files ``supervise run --out DIR`` and ``supervise evaluate --out DIR`` write.
 RUN_FILES = ("orbits.png", "timeline.png", "results.nc", "timeline.nc", "summary.json")
@@ -45,6 +45,7 @@ def add_supervise(sub) -> None:
     run.add_argument("--t-end", type=float, default=0.7, metavar="S")
     run.add_argument("--out", metavar="DIR", help="write orbits, timeline, results and summary")
     run.add_argument("--json", action="store_true", help="print the summary as JSON")
+    run.add_argument("--quiet", action="store_true", help="no progress bar")
     det = cmds.add_parser("detector", help="detection delay and false-alarm table")
     det.add_argument("--revolutions", type=int, default=300,
                      help="length of each contact-free run (default 300)")
@@ -99,7 +100,8 @@ def _run(args: argparse.Namespace) -> int:
     slow = sample_rate_warning(scenario, sensors)
     if slow:  # the library only logs it, and logging is silent unless configured
         print(f"ambcontact: warning: {slow}", file=sys.stderr)
-    run = simulate_supervised(scenario, policy, sensors)
+    with progress_bar(args.quiet, desc="closed loop") as bar:
+        run = simulate_supervised(scenario, policy, sensors, progress=fraction_ticker(bar))
     info = {**run.summary, "events": [[t, text] for t, text in run.events]}
     if args.out:
         out = Path(args.out)

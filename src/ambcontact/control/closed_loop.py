@@ -23,6 +23,7 @@ import dataclasses
 import logging
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -132,7 +133,8 @@ def sample_rate_warning(scenario: Scenario, sensors: Sensors) -> str | None:
 
 def simulate_supervised(scenario: Scenario, policy: RecoveryPolicy, sensors: Sensors | None = None,
                         detector: ContactDetector | None = None,
-                        model: MachineModel | None = None) -> SupervisedRun:
+                        model: MachineModel | None = None, *,
+                        progress: Callable[[float], None] | None = None) -> SupervisedRun:
     """Simulate ``scenario`` with a supervisor running ``policy`` in the loop.
 
     Parameters
@@ -146,6 +148,8 @@ def simulate_supervised(scenario: Scenario, policy: RecoveryPolicy, sensors: Sen
     detector : ContactDetector, optional
     model : MachineModel, optional
         What the supervisor knows; default the simulated machine itself.
+    progress : callable, optional
+        Called with the fraction of the run done (0 to 1), at most 200 times.
     """
     _check(scenario)
     sensors = Sensors() if sensors is None else sensors
@@ -157,7 +161,7 @@ def simulate_supervised(scenario: Scenario, policy: RecoveryPolicy, sensors: Sen
     supervisor = Supervisor(model, policy, detector)
     packed = pack(scenario)
     clock = time.perf_counter()
-    run, timeline = _loop(scenario, packed, sensors, supervisor)
+    run, timeline = _loop(scenario, packed, sensors, supervisor, progress)
     wall = time.perf_counter() - clock
     result = collect(scenario, packed, output_times(scenario), run, wall)
     timeline_ds = _timeline(timeline, policy)
@@ -165,8 +169,8 @@ def simulate_supervised(scenario: Scenario, policy: RecoveryPolicy, sensors: Sen
                          recovery_summary(result, supervisor))
 
 
-def _loop(scenario: Scenario, packed: Packed, sensors: Sensors, supervisor: Supervisor
-          ) -> tuple[RunState, dict]:
+def _loop(scenario: Scenario, packed: Packed, sensors: Sensors, supervisor: Supervisor,
+          progress: Callable[[float], None] | None = None) -> tuple[RunState, dict]:
     p = packed.p.copy()
     p[L.P_AMBF_START] = p[L.P_AMBF_TIME] = p[L.P_WHIRL_START] = p[L.P_WHIRL_TIME] = 0.0
     _apply(p, Command())
@@ -181,6 +185,7 @@ def _loop(scenario: Scenario, packed: Packed, sensors: Sensors, supervisor: Supe
     lo = 0
     speed = scenario.system.rotor.speed
     nonlinear = ip[L.IP_AMB_MODEL] == L.AMB_NONLINEAR
+    tick_every = math.ceil(n / 200)
     for k, t_next in enumerate(samples):
         hi = int(np.searchsorted(t_out, t_next, side="right"))
         now = run.state
@@ -204,6 +209,8 @@ def _loop(scenario: Scenario, packed: Packed, sensors: Sensors, supervisor: Supe
                             ("phase", supervisor.phase_deg),
                             ("force_estimate", supervisor.force_estimate)):
             columns[name][k] = value
+        if progress is not None and ((k + 1) % tick_every == 0 or k + 1 == n):
+            progress((k + 1) / n)
     return run.finish(), columns
 
 
