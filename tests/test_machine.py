@@ -103,3 +103,37 @@ def test_modes_command_bad_file_is_one_line(tmp_path, capsys):
     assert len(err.splitlines()) == 1 and "amb[0].position = -1.0" in err
     with pytest.raises(MachineFileError):
         load_machine(tmp_path / "missing.toml")
+
+
+def _unbalanced_machine_file(tmp_path, magnitude=2e-3):
+    from ambcontact.files.machine_file import machine_to_dict
+
+    m = machine("rigid-body")
+    m = m.replace(unbalances=tuple(u.replace(magnitude=magnitude) for u in m.unbalances))
+    path = tmp_path / "unbalanced.toml"
+    path.write_text(machine_to_toml(m))
+    assert machine_to_dict(load_machine(path)) == machine_to_dict(m)
+    return path, m
+
+
+def test_theory_command_takes_a_machine_file(tmp_path, capsys):
+    from ambcontact.theory import machine_amb_recovery_min_force, machine_rub_branches
+
+    path, m = _unbalanced_machine_file(tmp_path)
+    assert cli.main(["theory", str(path), "--phases", "180,0", "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    nde = info["tdbs"][0]
+    expected = machine_rub_branches(m, "nde-tdb")
+    assert expected and [b["contact_force_N"] for b in nde["rub_branches"]] == [
+        b.contact_force for b in expected]
+    assert nde["amb_recovery_min_force_N"]["nde"]["180"] == machine_amb_recovery_min_force(
+        m, "nde-tdb", "nde", 180.0)
+    assert cli.main(["theory", str(path)]) == 0
+    assert "rub branch 1" in capsys.readouterr().out
+
+
+def test_theory_with_a_machine_file_refuses_disk_options(tmp_path, capsys):
+    path, _ = _unbalanced_machine_file(tmp_path)
+    for extra in (["--unbalance", "300"], ["--form", "hardware"], ["--map", str(tmp_path)]):
+        assert cli.main(["theory", str(path), *extra]) == 2
+        assert "left out with a machine file" in capsys.readouterr().err

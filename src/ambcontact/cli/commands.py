@@ -177,7 +177,11 @@ def _phases(text: str) -> list[float]:
 
 
 def _add_theory(sub) -> None:
-    p = sub.add_parser("theory", help="closed-form synchronous analysis (paper Eqs 4-10)")
+    p = sub.add_parser("theory", help="closed-form synchronous analysis (paper Eqs 4-10; "
+                                      "a machine file: the receptance form at each TDB)")
+    p.add_argument("machine", nargs="?", metavar="MACHINE.toml",
+                   help="a machine file (ambcontact preset rigid-body): the rub at each TDB "
+                        "in the paper form, phases from the key mark")
     p.add_argument("--preset", default="paper", choices=sorted(presets.PRESETS))
     p.add_argument("--speed", type=float, metavar="RAD_S", help="spin speed Omega")
     p.add_argument("--unbalance", type=float, metavar="N", help="unbalance force f_u")
@@ -185,7 +189,7 @@ def _add_theory(sub) -> None:
                    help="AMB force phases (from the unbalance force) to evaluate")
     p.add_argument("--tdb-radius", type=float, default=0.1e-3, metavar="M",
                    help="TDB whirl radius for the recovery window (default 1e-4 m)")
-    p.add_argument("--form", choices=["hardware", "paper"], default="hardware",
+    p.add_argument("--form", choices=["hardware", "paper"], default=None,
                    help="hardware: resilient TDB and linear contact (default); "
                         "paper: rigid TDB and rigid contact (Eqs 5-10)")
     p.add_argument("--rigid-tdb", action="store_true", help="TDB fixed to its base")
@@ -236,6 +240,9 @@ def _closed_form(function, sysm, *args, **kwargs):
 def _run_theory(args: argparse.Namespace) -> int:
     from .. import theory
 
+    if args.machine:
+        return _run_machine_theory(args)
+    args.form = args.form or "hardware"
     sysm = presets.PRESETS[args.preset]("fig1").system
     sysm = sysm.replace(rotor=sysm.rotor.replace(
         **given(speed=args.speed, unbalance_force=args.unbalance)))
@@ -266,6 +273,46 @@ def _run_theory(args: argparse.Namespace) -> int:
     windows = ", ".join(f"[{a:.1f}, {b:.1f}]" for a, b in
                         info["tdb_recovery_phase_window_deg"]) or "none"
     print(f"TDB whirl {info['tdb_radius_mm']:.3f} mm recovers at phases: {windows} deg")
+    return EXIT_OK
+
+
+def _run_machine_theory(args: argparse.Namespace) -> int:
+    """``theory MACHINE.toml``: the receptance form of the rub at every TDB of a machine."""
+    from ..files.machine_file import load_machine
+    from ..theory import machine_summary
+
+    for option, value in (("--unbalance", args.unbalance), ("--rigid-tdb", args.rigid_tdb or None),
+                          ("--map", args.map), ("--form hardware",
+                                                args.form if args.form == "hardware" else None)):
+        if value is not None:
+            raise ParameterError(option, value, "left out with a machine file (its unbalances "
+                                 "and TDBs are in the file; the machine theory has the paper "
+                                 "form: rigid TDB, rigid contact)")
+    machine = load_machine(args.machine)
+    if args.speed is not None and not (math.isfinite(args.speed) and args.speed > 0):
+        raise ParameterError("--speed", args.speed, "a finite speed > 0 (rad/s)")
+    info = machine_summary(machine, args.phases, args.speed)
+    if args.json:
+        print(to_json(info))
+        return EXIT_OK
+    print(f"machine {info['machine']} at {info['speed_rad_s']:g} rad/s (paper form; phases "
+          "from the key mark)")
+    for tdb in info["tdbs"]:
+        state = "inside" if tdb["contact_free"] else "OUTSIDE"
+        print(f"{tdb['name']}: contact-free response {tdb['contact_free_response_mm']:.4f} mm "
+              f"at {tdb['contact_free_angle_deg']:.1f} deg, {state} the clearance "
+              f"{tdb['clearance_mm']:.3f} mm; a rub exists above "
+              f"{tdb['rub_min_response_mm']:.4f} mm")
+        if not tdb["rub_branches"]:
+            print("  no rub exists here at this unbalance")
+            continue
+        for i, b in enumerate(tdb["rub_branches"], 1):
+            print(f"  rub branch {i}: f_c = {b['contact_force_N']:.1f} N at "
+                  f"{b['angle_deg']:.2f} deg")
+        for amb, forces in tdb["amb_recovery_min_force_N"].items():
+            text = ", ".join(f"{p} deg: " + ("none" if f is None else f"{f:.1f} N")
+                             for p, f in forces.items())
+            print(f"  AMB force at {amb} that leaves no rub: {text}")
     return EXIT_OK
 
 

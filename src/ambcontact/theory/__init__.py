@@ -28,6 +28,7 @@ from .machine_rub import (
     machine_amb_recovery_min_force,
     machine_rub_branches,
     machine_rub_min_response,
+    machine_summary,
     synchronous_receptance,
     unbalance_response,
 )
@@ -68,6 +69,7 @@ __all__ = [
     "machine_maps",
     "machine_rub_branches",
     "machine_rub_min_response",
+    "machine_summary",
     "rotating_eigenvalues",
     "rub_branches",
     "rub_min_unbalance",

@@ -289,3 +289,47 @@ def machine_amb_recovery_min_force(machine: Machine, tdb: str, amb: str, phase_d
     if abs(g) == 0.0 or disc < 0.0 or -b - math.sqrt(disc) <= 0.0:
         return None
     return (-b - math.sqrt(disc)) / abs(g) ** 2
+
+
+def machine_summary(machine: Machine, phases_deg=(180.0, 150.0, -150.0),
+                    speed: float | None = None) -> dict:
+    """The closed-form rub numbers of a machine at every TDB (the ``theory FILE.toml`` JSON).
+
+    Per TDB: the contact-free response there (``|w_E|`` and its angle), whether
+    it lies inside the clearance, the smallest response at which a rub exists,
+    every rub branch, and for each AMB and phase (from the key mark) the
+    smallest synchronous AMB force that leaves no rub (None: no amplitude).
+
+    Examples
+    --------
+    >>> from ambcontact.presets import machine
+    >>> info = machine_summary(machine("rigid-body"), [180.0])
+    >>> [t["name"] for t in info["tdbs"]], info["tdbs"][0]["contact_free"]
+    (['nde-tdb', 'de-tdb'], True)
+    """
+    omega = machine.speed if speed is None else float(speed)
+    h = synchronous_receptance(machine, omega)
+    tdbs = []
+    for station in machine.tdbs:
+        w_e = unbalance_response(machine, station.position, omega, receptance=h)
+        tdbs.append({
+            "name": station.name,
+            "clearance_mm": station.clearance * 1e3,
+            "contact_free_response_mm": abs(w_e) * 1e3,
+            "contact_free_angle_deg": wrap_deg(math.degrees(cmath.phase(w_e))),
+            "contact_free": abs(w_e) < station.clearance,
+            "rub_min_response_mm": machine_rub_min_response(machine, station.name, omega) * 1e3,
+            "rub_branches": [{"contact_force_N": b.contact_force, "angle_deg": b.angle_deg,
+                              "psi_deg": b.psi_deg}
+                             for b in machine_rub_branches(machine, station.name, omega)],
+            "amb_recovery_min_force_N": {
+                amb.name: {f"{p:g}": machine_amb_recovery_min_force(machine, station.name,
+                                                                   amb.name, p, omega)
+                           for p in phases_deg}
+                for amb in machine.ambs},
+        })
+    return {"machine": machine.name, "speed_rad_s": omega, "form": "paper", "tdbs": tdbs,
+            "conventions": {
+                "rotating_frame": "w = z exp(-i Omega t): from the rotor's key mark",
+                "phases": "AMB force phases from the key mark (each unbalance has its own)",
+                "form": "paper: rigid TDB ring, rigid contact, one TDB in contact at a time"}}
