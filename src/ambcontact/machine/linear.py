@@ -42,15 +42,15 @@ class LinearSystem:
     n_coordinates: int
 
 
-def _controller_states(machine: Machine) -> list[tuple[str, int, str]]:
-    """``(name, AMB index, kind)`` of each controller state, kind ``"int"`` or ``"filter"``."""
+def _controller_states(machine: Machine) -> list[tuple[str, int, str, str]]:
+    """``(name, AMB index, kind, axis)`` of each controller state (kind ``"int"``, ``"filter"``)."""
     out = []
     for k, amb in enumerate(machine.ambs):
         for axis in ("x", "y"):
             if amb.integral_gain != 0.0:
-                out.append((f"{amb.name}:int_{axis}", k, "int"))
+                out.append((f"{amb.name}:int_{axis}", k, "int", axis))
             if amb.derivative_filter_time > 0.0:
-                out.append((f"{amb.name}:filter_{axis}", k, "filter"))
+                out.append((f"{amb.name}:filter_{axis}", k, "filter", axis))
     return out
 
 
@@ -79,8 +79,7 @@ def linear_system(machine: Machine, speed: float | None = None, *,
     # generalised forces per unit of each state: F = Kq q + Cq q' + Kc x_c
     force = np.zeros((n, size))
     force[:, n:2 * n] -= omega * rotor.gyroscopic_matrix()
-    index = {(k, kind, axis): 2 * n + j
-             for j, (name, k, kind) in enumerate(ctrl) for axis in (name[-1],)}
+    index = {(k, kind, axis): 2 * n + j for j, (_, k, kind, axis) in enumerate(ctrl)}
     for k, amb in enumerate(ambs):
         b_act = rotor.displacement_map(amb.position)
         b_sen = rotor.displacement_map(amb.sensor_position)
@@ -106,5 +105,5 @@ def linear_system(machine: Machine, speed: float | None = None, *,
         force += b_act.T @ per_state
     a[n:2 * n, :] = np.linalg.solve(rotor.mass_matrix(), force)
     states = (*(f"q:{d}" for d in rotor.dofs), *(f"dq:{d}" for d in rotor.dofs),
-              *(name for name, _, _ in ctrl))
+              *(name for name, *_ in ctrl))
     return LinearSystem(matrix=a, states=states, n_coordinates=n)
