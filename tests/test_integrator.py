@@ -33,8 +33,9 @@ def test_non_finite_state_ends_with_status():
     packed = pack(presets.paper("fig3"))
     p = packed.p.copy()
     p[L.P_MASS] = np.nan  # a poisoned parameter: every derivative is NaN
-    out = I.integrate(0.0, 0.01, packed.y0, 1e-5, False, 0.0, p, packed.ip, 1e-8, packed.atol,
-                      1e-3, 10_000, np.array([0.0, 0.005]), packed.breakpoints)
+    out = I.integrate(0.0, 0.01, packed.y0, 1e-5, [False], [0.0], packed.model(p), packed.frame,
+                      packed.tolerances(1e-8), 1e-3, 10_000, np.array([0.0, 0.005]),
+                      packed.breakpoints)
     assert out.status == I.ST_NON_FINITE
     assert out.t == 0.0
 
@@ -57,9 +58,11 @@ def test_contact_events_are_located_on_the_boundary():
     times = sorted({t for e in r.episodes for t in (e.start, e.end) if t is not None})
     assert len(times) >= 5
     p = packed.p.copy()
-    h = I.initial_step(0.0, packed.y0, p, packed.ip, 1e-8, packed.atol, packed.max_step)
-    out = I.integrate(0.0, times[-1], packed.y0, h, False, 0.0, p, packed.ip, 1e-8, packed.atol,
-                      packed.max_step, 10**7, np.array(times), packed.breakpoints)
+    h = I.initial_step(0.0, packed.y0, packed.model(p), packed.frame[0], 1, 1e-8, packed.atol,
+                       packed.max_step)
+    out = I.integrate(0.0, times[-1], packed.y0, h, [False], [0.0], packed.model(p),
+                      packed.frame, packed.tolerances(1e-8), packed.max_step, 10**7,
+                      np.array(times), packed.breakpoints)
     y_at = out.y_out
     c_r = case.system.tdb.clearance
     for t, y in zip(times, y_at, strict=True):
@@ -67,9 +70,9 @@ def test_contact_events_are_located_on_the_boundary():
 
 
 def _call(packed, case, t0, t_end, y0, h, in_contact, peak, t_out, breakpoints):
-    return I.integrate(t0, t_end, y0, h, in_contact, peak, packed.p.copy(), packed.ip,
-                       case.solver.rtol, packed.atol, packed.max_step, 10**7, np.array(t_out),
-                       breakpoints)
+    return I.integrate(t0, t_end, y0, h, in_contact, peak, packed.model(packed.p.copy()),
+                       packed.frame, packed.tolerances(case.solver.rtol), packed.max_step, 10**7,
+                       np.array(t_out), breakpoints)
 
 
 def test_breakpoints_are_hit_exactly():
@@ -89,11 +92,12 @@ def test_breakpoints_are_hit_exactly():
     packed = pack(case)
     assert list(packed.breakpoints) == [0.1, 0.2]
     size = packed.atol / case.solver.rtol  # natural size of each state
-    h0 = I.initial_step(0.0, packed.y0, packed.p.copy(), packed.ip, case.solver.rtol,
-                        packed.atol, packed.max_step)
+    h0 = I.initial_step(0.0, packed.y0, packed.model(packed.p.copy()), packed.frame[0], 1,
+                        case.solver.rtol, packed.atol, packed.max_step)
     ends = [0.1, 0.2, 0.25]
-    single = _call(packed, case, 0.0, 0.25, packed.y0, h0, False, 0.0, ends, packed.breakpoints)
-    calls, y, h, in_contact, peak, t0 = [], packed.y0, h0, False, 0.0, 0.0
+    single = _call(packed, case, 0.0, 0.25, packed.y0, h0, [False], [0.0], ends,
+                   packed.breakpoints)
+    calls, y, h, in_contact, peak, t0 = [], packed.y0, h0, [False], [0.0], 0.0
     for t_end in ends:
         seg = _call(packed, case, t0, t_end, y, h, in_contact, peak, [t_end], packed.breakpoints)
         assert seg.status == I.ST_SUCCESS and seg.t == t_end
@@ -104,7 +108,7 @@ def test_breakpoints_are_hit_exactly():
     assert single.n_steps == sum(c.n_steps for c in calls)
     for row, seg in zip(single.y_out[:2], calls[:2], strict=True):
         assert np.max(np.abs(row - seg.y) / size) <= 1e-15
-    blind = _call(packed, case, 0.0, 0.25, packed.y0, h0, False, 0.0, ends, np.array([]))
+    blind = _call(packed, case, 0.0, 0.25, packed.y0, h0, [False], [0.0], ends, np.array([]))
     assert not np.array_equal(blind.y, calls[-1].y)
     assert np.max(np.abs(blind.y_out[1] - calls[1].y) / size) > 1e-12
 

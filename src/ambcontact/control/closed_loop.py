@@ -33,7 +33,7 @@ from ..engine import integrator
 from ..engine.model import MAX_OUTPUT_SAMPLES, Scenario
 from ..engine.packing import Packed, pack
 from ..engine.result import Result
-from ..engine.runs import RunBuilder, RunState, collect, fresh_start, output_times
+from ..engine.runs import RunBuilder, RunState, advance, collect, fresh_start, output_times
 from ..errors import ParameterError
 from ..physics import layout as L
 from ..physics.rhs import diagnostics
@@ -174,7 +174,7 @@ def _loop(scenario: Scenario, packed: Packed, sensors: Sensors, supervisor: Supe
     p = packed.p.copy()
     p[L.P_AMBF_START] = p[L.P_AMBF_TIME] = p[L.P_WHIRL_START] = p[L.P_WHIRL_TIME] = 0.0
     _apply(p, Command())
-    ip, atol, rtol = packed.ip, packed.atol, scenario.solver.rtol
+    ip = packed.ip
     t_end = scenario.solver.t_end
     t_out = output_times(scenario)
     n = max(1, math.ceil(t_end / sensors.interval - 1e-9))
@@ -189,10 +189,7 @@ def _loop(scenario: Scenario, packed: Packed, sensors: Sensors, supervisor: Supe
     for k, t_next in enumerate(samples):
         hi = int(np.searchsorted(t_out, t_next, side="right"))
         now = run.state
-        seg = integrator.integrate(now.t_final, t_next, now.y_final, now.step, now.in_contact,
-                                   now.peak, p, ip, rtol, atol, packed.max_step,
-                                   scenario.solver.max_steps - int(now.totals[0]),
-                                   t_out[lo:hi], packed.breakpoints)
+        seg = advance(packed, p, now, t_next, scenario, t_out[lo:hi])
         run.add(seg, diagnostics(t_out[lo:hi], np.nan_to_num(seg.y_out), p, ip))
         lo = hi
         if seg.status != integrator.ST_SUCCESS:

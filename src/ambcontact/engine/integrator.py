@@ -45,8 +45,8 @@ import numpy as np
 from numba import njit
 from scipy.integrate._ivp import dop853_coefficients as _dop
 
-from ..physics import layout as L
-from ..physics.rhs import evaluate, rhs, spin_phasor
+from ..physics.models import begin_segment, model_evaluate
+from ..physics.rhs import spin_phasor
 
 N_STAGES = _dop.N_STAGES  # 12
 A = np.ascontiguousarray(_dop.A[:N_STAGES, :N_STAGES])
@@ -104,51 +104,72 @@ def _rotate_pairs(v, c, s):
 
 
 @njit(inline="always", **_JIT)
-def _to_fixed(t, y, p, ip):
-    """State ``y`` at time ``t`` from the integrator's frame to the fixed frame, in place."""
-    if ip[L.IP_FRAME] == L.FRAME_ROTATING:
-        angle = p[L.P_SPEED] * t
+def _to_fixed(t, y, frame):
+    """State ``y`` at time ``t`` from the integrator's frame to the fixed frame, in place.
+
+    ``frame = (omega, rotating)``: the spin speed (rad/s) and whether the
+    integrator works in the frame turning with it.
+    """
+    if frame[1]:
+        angle = frame[0] * t
         _rotate_pairs(y, math.cos(angle), math.sin(angle))
 
 
 @njit(inline="always", **_JIT)
-def _to_frame(t, y, p, ip):
+def _to_frame(t, y, frame):
     """State ``y`` at time ``t`` from the fixed frame to the integrator's frame, in place."""
-    if ip[L.IP_FRAME] == L.FRAME_ROTATING:
-        angle = p[L.P_SPEED] * t
+    if frame[1]:
+        angle = frame[0] * t
         _rotate_pairs(y, math.cos(angle), -math.sin(angle))
 
 
 @njit(**_CORE)
-def _frame_evaluate(t, c, s, y, p, ip, dydt, yfix):
-    """Derivative of a state in the integrator's frame; returns ``(penetration, normal force)``.
+def _frame_evaluate(t, c, s, y, model, frame, dydt, yfix, gap):
+    """Derivative of a state in the integrator's frame; the contacts into ``gap``.
 
-    ``c, s = cos, sin(Omega t)``. In the rotating frame ``Y = y e^{-i
-    Omega t}`` pair by pair, so ``dY/dt = e^{-i Omega t} f(t, y) - i Omega
-    Y``: the state is turned to the fixed frame (into the scratch array
-    ``yfix``), the model is evaluated there as written (the nonlinear
-    AMB is not rotationally symmetric), and its derivative is turned
-    back. In the fixed frame the rotations are by exactly zero (``c, s =
-    1, 0``), which leaves every number unchanged.
+    ``c, s = cos, sin(Omega t)``, ``frame = (Omega, rotating)``. In the
+    rotating frame ``Y = y e^{-i Omega t}`` pair by pair, so ``dY/dt =
+    e^{-i Omega t} f(t, y) - i Omega Y``: the state is turned to the fixed
+    frame (into the scratch array ``yfix``), the model is evaluated there
+    as written (the nonlinear AMB is not rotationally symmetric), and its
+    derivative is turned back. In the fixed frame the rotations are by
+    exactly zero (``c, s = 1, 0``), which leaves every number unchanged.
     """
-    w = p[L.P_SPEED]
+    w = frame[0]
     cf, sf = c, s
-    if ip[L.IP_FRAME] != L.FRAME_ROTATING:
+    if not frame[1]:
         w, cf, sf = 0.0, 1.0, 0.0
     for j in range(y.size):
         yfix[j] = y[j]
     _rotate_pairs(yfix, cf, sf)
-    v = evaluate(t, c, s, yfix, p, ip, dydt)
+    model_evaluate(model, t, c, s, yfix, dydt, gap)
     for j in range(0, y.size, 2):
         dx, dy = dydt[j], dydt[j + 1]
         dydt[j] = cf * dx + sf * dy + w * y[j + 1]
         dydt[j + 1] = cf * dy - sf * dx - w * y[j]
-    return v[L.D_PENETRATION], v[L.D_NORMAL_FORCE]
 
 
 @njit(inline="always", **_JIT)
-def _stage(K, s, t, c0, s0, y, h, a, c, p, ip, ystage, kbuf, yfix):
-    """Stage ``s``: ``K[s] = f(t + c h, y + h sum_k a[k] K[k])``; returns its penetration.
+def _crossing(gap, in_contact):
+    """``max_k s_k gap_k``, ``s_k = -1`` in contact: positive once any plane has crossed."""
+    q = -np.inf
+    for k in range(in_contact.size):
+        q = max(q, (-1.0 if in_contact[k] else 1.0) * gap[k])
+    return q
+
+
+@njit(inline="always", **_JIT)
+def _other_side(gap, in_contact):
+    """Whether any plane's penetration in ``gap`` is on the other side of its contact state."""
+    for k in range(in_contact.size):
+        if (gap[k] > 0.0) != in_contact[k]:
+            return True
+    return False
+
+
+@njit(inline="always", **_JIT)
+def _stage(K, s, t, c0, s0, y, h, a, c, model, frame, ystage, kbuf, yfix, gap):
+    """Stage ``s``: ``K[s] = f(t + c h, y + h sum_k a[k] K[k])``, its contacts into ``gap``.
 
     ``c0, s0 = cos, sin(Omega t)`` at the start of the step.
     """
@@ -161,29 +182,28 @@ def _stage(K, s, t, c0, s0, y, h, a, c, p, ip, ystage, kbuf, yfix):
             ak = h * a[k]
             for j in range(n):
                 ystage[j] += ak * K[k, j]
-    cs, ss = spin_phasor(c0, s0, p[L.P_SPEED] * c * h)
-    delta = _frame_evaluate(t + c * h, cs, ss, ystage, p, ip, kbuf, yfix)[0]
+    cs, ss = spin_phasor(c0, s0, frame[0] * c * h)
+    _frame_evaluate(t + c * h, cs, ss, ystage, model, frame, kbuf, yfix, gap)
     for j in range(n):
         K[s, j] = kbuf[j]
-    return delta
 
 
 @njit(inline="always", **_JIT)
-def _rk_step(t, y, f, h, p, ip, K, y_new, ystage, kbuf, yfix, in_contact):
-    """One DOP853 step of size ``h``; fills ``K`` and ``y_new``.
+def _rk_step(t, y, f, h, model, frame, K, y_new, ystage, kbuf, yfix, gap, in_contact):
+    """One DOP853 step of size ``h``; fills ``K``, ``y_new`` and (at its end) ``gap``.
 
-    Returns ``(other_side, penetration, normal_force)``: whether an
-    intermediate stage saw the other side of the contact boundary, and
-    the contact state at the end of the step (from its FSAL evaluation).
+    Returns whether an intermediate stage saw the other side of a contact
+    boundary; ``gap`` holds the contacts at the end of the step (from its
+    FSAL evaluation).
     """
     n = y.size
     for j in range(n):
         K[0, j] = f[j]
     other_side = False
-    c0, s0 = math.cos(p[L.P_SPEED] * t), math.sin(p[L.P_SPEED] * t)
+    c0, s0 = math.cos(frame[0] * t), math.sin(frame[0] * t)
     for s in range(1, N_STAGES):
-        delta = _stage(K, s, t, c0, s0, y, h, A[s], C[s], p, ip, ystage, kbuf, yfix)
-        if (delta > 0.0) != in_contact:
+        _stage(K, s, t, c0, s0, y, h, A[s], C[s], model, frame, ystage, kbuf, yfix, gap)
+        if _other_side(gap, in_contact):
             other_side = True
     for j in range(n):
         y_new[j] = y[j]
@@ -192,11 +212,11 @@ def _rk_step(t, y, f, h, p, ip, K, y_new, ystage, kbuf, yfix, in_contact):
             bk = h * B[k]
             for j in range(n):
                 y_new[j] += bk * K[k, j]
-    cs, ss = spin_phasor(c0, s0, p[L.P_SPEED] * h)
-    delta, fn = _frame_evaluate(t + h, cs, ss, y_new, p, ip, kbuf, yfix)
+    cs, ss = spin_phasor(c0, s0, frame[0] * h)
+    _frame_evaluate(t + h, cs, ss, y_new, model, frame, kbuf, yfix, gap)
     for j in range(n):
         K[N_STAGES, j] = kbuf[j]
-    return other_side, delta, fn
+    return other_side
 
 
 # The same step as a separate function, for the event search: the hot loop
@@ -251,13 +271,14 @@ def _error_norm(K, h, y, y_new, rtol, atol, e5, e3):
 
 
 @njit(**_CORE)
-def _dense_coefficients(t, y, y_new, h, p, ip, K, F, ystage, kbuf, yfix):
+def _dense_coefficients(t, y, y_new, h, model, frame, K, F, ystage, kbuf, yfix, gap):
     """The 7 coefficient rows of the dense output of the step just taken."""
     n = y.size
-    c0, s0 = math.cos(p[L.P_SPEED] * t), math.sin(p[L.P_SPEED] * t)
+    c0, s0 = math.cos(frame[0] * t), math.sin(frame[0] * t)
     for s in range(N_STAGES + 1, N_EXT):
         i = s - N_STAGES - 1
-        _stage(K, s, t, c0, s0, y, h, A_EXTRA[i], C_EXTRA[i], p, ip, ystage, kbuf, yfix)
+        _stage(K, s, t, c0, s0, y, h, A_EXTRA[i], C_EXTRA[i], model, frame, ystage, kbuf,
+               yfix, gap)
     for j in range(n):
         dy = y_new[j] - y[j]
         F[0, j] = dy
@@ -286,8 +307,8 @@ def _dense_eval(F, y, x, out, row):
 
 
 @njit(**_CORE)
-def _sample_by_steps(t, t_new, y, f, p, ip, K, y_new, ystage, kbuf, yfix, in_contact, t_out,
-                     i_out, y_out, keep, counters):
+def _sample_by_steps(t, t_new, y, f, model, frame, work, in_contact, t_out, i_out, y_out,
+                     counters):
     """Samples in ``(t, t_new]`` by Runge-Kutta steps from ``t``; returns the next ``i_out``.
 
     Used for steps too long for the dense output (``|h lambda| >
@@ -296,10 +317,12 @@ def _sample_by_steps(t, t_new, y, f, p, ip, K, y_new, ystage, kbuf, yfix, in_con
     interpolant amplifies that mode's small remnant up to 100-fold between
     step ends (measured 2e-6 c_r in the TDB position at rtol 1e-8, against
     1e-10 at the step ends). A step to each sample is as accurate as an
-    accepted step, for 12 evaluations a sample. ``keep``
-    (two spare rows) holds the accepted step's end state and derivative,
+    accepted step, for 12 evaluations a sample. ``F`` (the dense output's
+    rows, free here) holds the accepted step's end state and derivative,
     which ``K`` and ``y_new`` carry again on return.
     """
+    K, keep, y_new, ystage, kbuf, yfix, gap = work[0], work[1], work[2], work[3], work[4], \
+        work[5], work[6]
     n = y.size
     for j in range(n):
         keep[0, j] = y_new[j]
@@ -309,12 +332,12 @@ def _sample_by_steps(t, t_new, y, f, p, ip, K, y_new, ystage, kbuf, yfix, in_con
             for j in range(n):
                 y_out[i_out, j] = keep[0, j]
         else:
-            _rk_step_call(t, y, f, t_out[i_out] - t, p, ip, K, y_new, ystage, kbuf, yfix,
-                          in_contact)
+            _rk_step_call(t, y, f, t_out[i_out] - t, model, frame, K, y_new, ystage, kbuf, yfix,
+                          gap, in_contact)
             counters[2] += N_STAGES
             for j in range(n):
                 y_out[i_out, j] = y_new[j]
-        _to_fixed(t_out[i_out], y_out[i_out], p, ip)
+        _to_fixed(t_out[i_out], y_out[i_out], frame)
         i_out += 1
     for j in range(n):
         y_new[j] = keep[0, j]
@@ -323,15 +346,14 @@ def _sample_by_steps(t, t_new, y, f, p, ip, K, y_new, ystage, kbuf, yfix, in_con
 
 
 @njit(**_CORE)
-def _locate_event(t, y, f, h, p, ip, K, y_new, ystage, kbuf, yfix, in_contact, q_start, q_end,
-                  event_tol):
-    """Shorten the step to the contact boundary; returns ``(h, penetration, normal force)``.
+def _locate_event(t, y, f, h, model, frame, work, in_contact, q_start, q_end, event_tol):
+    """Shorten the step to the first contact boundary crossed; returns the new ``h``.
 
-    ``q`` is the penetration signed so that the boundary is crossed when
-    ``q > 0``. On return ``K`` and ``y_new`` hold the step to the far side
-    of the boundary, within ``event_tol`` of it.
+    ``q`` is :func:`_crossing`, positive once a plane has crossed. On
+    return ``K``, ``y_new`` and ``gap`` of ``work`` hold the step to the
+    far side of the boundary, within ``event_tol`` of it.
     """
-    sign = -1.0 if in_contact else 1.0
+    K, y_new, ystage, kbuf, yfix, gap = work[0], work[2], work[3], work[4], work[5], work[6]
     a, qa = 0.0, q_start
     b, qb = h, q_end
     side = 0
@@ -341,8 +363,8 @@ def _locate_event(t, y, f, h, p, ip, K, y_new, ystage, kbuf, yfix, in_contact, q
         hm = (a * qb - b * qa) / (qb - qa)
         if not (a < hm < b):
             hm = 0.5 * (a + b)
-        qm = sign * _rk_step_call(t, y, f, hm, p, ip, K, y_new, ystage, kbuf, yfix,
-                                    in_contact)[1]
+        _rk_step_call(t, y, f, hm, model, frame, K, y_new, ystage, kbuf, yfix, gap, in_contact)
+        qm = _crossing(gap, in_contact)
         if qm > 0.0:
             b, qb = hm, qm
             if side == 1:
@@ -353,8 +375,8 @@ def _locate_event(t, y, f, h, p, ip, K, y_new, ystage, kbuf, yfix, in_contact, q
             if side == -1:
                 qb *= 0.5
             side = -1
-    _, delta, fn = _rk_step_call(t, y, f, b, p, ip, K, y_new, ystage, kbuf, yfix, in_contact)
-    return b, delta, fn
+    _rk_step_call(t, y, f, b, model, frame, K, y_new, ystage, kbuf, yfix, gap, in_contact)
+    return b
 
 
 @njit(inline="always", **_JIT)
@@ -373,11 +395,23 @@ def _grow(arr):
 
 
 @njit(**_JIT)
-def initial_step(t, y, p, ip, rtol, atol, max_step):
+def evaluate_fixed(t, y, model, omega, n_contacts):
+    """``(dy/dt, gap)`` of the model in the fixed frame at ``t`` (for set-up and checks).
+
+    ``gap`` holds the penetration of each contact plane, then its normal force.
+    """
+    dydt = np.empty(y.size)
+    gap = np.empty(2 * n_contacts)
+    angle = omega * t
+    model_evaluate(model, t, math.cos(angle), math.sin(angle), y, dydt, gap)
+    return dydt, gap
+
+
+@njit(**_JIT)
+def initial_step(t, y, model, omega, n_contacts, rtol, atol, max_step):
     """A starting step size (Hairer's algorithm, as in scipy's ``select_initial_step``)."""
     n = y.size
-    f0 = np.empty(n)
-    rhs(t, y, p, ip, f0)
+    f0 = evaluate_fixed(t, y, model, omega, n_contacts)[0]
     d0 = 0.0
     d1 = 0.0
     for j in range(n):
@@ -389,8 +423,7 @@ def initial_step(t, y, p, ip, rtol, atol, max_step):
     h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
     h0 = min(h0, max_step)
     y1 = y + h0 * f0
-    f1 = np.empty(n)
-    rhs(t + h0, y1, p, ip, f1)
+    f1 = evaluate_fixed(t + h0, y1, model, omega, n_contacts)[0]
     d2 = 0.0
     for j in range(n):
         scale = atol[j] + rtol * abs(y[j])
@@ -404,34 +437,34 @@ def initial_step(t, y, p, ip, rtol, atol, max_step):
 
 
 @njit(inline="always", **_JIT)
-def _restart(t, y, f, p, ip, yfix):
-    """Begin a smooth segment at ``t``; returns the penetration.
+def _restart(t, y, f, model, frame, yfix, gap):
+    """Begin a smooth segment at ``t``: the contacts there into ``gap``.
 
     Turns ``y`` (fixed frame) into the integrator's frame in place and
     writes its derivative into ``f``.
     """
-    _to_frame(t, y, p, ip)
-    angle = p[L.P_SPEED] * t
-    return _frame_evaluate(t, math.cos(angle), math.sin(angle), y, p, ip, f, yfix)[0]
+    _to_frame(t, y, frame)
+    angle = frame[0] * t
+    _frame_evaluate(t, math.cos(angle), math.sin(angle), y, model, frame, f, yfix, gap)
 
 
 @njit(inline="always", **_JIT)
-def _accept_step(t, t_stop, y, f, h, in_contact, q_start, min_step, p, ip, rtol, atol,
+def _accept_step(t, t_stop, y, f, h, in_contact, q_start, min_step, model, frame, rtol, atol,
                  event_tol, work, counters):
     """Try steps from ``(t, y)`` until one is accepted, or fail.
 
-    A trial step that crosses the contact boundary is cut back to the
+    A trial step that crosses a contact boundary is cut back to the
     event (:func:`_locate_event`); one whose stages alone touch the other
     side is halved (a grazing touch, at most ``MAX_GRAZING_REJECTIONS``
     times); one with a non-finite state is quartered; one whose error
     norm exceeds 1 is shortened by the usual controller. Returns
-    ``(status, h, h_try, to_stop, event, delta_new, fn_new, h_lambda,
-    h_next)``: the step taken (its end in ``work``'s ``y_new``), whether
-    it ends on ``t_stop`` or on an event, its end's penetration and normal
-    force, its stiffness estimate and the proposal for the next step.
+    ``(status, h, h_try, to_stop, event, h_lambda, h_next)``: the step
+    taken (its end in ``work``'s ``y_new``, its contacts in ``gap_new``),
+    whether it ends on ``t_stop`` or on an event, its stiffness estimate
+    and the proposal for the next step.
     """
-    K, y_new, ystage, kbuf, yfix = work[0], work[2], work[3], work[4], work[5]
-    sign = -1.0 if in_contact else 1.0
+    K, y_new, ystage, kbuf, yfix, gap, gap_new = work[0], work[2], work[3], work[4], \
+        work[5], work[6], work[7]
     status = ST_SUCCESS
     grazing = 0
     h_lambda = 0.0
@@ -441,23 +474,20 @@ def _accept_step(t, t_stop, y, f, h, in_contact, q_start, min_step, p, ip, rtol,
     h_try = h
     to_stop = False
     event = False
-    delta_new = 0.0
-    fn_new = 0.0
     while True:
         if h < min_step:
             status = ST_NON_FINITE if non_finite else ST_STEP_UNDERFLOW
             break
         h_try = min(h, t_stop - t)
         to_stop = h_try == t_stop - t
-        other, delta_new, fn_new = _rk_step(t, y, f, h_try, p, ip, K, y_new, ystage, kbuf,
-                                            yfix, in_contact)
+        other = _rk_step(t, y, f, h_try, model, frame, K, y_new, ystage, kbuf, yfix, gap,
+                         in_contact)
         counters[2] += N_STAGES
-        q_end = sign * delta_new
+        q_end = _crossing(gap, in_contact)
         event = q_end > 0.0
         if event:
-            h_try, delta_new, fn_new = _locate_event(t, y, f, h_try, p, ip, K, y_new, ystage,
-                                                     kbuf, yfix, in_contact, q_start, q_end,
-                                                     event_tol)
+            h_try = _locate_event(t, y, f, h_try, model, frame, work, in_contact, q_start,
+                                  q_end, event_tol)
             to_stop = False
             counters[2] += 2 * N_STAGES
         elif other and grazing < MAX_GRAZING_REJECTIONS:
@@ -472,6 +502,8 @@ def _accept_step(t, t_stop, y, f, h, in_contact, q_start, min_step, p, ip, rtol,
             rejected = True
             h = 0.25 * h_try
             continue
+        for k in range(gap.size):
+            gap_new[k] = gap[k]
         h_lambda = _stiffness(K, y_new, ystage, h_try)
         err = _error_norm(K, h_try, y, y_new, rtol, atol, ystage, kbuf)
         if err < 1.0:
@@ -487,11 +519,11 @@ def _accept_step(t, t_stop, y, f, h, in_contact, q_start, min_step, p, ip, rtol,
         counters[1] += 1
         rejected = True
         h = h_try * max(MIN_FACTOR, SAFETY * err ** ERROR_EXPONENT)
-    return status, h, h_try, to_stop, event, delta_new, fn_new, h_lambda, h_next
+    return status, h, h_try, to_stop, event, h_lambda, h_next
 
 
 @njit(inline="always", **_JIT)
-def _sample_step(t, t_new, h_try, h_lambda, y, f, p, ip, in_contact, out, i_out, work,
+def _sample_step(t, t_new, h_try, h_lambda, y, f, model, frame, in_contact, out, i_out, work,
                  counters):
     """Fill the output samples inside the accepted step ``[t, t_new]``; returns the next ``i_out``.
 
@@ -501,108 +533,127 @@ def _sample_step(t, t_new, h_try, h_lambda, y, f, p, ip, in_contact, out, i_out,
     mode's remnant on long steps.
     """
     t_out, y_out = out
-    K, F, y_new, ystage, kbuf, yfix = work
+    K, F, y_new, ystage, kbuf, yfix, gap = work[0], work[1], work[2], work[3], work[4], \
+        work[5], work[6]
     if i_out < t_out.size and t_out[i_out] <= t_new:
         if h_lambda > DENSE_LIMIT:
-            # F (the dense output's rows) is free here: it keeps the step's end
-            i_out = _sample_by_steps(t, t_new, y, f, p, ip, K, y_new, ystage, kbuf, yfix,
-                                     in_contact, t_out, i_out, y_out, F, counters)
+            i_out = _sample_by_steps(t, t_new, y, f, model, frame, work, in_contact, t_out,
+                                     i_out, y_out, counters)
         else:
-            _dense_coefficients(t, y, y_new, h_try, p, ip, K, F, ystage, kbuf, yfix)
+            _dense_coefficients(t, y, y_new, h_try, model, frame, K, F, ystage, kbuf, yfix, gap)
             counters[2] += N_EXT - N_STAGES - 1
             while i_out < t_out.size and t_out[i_out] <= t_new:
                 _dense_eval(F, y, (t_out[i_out] - t) / h_try, y_out, i_out)
-                _to_fixed(t_out[i_out], y_out[i_out], p, ip)
+                _to_fixed(t_out[i_out], y_out[i_out], frame)
                 i_out += 1
     return i_out
 
 
 @njit(inline="always", **_JIT)
-def _record_event(t, in_contact, peak, events, n_events):
-    """Store the contact event at ``t`` (onset, or loss with its episode's peak force)."""
-    ev_time, ev_kind, ev_peak = events
-    ev_time[n_events] = t
-    ev_kind[n_events] = EV_LOSS if in_contact else EV_ONSET
-    ev_peak[n_events] = peak
-    return n_events + 1
+def _update_contacts(t, event, gap_now, in_contact, peak, events, n_events):
+    """After an accepted step ending at ``t``: the episodes' peaks, and the events if one ended it.
+
+    Every plane in contact keeps the largest normal force of its episode.
+    At an event each plane that crossed its boundary is recorded (an
+    onset, or a loss with its episode's peak) and changes its state.
+    Returns the number of events stored.
+    """
+    n_c = in_contact.size
+    for k in range(n_c):
+        if in_contact[k]:
+            peak[k] = max(peak[k], gap_now[n_c + k])
+    if event:
+        ev_time, ev_kind, ev_peak, ev_plane = events
+        for k in range(n_c):
+            if (-1.0 if in_contact[k] else 1.0) * gap_now[k] > 0.0:
+                ev_time[n_events] = t
+                ev_kind[n_events] = EV_LOSS if in_contact[k] else EV_ONSET
+                ev_peak[n_events] = peak[k]
+                ev_plane[n_events] = k
+                n_events += 1
+                in_contact[k] = not in_contact[k]
+                peak[k] = 0.0
+    return n_events
 
 
 @njit(inline="always", **_JIT)
-def _restart_at_breakpoint(t, y, f, p, ip, breakpoints, i_bp, yfix, counters):
+def _restart_at_breakpoint(t, y, f, model, frame, breakpoints, i_bp, yfix, gap, counters):
     """Pass the breakpoint at ``t``: the step inputs switch, ``f`` is evaluated afresh.
 
-    Returns the penetration at ``t`` and the index of the next breakpoint.
+    The contacts at ``t`` go into ``gap``; returns the index of the next breakpoint.
     """
     while i_bp < breakpoints.size and breakpoints[i_bp] <= t:
         i_bp += 1
-    p[L.P_SEGMENT_START] = t
+    begin_segment(model, t)
     # through the fixed frame, exactly as a run split here passes the state on
-    _to_fixed(t, y, p, ip)
-    delta = _restart(t, y, f, p, ip, yfix)
+    _to_fixed(t, y, frame)
+    _restart(t, y, f, model, frame, yfix, gap)
     counters[2] += 1
-    return delta, i_bp
+    return i_bp
 
 
 @njit(**_CORE)
-def _march(t, t_end, y, f, delta, h, in_contact, peak, p, ip, rtol, atol, max_step, max_steps,
-           out, events, breakpoints, cursor, work, counters):
+def _march(t, t_end, y, f, h, contacts, model, frame, tolerances, max_step, max_steps, out,
+           events, breakpoints, cursor, work, counters):
     """The stepping loop: advance ``(t, y, f)`` in place until ``t_end`` or a stop.
 
     Compiled without numba's reference counting (nothing here allocates),
     which keeps array views out of the hot loop. ``y`` and ``f`` are in
-    the integrator's frame (:func:`_to_frame`). ``out = (t_out, y_out)``
-    are the output times and rows, ``events = (ev_time, ev_kind,
-    ev_peak)`` the event arrays, ``cursor = [i_out, i_bp, n_events]``
-    the next output row, next breakpoint and number of events (updated
-    in place), ``work`` the scratch arrays ``(K, F, y_new, ystage, kbuf,
-    yfix)`` and ``counters`` accumulates ``[steps, rejected, rhs
-    evaluations]``. Returns ``(status, t, penetration, h, in_contact,
-    peak)``; ``ST_EVENTS_FULL`` asks the caller for larger event arrays.
+    the integrator's frame (:func:`_to_frame`). ``contacts = (in_contact,
+    peak, gap_now)`` are each plane's contact state, its episode's peak
+    force and the contacts at ``t`` (updated in place); ``tolerances =
+    (rtol, atol, event_tol)``; ``out = (t_out, y_out)`` the output times
+    and rows, ``events = (ev_time, ev_kind, ev_peak, ev_plane)`` the
+    event arrays, ``cursor = [i_out, i_bp, n_events]`` the next output
+    row, next breakpoint and number of events (updated in place), ``work``
+    the scratch arrays ``(K, F, y_new, ystage, kbuf, yfix, gap, gap_new)``
+    and ``counters`` accumulates ``[steps, rejected, rhs evaluations]``.
+    Returns ``(status, t, h)``; ``ST_EVENTS_FULL`` asks the caller for
+    larger event arrays.
     """
     n = y.size
-    K, y_new, yfix = work[0], work[2], work[5]
+    in_contact, peak, gap_now = contacts
+    rtol, atol, event_tol = tolerances
+    K, y_new, yfix, gap, gap_new = work[0], work[2], work[5], work[6], work[7]
     i_out, i_bp, n_events = cursor[0], cursor[1], cursor[2]
     status = ST_SUCCESS
-    event_tol = 1e-2 * rtol * p[L.P_CLEARANCE]
     while t < t_end:
         if counters[0] >= max_steps:
             status = ST_MAX_STEPS
             break
-        if n_events >= events[0].size:
+        if n_events + in_contact.size > events[0].size:
             status = ST_EVENTS_FULL
             break
         t_stop = t_end
         if i_bp < breakpoints.size and breakpoints[i_bp] < t_stop:
             t_stop = breakpoints[i_bp]
         min_step = 10.0 * abs(np.nextafter(t, np.inf) - t)
-        q_start = min((-1.0 if in_contact else 1.0) * delta, 0.0)
-        status, h, h_try, to_stop, event, delta_new, fn_new, h_lambda, h_next = _accept_step(
-            t, t_stop, y, f, h, in_contact, q_start, min_step, p, ip, rtol, atol, event_tol,
-            work, counters)
+        q_start = min(_crossing(gap_now, in_contact), 0.0)
+        status, h, h_try, to_stop, event, h_lambda, h_next = _accept_step(
+            t, t_stop, y, f, h, in_contact, q_start, min_step, model, frame, rtol, atol,
+            event_tol, work, counters)
         if status != ST_SUCCESS:
             break
         counters[0] += 1
         t_new = t_stop if to_stop else t + h_try
-        i_out = _sample_step(t, t_new, h_try, h_lambda, y, f, p, ip, in_contact, out, i_out,
-                             work, counters)
+        i_out = _sample_step(t, t_new, h_try, h_lambda, y, f, model, frame, in_contact, out,
+                             i_out, work, counters)
         t = t_new
-        delta = delta_new
         for j in range(n):
             y[j] = y_new[j]
             f[j] = K[N_STAGES, j]
-        if in_contact:
-            peak = max(peak, fn_new)
-        if event:
-            n_events = _record_event(t, in_contact, peak, events, n_events)
-            in_contact = not in_contact
-            peak = 0.0
+        for k in range(gap_now.size):
+            gap_now[k] = gap_new[k]
+        n_events = _update_contacts(t, event, gap_now, in_contact, peak, events, n_events)
         if to_stop and t < t_end:
             # a breakpoint: a new smooth segment switches the step inputs; restart f there
-            delta, i_bp = _restart_at_breakpoint(t, y, f, p, ip, breakpoints, i_bp, yfix,
-                                                 counters)
+            i_bp = _restart_at_breakpoint(t, y, f, model, frame, breakpoints, i_bp, yfix, gap,
+                                          counters)
+            for k in range(gap_now.size):
+                gap_now[k] = gap[k]
         h = min(h_next, max_step)
     cursor[0], cursor[1], cursor[2] = i_out, i_bp, n_events
-    return status, t, delta, h, in_contact, peak
+    return status, t, h
 
 
 class Segment(NamedTuple):
@@ -618,17 +669,18 @@ class Segment(NamedTuple):
         State at ``t``, in the fixed frame.
     h : float
         The next trial step (s), for a seamless continuation.
-    in_contact : bool
-        Contact state at ``t``.
-    peak : float
-        Peak normal force of the contact episode under way at ``t`` (N).
+    in_contact : ndarray of bool
+        Contact state of each TDB plane at ``t``.
+    peak : ndarray
+        Peak normal force of the contact episode under way at ``t`` at each plane (N).
     y_out : ndarray
         The state at each output time (NaN rows past a failure).
     n_out : int
         Output rows filled.
-    ev_time, ev_kind, ev_peak : ndarray
-        Contact events located in this call: time (s), kind (``EV_ONSET``
-        or ``EV_LOSS``), and at a loss the peak normal force of its episode (N).
+    ev_time, ev_kind, ev_peak, ev_plane : ndarray
+        Contact events located in this call, in time order: time (s), kind
+        (``EV_ONSET`` or ``EV_LOSS``), at a loss the peak normal force of
+        its episode (N), and the index of the TDB plane.
     n_steps, n_rejected, n_rhs : int
         Accepted steps, rejected steps and right-hand-side evaluations.
     """
@@ -637,43 +689,52 @@ class Segment(NamedTuple):
     t: float
     y: np.ndarray
     h: float
-    in_contact: bool
-    peak: float
+    in_contact: np.ndarray
+    peak: np.ndarray
     y_out: np.ndarray
     n_out: int
     ev_time: np.ndarray
     ev_kind: np.ndarray
     ev_peak: np.ndarray
+    ev_plane: np.ndarray
     n_steps: int
     n_rejected: int
     n_rhs: int
 
 
-def integrate(t0, t_end, y0, h, in_contact, peak, p, ip, rtol, atol, max_step, max_steps,
-              t_out, breakpoints) -> Segment:
+def integrate(t0, t_end, y0, h, in_contact, peak, model, frame, tolerances, max_step,
+              max_steps, t_out, breakpoints) -> Segment:
     """Integrate from ``t0`` to ``t_end``; sample the state at the times ``t_out``.
+
+    The integrator reads no model parameter: the model is evaluated
+    through :func:`ambcontact.physics.models.model_evaluate`, and the spin
+    speed, the frame and the tolerances come in here.
 
     Parameters
     ----------
     t0, t_end : float
         Start and end time (s).
     y0 : ndarray
-        State at ``t0``.
+        State at ``t0``, in the fixed frame.
     h : float
         First trial step (s); the last accepted proposal is returned so
         that a run split into segments continues seamlessly.
-    in_contact : bool
-        Contact state at ``t0`` (decides which side of an exact zero of
-        the penetration the run starts on).
-    peak : float
-        Peak normal force of the contact episode under way at ``t0``.
-    p, ip : ndarray
-        Packed float and integer parameters (``p[P_SEGMENT_START]`` is
-        written here).
-    rtol : float
-        Relative tolerance.
-    atol : ndarray
-        Absolute tolerance of each state.
+    in_contact : ndarray of bool
+        Contact state of each TDB plane at ``t0`` (decides which side of
+        an exact zero of its penetration the run starts on).
+    peak : ndarray
+        Peak normal force of the contact episode under way at ``t0`` at each plane.
+    model : tuple
+        The packed model (:mod:`ambcontact.physics.models`); its segment
+        start is written here.
+    frame : tuple
+        ``(Omega, rotating)``: the spin speed (rad/s) and whether to
+        integrate in the frame turning with it
+        (``docs/design.md#rotating-frame``).
+    tolerances : tuple
+        ``(rtol, atol, event_tol)``: the relative tolerance, the absolute
+        tolerance of each state, and the penetration (m) to which an event
+        is located.
     max_step : float
         Largest step allowed (s).
     max_steps : int
@@ -688,29 +749,28 @@ def integrate(t0, t_end, y0, h, in_contact, peak, p, ip, rtol, atol, max_step, m
     Segment
         Where the integration stopped, the samples and the events.
     """
-    return Segment(*_integrate(t0, t_end, y0, h, in_contact, peak, p, ip, rtol, atol, max_step,
-                               max_steps, t_out, breakpoints))
+    omega, rotating = frame
+    return Segment(*_integrate(t0, t_end, y0, h, np.asarray(in_contact, dtype=np.bool_),
+                               np.asarray(peak, dtype=float), model,
+                               (float(omega), bool(rotating)), tolerances, max_step, max_steps,
+                               t_out, breakpoints))
 
 
 @njit(**_JIT)
-def _integrate(t0, t_end, y0, h, in_contact, peak, p, ip, rtol, atol, max_step, max_steps,
-               t_out, breakpoints):
+def _integrate(t0, t_end, y0, h, in_contact, peak, model, frame, tolerances, max_step,
+               max_steps, t_out, breakpoints):
     """The compiled body of :func:`integrate`; returns the fields of a :class:`Segment`."""
     n = y0.size
+    n_c = in_contact.size
     y = y0.copy()
+    contacts = (in_contact.copy(), peak.copy(), np.empty(2 * n_c))
     f = np.empty(n)
-    K = np.empty((N_EXT, n))
-    F = np.empty((N_DENSE, n))
-    y_new = np.empty(n)
-    ystage = np.empty(n)
-    kbuf = np.empty(n)
-    yfix = np.empty(n)
+    work = (np.empty((N_EXT, n)), np.empty((N_DENSE, n)), np.empty(n), np.empty(n),
+            np.empty(n), np.empty(n), np.empty(2 * n_c), np.empty(2 * n_c))
     y_out = np.full((t_out.size, n), np.nan)
-    ev_time = np.empty(64)
-    ev_kind = np.empty(64, dtype=np.int64)
-    ev_peak = np.empty(64)
+    events = (np.empty(64), np.empty(64, dtype=np.int64), np.empty(64),
+              np.empty(64, dtype=np.int64))
     counters = np.zeros(3, dtype=np.int64)
-    work = (K, F, y_new, ystage, kbuf, yfix)
     i_out = 0
     while i_out < t_out.size and t_out[i_out] <= t0:
         y_out[i_out, :] = y
@@ -719,21 +779,20 @@ def _integrate(t0, t_end, y0, h, in_contact, peak, p, ip, rtol, atol, max_step, 
     while i_bp < breakpoints.size and breakpoints[i_bp] <= t0:
         i_bp += 1
     cursor = np.array([i_out, i_bp, 0], dtype=np.int64)
-    p[L.P_SEGMENT_START] = t0
-    delta = _restart(t0, y, f, p, ip, yfix)
+    begin_segment(model, t0)
+    _restart(t0, y, f, model, frame, work[5], contacts[2])
     counters[2] += 1
     t = t0
     h = min(h, max_step)
     while True:
-        status, t, delta, h, in_contact, peak = _march(
-            t, t_end, y, f, delta, h, in_contact, peak, p, ip, rtol, atol, max_step, max_steps,
-            (t_out, y_out), (ev_time, ev_kind, ev_peak), breakpoints, cursor, work, counters)
+        status, t, h = _march(t, t_end, y, f, h, contacts, model, frame, tolerances, max_step,
+                              max_steps, (t_out, y_out), events, breakpoints, cursor, work,
+                              counters)
         if status != ST_EVENTS_FULL:
             break
-        ev_time = _grow(ev_time)
-        ev_kind = _grow(ev_kind)
-        ev_peak = _grow(ev_peak)
-    _to_fixed(t, y, p, ip)
-    n_events = cursor[2]
-    return (status, t, y, h, in_contact, peak, y_out, cursor[0], ev_time[:n_events],
-            ev_kind[:n_events], ev_peak[:n_events], counters[0], counters[1], counters[2])
+        events = (_grow(events[0]), _grow(events[1]), _grow(events[2]), _grow(events[3]))
+    _to_fixed(t, y, frame)
+    n_ev = cursor[2]
+    return (status, t, y, h, contacts[0], contacts[1], y_out, cursor[0], events[0][:n_ev],
+            events[1][:n_ev], events[2][:n_ev], events[3][:n_ev], counters[0], counters[1],
+            counters[2])

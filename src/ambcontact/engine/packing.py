@@ -28,6 +28,19 @@ class Packed:
     def n_states(self) -> int:
         return int(self.ip[L.IP_N_STATES])
 
+    def model(self, p: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """The model the integrator evaluates: ``(p, ip)``, ``p`` a working copy if given."""
+        return (self.p if p is None else p), self.ip
+
+    @property
+    def frame(self) -> tuple[float, bool]:
+        """``(Omega, rotating)`` for the integrator."""
+        return float(self.p[L.P_SPEED]), bool(self.ip[L.IP_FRAME] == L.FRAME_ROTATING)
+
+    def tolerances(self, rtol: float) -> tuple[float, np.ndarray, float]:
+        """``(rtol, atol, event_tol)``: events located to a penetration of ``1e-2 rtol c_r``."""
+        return rtol, self.atol, 1e-2 * rtol * float(self.p[L.P_CLEARANCE])
+
 
 def _offsets(scenario: Scenario) -> tuple[int, int, int, int]:
     """State offsets of the TDB, PID-integral and filter blocks, and the state count."""

@@ -23,7 +23,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..physics import layout as L
-from ..physics.rhs import diagnostics, penetration_of
+from ..physics.rhs import diagnostics
 from . import integrator
 from .model import Scenario
 from .packing import Packed
@@ -44,17 +44,18 @@ class RunState:
         State at ``t_final``, in the fixed frame.
     step : float
         The integrator's next trial step (s), so that a continuation goes on seamlessly.
-    in_contact : bool
-        Contact state at ``t_final``.
-    peak : float
-        Peak normal force of the contact episode under way at ``t_final`` (N).
-    started_in_contact : bool
-        Contact state at ``t = 0``.
+    in_contact : ndarray of bool
+        Contact state of each TDB plane at ``t_final``.
+    peak : ndarray
+        Peak normal force of the contact episode under way at ``t_final``, per plane (N).
+    started_in_contact : ndarray of bool
+        Contact state of each plane at ``t = 0``.
     y_out : ndarray
         Sampled states, one row per output time (NaN rows where a failed run stopped).
-    ev_time, ev_kind, ev_peak : ndarray
+    ev_time, ev_kind, ev_peak, ev_plane : ndarray
         Contact events: time, kind (:data:`~ambcontact.engine.integrator.EV_ONSET` or
-        :data:`~ambcontact.engine.integrator.EV_LOSS`), and at a loss the episode's peak force.
+        :data:`~ambcontact.engine.integrator.EV_LOSS`), at a loss the episode's peak force,
+        and the TDB plane.
     totals : ndarray
         Steps, rejected steps and right-hand-side evaluations so far.
     diag : ndarray or None
@@ -66,19 +67,21 @@ class RunState:
     t_final: float
     y_final: np.ndarray
     step: float
-    in_contact: bool
-    peak: float
-    started_in_contact: bool
+    in_contact: np.ndarray
+    peak: np.ndarray
+    started_in_contact: np.ndarray
     y_out: np.ndarray
     ev_time: np.ndarray
     ev_kind: np.ndarray
     ev_peak: np.ndarray
+    ev_plane: np.ndarray
     totals: np.ndarray
     diag: np.ndarray | None = None
 
     def copy(self) -> RunState:
         """A copy whose final state can be integrated further without touching this one."""
-        return replace(self, y_final=np.array(self.y_final), totals=self.totals.copy())
+        return replace(self, y_final=np.array(self.y_final), in_contact=self.in_contact.copy(),
+                       peak=self.peak.copy(), totals=self.totals.copy())
 
 
 def output_times(scenario: Scenario) -> np.ndarray:
@@ -88,18 +91,36 @@ def output_times(scenario: Scenario) -> np.ndarray:
     return np.arange(n) * dt
 
 
-def fresh_start(packed: Packed, scenario: Scenario) -> RunState:
-    """The run at ``t = 0``: the packed initial state and the first trial step."""
-    y = packed.y0.copy()
-    in_contact = bool(penetration_of(0.0, y, packed.p, packed.ip) > 0.0)
-    h = integrator.initial_step(0.0, y, packed.p, packed.ip, scenario.solver.rtol, packed.atol,
-                                packed.max_step)
+def start_state(y0: np.ndarray, model: tuple, frame: tuple[float, bool], n_contacts: int,
+                rtol: float, atol: np.ndarray, max_step: float) -> RunState:
+    """The run of any model at ``t = 0``: its initial state, contacts and first trial step."""
+    y = y0.copy()
+    gap = integrator.evaluate_fixed(0.0, y, model, frame[0], n_contacts)[1]
+    in_contact = gap[:n_contacts] > 0.0
+    h = integrator.initial_step(0.0, y, model, frame[0], n_contacts, rtol, atol, max_step)
     empty = np.empty(0)
     return RunState(status=integrator.ST_SUCCESS, t_final=0.0, y_final=y, step=h,
-                    in_contact=in_contact, peak=0.0, started_in_contact=in_contact,
-                    y_out=np.empty((0, y.size)), ev_time=empty,
-                    ev_kind=np.empty(0, np.int64), ev_peak=empty,
-                    totals=np.zeros(3, dtype=np.int64))
+                    in_contact=in_contact, peak=np.zeros(n_contacts),
+                    started_in_contact=in_contact.copy(), y_out=np.empty((0, y.size)),
+                    ev_time=empty, ev_kind=np.empty(0, np.int64), ev_peak=empty,
+                    ev_plane=np.empty(0, np.int64), totals=np.zeros(3, dtype=np.int64))
+
+
+def fresh_start(packed: Packed, scenario: Scenario) -> RunState:
+    """The run at ``t = 0``: the packed initial state and the first trial step."""
+    return start_state(packed.y0, packed.model(), packed.frame, 1, scenario.solver.rtol,
+                       packed.atol, packed.max_step)
+
+
+def advance(packed: Packed, p: np.ndarray, now: RunState, t_end: float, scenario: Scenario,
+            t_out: np.ndarray) -> integrator.Segment:
+    """Integrate the disk model with parameters ``p`` from where ``now`` stopped to ``t_end``."""
+    rtol = scenario.solver.rtol
+    return integrator.integrate(now.t_final, t_end, now.y_final, now.step, now.in_contact,
+                                now.peak, packed.model(p), packed.frame, packed.tolerances(rtol),
+                                packed.max_step,
+                                scenario.solver.max_steps - int(now.totals[0]), t_out,
+                                packed.breakpoints)
 
 
 class RunBuilder:
@@ -118,13 +139,13 @@ class RunBuilder:
         self.n_out = n_out
         self.state = start.copy()
         self._ys = [start.y_out]
-        self._evs = [(start.ev_time, start.ev_kind, start.ev_peak)]
+        self._evs = [(start.ev_time, start.ev_kind, start.ev_peak, start.ev_plane)]
         self._diags: list[np.ndarray] = []
 
     def add(self, seg: integrator.Segment, diag: np.ndarray | None = None) -> None:
         """Append one integrated segment (and, optionally, its diagnostics per sample)."""
         self._ys.append(seg.y_out)
-        self._evs.append((seg.ev_time, seg.ev_kind, seg.ev_peak))
+        self._evs.append((seg.ev_time, seg.ev_kind, seg.ev_peak, seg.ev_plane))
         if diag is not None:
             self._diags.append(diag)
         counts = np.array((seg.n_steps, seg.n_rejected, seg.n_rhs), dtype=np.int64)
@@ -139,7 +160,8 @@ class RunBuilder:
                        ev_time=np.concatenate([e[0] for e in evs]),
                        ev_kind=np.concatenate([e[1] for e in evs]),
                        ev_peak=np.concatenate([e[2] for e in evs]),
-                       diag=_padded(self._diags, self.n_out, L.N_DIAGNOSTICS)
+                       ev_plane=np.concatenate([e[3] for e in evs]),
+                       diag=_padded(self._diags, self.n_out, self._diags[0].shape[1])
                        if self._diags else None)
 
 
@@ -162,11 +184,7 @@ def run_segments(packed: Packed, scenario: Scenario, t_out: np.ndarray, progress
         lo = np.searchsorted(t_out, edges[k], side="left" if k == 0 and t0 == 0.0 else "right")
         hi = np.searchsorted(t_out, edges[k + 1], side="right")
         now = run.state
-        seg = integrator.integrate(now.t_final, edges[k + 1], now.y_final, now.step,
-                                   now.in_contact, now.peak, p, packed.ip, scenario.solver.rtol,
-                                   packed.atol, packed.max_step,
-                                   scenario.solver.max_steps - int(now.totals[0]),
-                                   t_out[lo:hi], packed.breakpoints)
+        seg = advance(packed, p, now, edges[k + 1], scenario, t_out[lo:hi])
         run.add(seg)
         if progress is not None:
             progress(seg.t / t_end)
@@ -183,19 +201,21 @@ def _padded(parts: list[np.ndarray], rows: int, columns: int) -> np.ndarray:
     return out
 
 
-def _episodes(run: RunState) -> tuple[ContactEpisode, ...]:
-    """Pair onset and loss events into episodes."""
-    episodes = []
-    start = 0.0 if run.started_in_contact else None
-    for t, kind, peak in zip(run.ev_time, run.ev_kind, run.ev_peak, strict=True):
+def episodes(run: RunState, plane: int = 0) -> tuple[ContactEpisode, ...]:
+    """Pair the onset and loss events of one TDB plane into episodes."""
+    out = []
+    start = 0.0 if run.started_in_contact[plane] else None
+    mine = run.ev_plane == plane
+    for t, kind, peak in zip(run.ev_time[mine], run.ev_kind[mine], run.ev_peak[mine],
+                             strict=True):
         if kind == integrator.EV_ONSET:
             start = float(t)
         elif start is not None:
-            episodes.append(ContactEpisode(start, float(t), float(peak)))
+            out.append(ContactEpisode(start, float(t), float(peak)))
             start = None
-    if run.in_contact and start is not None:
-        episodes.append(ContactEpisode(start, None, float(run.peak)))
-    return tuple(episodes)
+    if run.in_contact[plane] and start is not None:
+        out.append(ContactEpisode(start, None, float(run.peak[plane])))
+    return tuple(out)
 
 
 def collect(scenario: Scenario, packed: Packed, t_out: np.ndarray, run: RunState,
@@ -224,7 +244,7 @@ def collect(scenario: Scenario, packed: Packed, t_out: np.ndarray, run: RunState
         penetration=diag[:, L.D_PENETRATION],
         amb_force=cplx(L.D_AMB_FX, L.D_AMB_FY),
         coil_currents=diag[:, L.D_CURRENT_XP:L.D_CURRENT_YM + 1].copy() if nonlinear else None,
-        episodes=_episodes(run),
+        episodes=episodes(run),
         stats=SolverStats(steps=n_steps, rejected_steps=n_rej, rhs_evaluations=n_rhs,
                           events=int(run.ev_time.size), wall_time_s=wall),
         final_state=np.asarray(run.y_final).copy(),

@@ -4,7 +4,9 @@ A :class:`~ambcontact.machine.machine.Machine` is a rotor (a rigid disk, or a
 rigid body that translates and tilts, with gyroscopic coupling) with any
 number of AMB, TDB and unbalance stations at axial positions. Its linear
 system at a spin speed (:mod:`.linear`) gives the closed-loop modes, the
-Campbell diagram and the levitation check (:mod:`.modes`). Conventions:
+Campbell diagram and the levitation check (:mod:`.modes`);
+:func:`~.transient.simulate_machine` runs its transient with contact at
+every TDB plane (:mod:`.layout`, :mod:`.packing`, :mod:`.run`). Conventions:
 ``docs/design.md#whole-machines``.
 
 >>> from ambcontact.presets import machine
@@ -18,19 +20,27 @@ from .linear import LinearSystem, linear_system
 from .machine import Machine
 from .modes import Modes, campbell, check_levitation, modes
 from .rotors import RigidBodyRotor, RigidDiskRotor
+from .run import MachineInitial, MachineRun, StationForce
 from .stations import AMBStation, TDBStation, Unbalance
+from .transient import MachineResult, TDBTrace, simulate_machine
 
 __all__ = [
     "AMBStation",
     "LinearSystem",
     "Machine",
+    "MachineInitial",
+    "MachineResult",
+    "MachineRun",
     "Modes",
     "RigidBodyRotor",
     "RigidDiskRotor",
+    "StationForce",
     "TDBStation",
+    "TDBTrace",
     "Unbalance",
     "campbell",
     "check_levitation",
     "linear_system",
     "modes",
+    "simulate_machine",
 ]

@@ -17,7 +17,7 @@ import re
 from dataclasses import dataclass
 from typing import Any
 
-from ..engine.validation import Validated, finite, nonnegative, param, positive
+from ..engine.validation import Validated, finite, nonnegative, one_of, param, positive
 from ..errors import ParameterError
 
 MU_0 = 4e-7 * math.pi  # magnetic constant (H/m), to the 1e-10 of its 2019 definition
@@ -128,6 +128,20 @@ class TDBStation(Validated):
                                  "N s/m")
     contact_stiffness: float = param(1e9, positive("N/m"), "linear contact stiffness", "N/m")
     friction_coefficient: float = param(0.1, nonnegative(), "Coulomb friction coefficient mu")
+    contact_law: str = param("linear", one_of("linear", "hertz", "hunt-crossley"),
+                             "normal contact law (as the disk's [contact] law)")
+    contact_damping: float = param(0.0, nonnegative("N s/m, or s/m for hunt-crossley"),
+                                   "contact damping", "N s/m")
+    journal_radius: float = param(0.025, positive("m"),
+                                  "radius of the rotor's landing sleeve (sets the slip speed)",
+                                  "m")
+    slip_regularisation: float = param(1e-3, positive("m/s"),
+                                       "slip speed below which friction is smoothed", "m/s")
+
+    @property
+    def rigid(self) -> bool:
+        """Whether the ring is fixed to the housing (``ring_mass = 0``)."""
+        return self.ring_mass == 0.0
 
 
 @dataclass(frozen=True)

@@ -12,15 +12,11 @@ pairs at even offsets: the integrator's rotating frame turns *every* pair
 of the state by ``Omega t``, so each state must be one coordinate of a
 planar pair.
 
-The integrator (:mod:`ambcontact.engine.integrator`) is not model-agnostic
-yet. Besides the state vector it reads ``p[P_SPEED]`` (the frame's turn
-and the stages' ``cos, sin(Omega t)``), ``ip[IP_FRAME]`` and
-``p[P_CLEARANCE]`` (the event tolerance), writes ``p[P_SEGMENT_START]``
-at every restart, and locates the events of the one rotor/TDB
-penetration that :func:`ambcontact.physics.rhs.evaluate` returns
-(``D_PENETRATION``, with ``D_NORMAL_FORCE`` for the episode peaks). A
-model with more stations needs its own blocks and offsets here and an
-integrator that locates each station's contact
+The integrator (:mod:`ambcontact.engine.integrator`) reads none of these:
+it evaluates the model ``(p, ip)`` through
+:func:`ambcontact.physics.models.model_evaluate`, which also serves the
+whole machine's arrays (:mod:`.machine_layout`), and gets ``Omega``, the
+frame and the event tolerance as arguments
 (``docs/design.md#state-layout``, ``#integrator``).
 """
 

@@ -1,0 +1,115 @@
+"""A plain-numpy right-hand side of a whole machine, written from the stations themselves.
+
+It shares nothing with the compiled kernel but the state layout
+(:mod:`ambcontact.machine.layout`): no packing, no index tables, the
+matrices taken from the rotor and the forces from each station's fields,
+as ``docs/design.md#whole-machines`` writes them. The tests compare the
+kernel with it state by state, in and out of contact.
+
+>>> from ambcontact.presets import machine
+>>> from ambcontact.machine.run import MachineRun
+>>> f = reference_machine_rhs(machine("rigid-body"), MachineRun())
+>>> import numpy as np
+>>> f(0.0, np.zeros(24))[:4].round(6).tolist()    # the unbalances alone, at t = 0
+[0.0, 0.0, 0.0, 0.0]
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+
+from ..machine import Machine
+from ..machine.layout import state_layout
+from ..machine.run import MachineRun
+
+
+def _friction(slip: float, normal: float, mu: float, eps: float) -> float:
+    return -mu * normal * slip / math.hypot(slip, eps)
+
+
+def _normal(delta: float, rate: float, law: str, k: float, c: float) -> float:
+    if delta <= 0.0:
+        return 0.0
+    if law == "hertz":
+        f = k * delta**1.5 + c * rate
+    elif law == "hunt-crossley":
+        f = k * delta**1.5 * (1.0 + 1.5 * c * rate)
+    else:
+        f = k * delta + c * rate
+    return max(f, 0.0)
+
+
+def reference_machine_rhs(machine: Machine, run: MachineRun
+                          ) -> Callable[[float, np.ndarray], np.ndarray]:
+    """``f(t, y) -> dy/dt`` of ``machine`` in the fixed frame (no ramps: the force at its amplitude
+    from ``ramp_start + ramp_time`` on)."""
+    rotor = machine.rotor
+    layout = state_layout(machine)
+    n = layout.n_coordinates
+    m_inv = np.linalg.inv(rotor.mass_matrix())
+    g = rotor.gyroscopic_matrix()
+    omega = machine.speed
+    force = run.amb_force
+
+    def rhs(t: float, y: np.ndarray) -> np.ndarray:
+        q, dq = y[:n], y[n:2 * n]
+        dydt = np.zeros_like(y)
+        gen = -omega * g @ dq
+        for u in machine.unbalances:
+            f = u.magnitude * omega**2 * np.exp(1j * (omega * t + math.radians(u.phase_deg)))
+            gen += rotor.displacement_map(u.position).T @ np.array([f.real, f.imag])
+        for amb in machine.ambs:
+            b_a = rotor.displacement_map(amb.position)
+            b_s = rotor.displacement_map(amb.sensor_position)
+            s = b_s @ q
+            rate = b_s @ dq
+            w = np.zeros(2)
+            if amb.integral_gain != 0.0:
+                k = layout.offset(f"{amb.name}:integral")
+                w = y[k:k + 2]
+                dydt[k:k + 2] = s
+            if amb.derivative_filter_time > 0.0:
+                k = layout.offset(f"{amb.name}:filter")
+                rate = (s - y[k:k + 2]) / amb.derivative_filter_time
+                dydt[k:k + 2] = rate
+            current = -(amb.proportional_gain * s + amb.integral_gain * w
+                        + amb.derivative_gain * rate)
+            current = np.clip(current, -amb.current_limit, amb.current_limit)
+            f_amb = amb.force_displacement * (b_a @ q) + amb.force_current * current
+            if force.amplitude > 0.0 and amb.name == force.station and \
+                    t >= force.ramp_start + force.ramp_time:
+                e = force.amplitude * np.exp(1j * (omega * t + math.radians(force.phase_deg)))
+                f_amb = f_amb + np.array([e.real, e.imag])
+            gen += b_a.T @ f_amb
+        for tdb in machine.tdbs:
+            b = rotor.displacement_map(tdb.position)
+            z, v = b @ q, b @ dq
+            ring = np.zeros(4)
+            k = layout.offset(f"{tdb.name}:ring")
+            if k >= 0:
+                ring = y[k:k + 4]
+            d = z - ring[:2]
+            r = math.hypot(*d)
+            f_c = np.zeros(2)
+            if r > tdb.clearance:
+                nrm = d / r
+                tng = np.array([-nrm[1], nrm[0]])
+                v_rel = v - ring[2:]
+                fn = _normal(r - tdb.clearance, v_rel @ nrm, tdb.contact_law,
+                             tdb.contact_stiffness, tdb.contact_damping)
+                slip = omega * tdb.journal_radius + v_rel @ tng
+                ft = _friction(slip, fn, tdb.friction_coefficient, tdb.slip_regularisation)
+                f_c = -fn * nrm + ft * tng
+                gen += b.T @ f_c
+            if k >= 0:
+                dydt[k:k + 2] = ring[2:]
+                dydt[k + 2:k + 4] = (-tdb.mount_stiffness * ring[:2]
+                                     - tdb.mount_damping * ring[2:] - f_c) / tdb.ring_mass
+        dydt[:n] = dq
+        dydt[n:2 * n] = m_inv @ gen
+        return dydt
+
+    return rhs

@@ -1,0 +1,221 @@
+"""A machine and its run as the arrays the compiled core reads.
+
+Indices: :mod:`ambcontact.physics.machine_layout`.
+
+:func:`pack_machine` lays the rotor's matrices and every station into the
+model tuple ``(p, ip, matrices, scratch)`` that
+:func:`ambcontact.physics.models.model_evaluate` dispatches on, with the
+initial state, the absolute tolerances, the breakpoints and the largest
+step, all derived from the machine's :class:`~.layout.StateLayout`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..physics import layout as L
+from ..physics import machine_layout as ML
+from .layout import StateLayout, state_layout
+from .linear import linear_system
+from .machine import Machine
+from .run import MachineRun
+
+_LAWS = {"linear": L.LAW_LINEAR, "hertz": L.LAW_HERTZ, "hunt-crossley": L.LAW_HUNT_CROSSLEY}
+
+
+@dataclass(frozen=True, eq=False)
+class PackedMachine:
+    """The model arrays of a machine's run, its initial state and its tolerances."""
+
+    p: np.ndarray
+    ip: np.ndarray
+    matrices: np.ndarray
+    scratch: np.ndarray
+    y0: np.ndarray
+    atol: np.ndarray
+    breakpoints: np.ndarray
+    max_step: float
+    layout: StateLayout
+    rotating: bool
+    event_tolerance_scale: float
+
+    @property
+    def n_contacts(self) -> int:
+        return int(self.ip[ML.IP_N_TDB])
+
+    def model(self, p: np.ndarray | None = None) -> tuple:
+        """The model the integrator evaluates, ``p`` a working copy if given."""
+        return (self.p if p is None else p), self.ip, self.matrices, self.scratch
+
+    @property
+    def frame(self) -> tuple[float, bool]:
+        return float(self.p[ML.P_SPEED]), self.rotating
+
+    def tolerances(self, rtol: float) -> tuple[float, np.ndarray, float]:
+        """``(rtol, atol, event_tol)``: events to ``1e-2 rtol`` of the smallest clearance."""
+        return rtol, self.atol, 1e-2 * rtol * self.event_tolerance_scale
+
+
+def _station_rows(machine: Machine) -> tuple[np.ndarray, dict[tuple[str, int], int]]:
+    """The maps ``B`` of every station stacked, and the first row of each ``(kind, index)``."""
+    rotor = machine.rotor
+    maps: list[np.ndarray] = []
+    rows: dict[tuple[str, int], int] = {}
+    n = len(rotor.dofs)
+
+    def add(key: tuple[str, int], position: float) -> None:
+        rows[key] = 4 * n + 2 * len(maps)
+        maps.append(rotor.displacement_map(position))
+
+    for k, amb in enumerate(machine.ambs):
+        add(("actuator", k), amb.position)
+        add(("sensor", k), amb.sensor_position)
+    for k, tdb in enumerate(machine.tdbs):
+        add(("tdb", k), tdb.position)
+    for k, unb in enumerate(machine.unbalances):
+        add(("unbalance", k), unb.position)
+    return (np.vstack(maps) if maps else np.zeros((0, n))), rows
+
+
+def _matrices(machine: Machine, station_maps: np.ndarray) -> np.ndarray:
+    rotor = machine.rotor
+    n = len(rotor.dofs)
+    zeros = np.zeros((n, n))
+    return np.ascontiguousarray(np.vstack([np.linalg.inv(rotor.mass_matrix()), zeros,
+                                           rotor.gyroscopic_matrix(), zeros, station_maps]))
+
+
+def _pack_params(machine: Machine, run: MachineRun, layout: StateLayout,
+                 rows: dict[tuple[str, int], int]) -> tuple[np.ndarray, np.ndarray]:
+    n_amb, n_tdb, n_unb = len(machine.ambs), len(machine.tdbs), len(machine.unbalances)
+    p = np.zeros(ML.N_HEADER + n_amb * ML.AMB_SIZE + n_tdb * ML.TDB_SIZE + n_unb * ML.UNB_SIZE)
+    ip = np.full(ML.N_IHEADER + n_amb * ML.IA_SIZE + n_tdb * ML.IT_SIZE + n_unb * ML.IU_SIZE,
+                 -1, dtype=np.int64)
+    speed = machine.speed
+    n = layout.n_coordinates
+    p[ML.P_SPEED] = speed
+    ip[ML.IP_N_Q], ip[ML.IP_N_STATES] = n, layout.size
+    ip[ML.IP_N_AMB], ip[ML.IP_N_TDB], ip[ML.IP_N_UNB] = n_amb, n_tdb, n_unb
+    ip[ML.IP_AMB_START] = ML.N_IHEADER
+    ip[ML.IP_TDB_START] = ML.N_IHEADER + n_amb * ML.IA_SIZE
+    ip[ML.IP_UNB_START] = ip[ML.IP_TDB_START] + n_tdb * ML.IT_SIZE
+    ip[ML.IP_DIAG] = 2 * n
+    po = ML.N_HEADER
+    for k, amb in enumerate(machine.ambs):
+        tau = amb.derivative_filter_time
+        p[po:po + ML.AMB_SIZE] = (amb.force_displacement, amb.force_current,
+                                  amb.proportional_gain, amb.integral_gain, amb.derivative_gain,
+                                  1.0 / tau if tau > 0.0 else 0.0, amb.current_limit)
+        rec = ip[ML.IP_AMB_START] + k * ML.IA_SIZE
+        ip[rec:rec + ML.IA_SIZE] = (po, rows[("actuator", k)], rows[("sensor", k)],
+                                    layout.offset(f"{amb.name}:integral"),
+                                    layout.offset(f"{amb.name}:filter"))
+        po += ML.AMB_SIZE
+    for k, tdb in enumerate(machine.tdbs):
+        p[po:po + ML.TDB_SIZE] = (tdb.clearance, 0.0 if tdb.rigid else 1.0 / tdb.ring_mass,
+                                  tdb.mount_stiffness, tdb.mount_damping,
+                                  tdb.contact_stiffness, tdb.contact_damping,
+                                  tdb.friction_coefficient, tdb.slip_regularisation,
+                                  tdb.journal_radius)
+        rec = ip[ML.IP_TDB_START] + k * ML.IT_SIZE
+        ip[rec:rec + ML.IT_SIZE] = (po, rows[("tdb", k)], layout.offset(f"{tdb.name}:ring"),
+                                    _LAWS[tdb.contact_law])
+        po += ML.TDB_SIZE
+    for k, unb in enumerate(machine.unbalances):
+        phase = math.radians(unb.phase_deg)
+        p[po:po + ML.UNB_SIZE] = (unb.magnitude * speed**2, math.cos(phase), math.sin(phase))
+        rec = ip[ML.IP_UNB_START] + k * ML.IU_SIZE
+        ip[rec:rec + ML.IU_SIZE] = (po, rows[("unbalance", k)])
+        po += ML.UNB_SIZE
+    force = run.amb_force
+    if force.amplitude > 0.0:
+        k = [a.name for a in machine.ambs].index(force.station)
+        ip[ML.IP_AMBF_ROW] = rows[("actuator", k)]
+        phase = math.radians(force.phase_deg)
+        p[ML.P_AMBF_AMP], p[ML.P_AMBF_COS], p[ML.P_AMBF_SIN] = (force.amplitude,
+                                                                math.cos(phase), math.sin(phase))
+        p[ML.P_AMBF_START], p[ML.P_AMBF_TIME] = force.ramp_start, force.ramp_time
+    return p, ip
+
+
+def fastest_frequency(machine: Machine) -> float:
+    """The larger of the speed and the fastest oscillating closed-loop mode (rad/s)."""
+    eig = np.linalg.eigvals(linear_system(machine).matrix) if machine.ambs else np.zeros(1)
+    return max(machine.speed, float(np.max(np.abs(eig.imag))))
+
+
+def _scales(machine: Machine, layout: StateLayout, station_maps: np.ndarray,
+            fastest: float) -> np.ndarray:
+    """A characteristic size of each state: the absolute tolerance is ``rtol`` times it.
+
+    A coordinate's size is the value that moves the station it moves most
+    by the smallest clearance; rates scale with ``fastest``, PID integrals
+    with ``1 / fastest``; filters and rings like positions at a station.
+    """
+    c = min((t.clearance for t in machine.tdbs), default=machine.ambs[0].air_gap
+            if machine.ambs else 1e-3)
+    reach = np.max(np.abs(station_maps), axis=0) if station_maps.size else np.zeros(0)
+    q_scale = np.array([c / r if r > 0.0 else c for r in reach]) if reach.size else np.full(
+        layout.n_coordinates, c)
+    scale = np.empty(layout.size)
+    for block in layout.blocks:
+        sl = slice(block.start, block.stop)
+        if block.kind == "position":
+            scale[sl] = q_scale
+        elif block.kind == "velocity":
+            scale[sl] = q_scale * fastest
+        elif block.kind == "integral":
+            scale[sl] = c / fastest
+        elif block.kind == "filter":
+            scale[sl] = c
+        else:  # ring: x, y, vx, vy
+            scale[sl] = (c, c, c * fastest, c * fastest)
+    return scale
+
+
+def _initial_state(machine: Machine, run: MachineRun, layout: StateLayout) -> np.ndarray:
+    """The rotor as given, controller integrals zero, filters settled, rings centred."""
+    y0 = np.zeros(layout.size)
+    q, dq = run.initial.coordinates(machine.rotor)
+    n = layout.n_coordinates
+    y0[:n], y0[n:2 * n] = q, dq
+    for amb in machine.ambs:
+        k = layout.offset(f"{amb.name}:filter")
+        if k >= 0:
+            y0[k:k + 2] = machine.rotor.displacement_map(amb.sensor_position) @ q
+    return y0
+
+
+def _breakpoints(run: MachineRun) -> np.ndarray:
+    force = run.amb_force
+    times = [force.ramp_start, force.ramp_start + force.ramp_time] if force.amplitude else []
+    return np.array(sorted({t for t in times if 0.0 < t < run.solver.t_end}), dtype=float)
+
+
+def pack_machine(machine: Machine, run: MachineRun) -> PackedMachine:
+    """Everything the compiled core needs to run ``machine`` as ``run`` says.
+
+    Examples
+    --------
+    >>> from ambcontact.presets import machine
+    >>> packed = pack_machine(machine("rigid-body"), MachineRun())
+    >>> packed.n_contacts, packed.y0.size
+    (2, 24)
+    """
+    run.check_against(machine)
+    layout = state_layout(machine)
+    station_maps, rows = _station_rows(machine)
+    p, ip = _pack_params(machine, run, layout, rows)
+    fastest = fastest_frequency(machine)
+    n_diag = len(machine.ambs) * ML.N_DA + len(machine.tdbs) * ML.N_DT
+    return PackedMachine(
+        p=p, ip=ip, matrices=_matrices(machine, station_maps),
+        scratch=np.zeros(2 * layout.n_coordinates + n_diag), y0=_initial_state(machine, run,
+                                                                                 layout),
+        atol=run.solver.rtol * _scales(machine, layout, station_maps, fastest),
+        breakpoints=_breakpoints(run), max_step=2.0 * math.pi / fastest / 8.0, layout=layout,
+        rotating=run.solver.frame == "rotating",
+        event_tolerance_scale=min((t.clearance for t in machine.tdbs), default=1.0))

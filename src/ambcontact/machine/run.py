@@ -1,0 +1,94 @@
+"""What a machine's transient run is given: solver settings, initial state, a synchronous AMB force.
+
+Phases are measured from the key mark (the rotating frame ``w = z
+e^{-i Omega t}`` of ``docs/design.md#whole-machines``), as the machine's
+unbalances are.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..engine.model import Solver
+from ..engine.validation import Validated, finite, nonnegative, param, point
+from ..errors import ParameterError
+from .machine import Machine
+from .rotors import RigidBodyRotor
+from .stations import station_name
+
+
+@dataclass(frozen=True)
+class MachineInitial(Validated):
+    """The rotor's state at ``t = 0``: a translation and, for a rigid body, a tilt.
+
+    Examples
+    --------
+    >>> from ambcontact.machine import RigidBodyRotor
+    >>> q, dq = MachineInitial(rotor_velocity=(0.0, 0.05)).coordinates(RigidBodyRotor())
+    >>> q.tolist(), dq.tolist()
+    ([0.0, 0.0, 0.0, 0.0], [0.0, 0.05, 0.0, 0.0])
+    """
+
+    section = "initial"
+    rotor_position: tuple[float, float] = param((0.0, 0.0), point("m"),
+                                                "centre-of-mass displacement (x, y)", "m")
+    rotor_velocity: tuple[float, float] = param((0.0, 0.0), point("m/s"),
+                                                "centre-of-mass velocity (vx, vy)", "m/s")
+    tilt: tuple[float, float] = param((0.0, 0.0), point("rad"),
+                                      "tilts (theta_x, theta_y) of a rigid body", "rad")
+    tilt_rate: tuple[float, float] = param((0.0, 0.0), point("rad/s"),
+                                           "tilt rates of a rigid body", "rad/s")
+
+    def coordinates(self, rotor) -> tuple[np.ndarray, np.ndarray]:
+        """``(q, q')`` of ``rotor`` at ``t = 0``."""
+        if isinstance(rotor, RigidBodyRotor):
+            return (np.array([*self.rotor_position, *self.tilt]),
+                    np.array([*self.rotor_velocity, *self.tilt_rate]))
+        if any(self.tilt) or any(self.tilt_rate):
+            raise ParameterError("initial.tilt", self.tilt, "(0, 0) for a rotor that cannot tilt")
+        return np.array(self.rotor_position), np.array(self.rotor_velocity)
+
+
+@dataclass(frozen=True)
+class StationForce(Validated):
+    """A synchronous force ``A(t) e^{i(Omega t + phase)}`` commanded at one AMB station.
+
+    ``A`` ramps from 0 at ``ramp_start`` to ``amplitude`` over ``ramp_time``
+    (0: a step); ``amplitude = 0`` switches it off.
+    """
+
+    section = "amb_force"
+    station: str = param("", lambda path, v: station_name(path, v) if v != "" else None,
+                         "name of the AMB station")
+    amplitude: float = param(0.0, nonnegative("N"), "amplitude reached after the ramp", "N")
+    phase_deg: float = param(180.0, finite("deg"), "phase from the key mark", "deg")
+    ramp_start: float = param(0.1, nonnegative("s"), "ramp start time", "s")
+    ramp_time: float = param(0.1, nonnegative("s"), "ramp duration (0: step)", "s")
+
+
+@dataclass(frozen=True)
+class MachineRun(Validated):
+    """Solver settings, the initial state and the synchronous AMB force of a machine's run."""
+
+    section = "run"
+    solver: Solver = field(default_factory=Solver)
+    initial: MachineInitial = field(default_factory=MachineInitial)
+    amb_force: StationForce = field(default_factory=StationForce)
+
+    def _check_consistency(self) -> None:
+        for name, kind in (("solver", Solver), ("initial", MachineInitial),
+                           ("amb_force", StationForce)):
+            if not isinstance(getattr(self, name), kind):
+                raise ParameterError(f"run.{name}", getattr(self, name), f"a {kind.__name__}")
+
+    def check_against(self, machine: Machine) -> None:
+        """Refuse a run that does not fit ``machine`` (a clear :class:`ParameterError`)."""
+        names = [a.name for a in machine.ambs]
+        force = self.amb_force
+        if force.amplitude > 0.0 and force.station not in names:
+            raise ParameterError("amb_force.station", force.station,
+                                 "the name of one of the machine's AMBs: " + ", ".join(names)
+                                 if names else "an AMB station (the machine has none)")
+        self.initial.coordinates(machine.rotor)

@@ -1,0 +1,217 @@
+"""Transient runs of a whole machine: any number of AMB and TDB planes, events per plane.
+
+:func:`simulate_machine` packs the machine (:mod:`.packing`), checks that
+its AMBs levitate it, and integrates it with the engine's compiled
+integrator (the same one as the disk's: each TDB plane is a contact
+whose onset and loss are located as events). The
+:class:`MachineResult` holds each TDB plane's trace and episodes and each
+AMB's force and currents.
+
+Frames (``docs/design.md#whole-machines``): results are in the fixed
+frame; ``rotating_position`` and the JSON summary use the key-mark frame
+``w = z e^{-i Omega t}``.
+
+>>> from ambcontact.presets import machine
+>>> from ambcontact.machine.run import MachineRun
+>>> from ambcontact.engine.model import Solver
+>>> r = simulate_machine(machine("rigid-body"), MachineRun(solver=Solver(t_end=0.05)))
+>>> r.status.ok, [t.name for t in r.tdbs], r.in_contact_at_end
+(True, ['nde-tdb', 'de-tdb'], False)
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..engine import integrator
+from ..engine.result import ContactEpisode, SolverStats, Status
+from ..engine.runs import RunBuilder, RunState, episodes, start_state
+from ..physics import machine_layout as ML
+from ..physics.machine_rhs import machine_diagnostics
+from .layout import StateLayout
+from .machine import Machine
+from .modes import check_levitation
+from .packing import PackedMachine, pack_machine
+from .run import MachineRun
+
+
+@dataclass(frozen=True, eq=False)
+class TDBTrace:
+    """One TDB plane over the run (fixed frame, SI; one value per sample).
+
+    Attributes
+    ----------
+    name : str
+    position : ndarray of complex
+        Rotor centre at the TDB's plane, ``x + i y`` (m).
+    ring_position : ndarray of complex
+        Centre of the TDB ring (0 for a rigid ring) (m).
+    penetration, normal_force, friction_force, slip : ndarray
+        ``|z - z_B| - c_r`` (m), normal and friction force (N), slip speed (m/s).
+    contact_force : ndarray of complex
+        Contact force on the rotor (N).
+    episodes : tuple of ContactEpisode
+        Uninterrupted contacts at this plane, from the located events.
+    """
+
+    name: str
+    position: np.ndarray
+    ring_position: np.ndarray
+    penetration: np.ndarray
+    normal_force: np.ndarray
+    friction_force: np.ndarray
+    slip: np.ndarray
+    contact_force: np.ndarray
+    episodes: tuple[ContactEpisode, ...]
+
+    @property
+    def in_contact_at_end(self) -> bool:
+        return bool(self.episodes) and self.episodes[-1].end is None
+
+
+@dataclass(frozen=True, eq=False)
+class MachineResult:
+    """A machine's run: its states, each TDB plane and each AMB over the samples."""
+
+    machine: Machine
+    run: MachineRun
+    status: Status
+    t_final: float
+    t: np.ndarray
+    states: np.ndarray
+    layout: StateLayout
+    tdbs: tuple[TDBTrace, ...]
+    amb_force: dict[str, np.ndarray]
+    amb_current: dict[str, np.ndarray]
+    stats: SolverStats
+    final_state: np.ndarray = field(repr=False)
+
+    @property
+    def revolution(self) -> float:
+        """Period of one revolution (s)."""
+        return 2.0 * math.pi / self.machine.speed
+
+    @property
+    def coordinates(self) -> np.ndarray:
+        """The rotor's coordinates ``q`` at each sample, shape ``(samples, n)``."""
+        return self.states[:, : self.layout.n_coordinates]
+
+    def tdb(self, name: str) -> TDBTrace:
+        """The trace of the TDB called ``name``."""
+        for trace in self.tdbs:
+            if trace.name == name:
+                return trace
+        raise KeyError(f"no TDB named {name!r}: " + ", ".join(t.name for t in self.tdbs))
+
+    def rotating(self, values: np.ndarray) -> np.ndarray:
+        """``values`` (complex, fixed frame) in the key-mark frame, ``w = z e^{-i Omega t}``."""
+        return values * np.exp(-1j * self.machine.speed * self.t)
+
+    @property
+    def in_contact_at_end(self) -> bool:
+        """Whether any TDB plane is in contact at the end."""
+        return any(t.in_contact_at_end for t in self.tdbs)
+
+    def last_revolutions(self, n: int = 10) -> np.ndarray:
+        """Boolean mask of the samples in the last ``n`` revolutions before ``t_final``."""
+        return (self.t >= self.t_final - n * self.revolution) & (self.t <= self.t_final)
+
+
+def _advance(packed: PackedMachine, p: np.ndarray, now: RunState, t_end: float,
+             run: MachineRun, t_out: np.ndarray) -> integrator.Segment:
+    solver = run.solver
+    return integrator.integrate(now.t_final, t_end, now.y_final, now.step, now.in_contact,
+                                now.peak, packed.model(p), packed.frame,
+                                packed.tolerances(solver.rtol), packed.max_step,
+                                solver.max_steps - int(now.totals[0]), t_out,
+                                packed.breakpoints)
+
+
+def output_times(machine: Machine, run: MachineRun) -> np.ndarray:
+    """Uniform output grid from 0 to ``t_end``, ``samples_per_revolution`` a revolution."""
+    dt = 2.0 * math.pi / machine.speed / run.solver.samples_per_revolution
+    n = math.floor(run.solver.t_end / dt * (1 + 1e-12)) + 1
+    return np.arange(n) * dt
+
+
+def _integrate(packed: PackedMachine, run: MachineRun, t_out: np.ndarray,
+               progress: Callable[[float], None] | None) -> RunState:
+    solver = run.solver
+    start = start_state(packed.y0, packed.model(), packed.frame, packed.n_contacts,
+                        solver.rtol, packed.atol, packed.max_step)
+    builder = RunBuilder(start, t_out.size)
+    p = packed.p.copy()
+    t_end = solver.t_end
+    n_seg = 1 if progress is None else max(1, min(200, t_out.size // 20))
+    edges = np.linspace(0.0, t_end, n_seg + 1)
+    for k in range(n_seg):
+        lo = np.searchsorted(t_out, edges[k], side="left" if k == 0 else "right")
+        hi = np.searchsorted(t_out, edges[k + 1], side="right")
+        seg = _advance(packed, p, builder.state, edges[k + 1], run, t_out[lo:hi])
+        builder.add(seg)
+        if progress is not None:
+            progress(seg.t / t_end)
+        if seg.status != integrator.ST_SUCCESS:
+            break
+    return builder.finish()
+
+
+def _traces(machine: Machine, state: RunState, diag: np.ndarray
+            ) -> tuple[tuple[TDBTrace, ...], dict, dict]:
+    """Split the diagnostics into each TDB's trace and each AMB's force and currents."""
+    n_amb = len(machine.ambs)
+    forces, currents = {}, {}
+    for a, amb in enumerate(machine.ambs):
+        d = diag[:, a * ML.N_DA:(a + 1) * ML.N_DA]
+        forces[amb.name] = d[:, ML.DA_FX] + 1j * d[:, ML.DA_FY]
+        currents[amb.name] = d[:, [ML.DA_IX, ML.DA_IY]].copy()
+    traces = []
+    for k, tdb in enumerate(machine.tdbs):
+        start = n_amb * ML.N_DA + k * ML.N_DT
+        d = diag[:, start:start + ML.N_DT]
+        traces.append(TDBTrace(
+            name=tdb.name, position=d[:, ML.DT_X] + 1j * d[:, ML.DT_Y],
+            ring_position=d[:, ML.DT_RING_X] + 1j * d[:, ML.DT_RING_Y],
+            penetration=d[:, ML.DT_PENETRATION].copy(), normal_force=d[:, ML.DT_NORMAL].copy(),
+            friction_force=d[:, ML.DT_FRICTION].copy(), slip=d[:, ML.DT_SLIP].copy(),
+            contact_force=d[:, ML.DT_FX] + 1j * d[:, ML.DT_FY],
+            episodes=episodes(state, k)))
+    return tuple(traces), forces, currents
+
+
+def simulate_machine(machine: Machine, run: MachineRun | None = None, *,
+                     progress: Callable[[float], None] | None = None) -> MachineResult:
+    """Simulate ``machine`` as ``run`` says (default: 0.5 s from the centre, at rest).
+
+    Refuses, with a :class:`~ambcontact.errors.ParameterError`, a run that
+    does not fit the machine and AMB gains that do not levitate it
+    (:func:`~ambcontact.machine.check_levitation`). ``progress``, if
+    given, is called with the fraction done, at most 200 times.
+    """
+    run = MachineRun() if run is None else run
+    if not isinstance(machine, Machine):
+        raise TypeError(f"simulate_machine() takes a Machine, not {type(machine).__name__}")
+    check_levitation(machine)
+    packed = pack_machine(machine, run)
+    t_out = output_times(machine, run)
+    wall = time.perf_counter()
+    state = _integrate(packed, run, t_out, progress)
+    wall = time.perf_counter() - wall
+    y = state.y_out
+    diag = machine_diagnostics(t_out, np.nan_to_num(y), packed.p, packed.ip, packed.matrices,
+                               packed.scratch.copy())
+    diag[np.isnan(y[:, 0])] = np.nan
+    tdbs, forces, currents = _traces(machine, state, diag)
+    n_steps, n_rej, n_rhs = (int(v) for v in state.totals)
+    return MachineResult(
+        machine=machine, run=run, status=Status.from_code(int(state.status)),
+        t_final=float(state.t_final), t=t_out, states=y, layout=packed.layout, tdbs=tdbs,
+        amb_force=forces, amb_current=currents,
+        stats=SolverStats(steps=n_steps, rejected_steps=n_rej, rhs_evaluations=n_rhs,
+                          events=int(state.ev_time.size), wall_time_s=wall),
+        final_state=np.asarray(state.y_final).copy())

@@ -1,0 +1,120 @@
+"""Indices into the packed arrays of a whole machine (:mod:`.machine_rhs`).
+
+A machine is packed into four arrays (``docs/design.md#state-layout``):
+
+``p`` (floats)
+    A header (``P_*``), then one record per AMB (``A_*``, ``AMB_SIZE``
+    slots), per TDB (``T_*``, ``TDB_SIZE``) and per unbalance (``U_*``,
+    ``UNB_SIZE``).
+``ip`` (integers)
+    A header (``IP_*``), then per AMB ``IA_SIZE`` integers, per TDB
+    ``IT_SIZE`` and per unbalance ``IU_SIZE``: where the station's floats
+    start in ``p``, its rows in ``matrices`` and its states in ``y``.
+``matrices`` (floats, ``n`` columns)
+    Rows ``[0, n)`` the inverse mass matrix, ``[n, 2n)`` the damping
+    matrix ``C``, ``[2n, 3n)`` the gyroscopic matrix per unit speed
+    ``G``, ``[3n, 4n)`` the stiffness ``K``; then two rows per station,
+    the map ``B`` from ``q`` to the station's ``(x, y)``.
+``scratch`` (floats)
+    ``[0, n)`` the generalised forces, ``[n, 2n)`` a work row, then the
+    diagnostics of every AMB (``DA_*``) and TDB (``DT_*``), written at
+    every evaluation.
+
+State vector (fixed frame, SI), every block a run of ``(x, y)`` pairs so
+that the rotating frame turns each: ``q`` (``n``, the rotor's
+coordinates in pairs), ``q'`` (``n``), then per AMB the PID integrals
+``(w_x, w_y)`` (if its integral gain is not 0) and the derivative
+filters ``(v_x, v_y)`` (if its filter time is not 0), then per resilient
+TDB its ring ``(x_B, y_B, vx_B, vy_B)``.
+"""
+
+# --- p header ---
+P_SPEED = 0
+P_SEGMENT_START = 1
+P_AMBF_AMP = 2
+P_AMBF_COS = 3
+P_AMBF_SIN = 4
+P_AMBF_START = 5
+P_AMBF_TIME = 6
+N_HEADER = 8
+
+# --- p, one AMB record ---
+A_KS = 0  # force-displacement factor (N/m)
+A_KI = 1  # force-current factor (N/A)
+A_KP = 2
+A_KINT = 3
+A_KD = 4
+A_INV_TAU = 5  # 1 / derivative filter time (0: no filter)
+A_IMAX = 6  # amplifier current limit (A)
+AMB_SIZE = 7
+
+# --- p, one TDB record ---
+T_CLEARANCE = 0
+T_INV_RING_MASS = 1  # 0: rigid ring
+T_MOUNT_K = 2
+T_MOUNT_C = 3
+T_CONTACT_K = 4
+T_CONTACT_C = 5
+T_MU = 6
+T_SLIP_REG = 7
+T_JOURNAL_RADIUS = 8
+TDB_SIZE = 9
+
+# --- p, one unbalance record ---
+U_FORCE = 0  # m e Omega^2 (N)
+U_COS = 1
+U_SIN = 2
+UNB_SIZE = 3
+
+# --- ip header ---
+IP_N_Q = 0  # rotor coordinates n
+IP_N_AMB = 1
+IP_N_TDB = 2
+IP_N_UNB = 3
+IP_N_STATES = 4
+IP_AMBF_ROW = 5  # first matrix row of the station of the synchronous AMB force, -1: none
+IP_AMB_START = 6  # where the AMB records of ip begin
+IP_TDB_START = 7
+IP_UNB_START = 8
+IP_DIAG = 9  # where the diagnostics begin in scratch
+N_IHEADER = 10
+
+# --- ip, one AMB record ---
+IA_P = 0  # start of its record in p
+IA_ACTUATOR_ROW = 1
+IA_SENSOR_ROW = 2
+IA_INTEGRAL = 3  # state offset of (w_x, w_y), -1: none
+IA_FILTER = 4  # state offset of (v_x, v_y), -1: none
+IA_SIZE = 5
+
+# --- ip, one TDB record ---
+IT_P = 0
+IT_ROW = 1
+IT_RING = 2  # state offset of the ring, -1: rigid
+IT_LAW = 3  # contact law, layout.LAW_*
+IT_SIZE = 4
+
+# --- ip, one unbalance record ---
+IU_P = 0
+IU_ROW = 1
+IU_SIZE = 2
+
+# --- scratch diagnostics, per AMB ---
+DA_FX = 0
+DA_FY = 1
+DA_IX = 2  # control current of the x axis (A), after the limit
+DA_IY = 3
+N_DA = 4
+
+# --- scratch diagnostics, per TDB ---
+DT_PENETRATION = 0
+DT_NORMAL = 1
+DT_FRICTION = 2
+DT_SLIP = 3
+DT_FX = 4  # contact force on the rotor
+DT_FY = 5
+DT_X = 6  # rotor at the TDB plane
+DT_Y = 7
+DT_RING_X = 8
+DT_RING_Y = 9
+N_DT = 10

@@ -1,0 +1,215 @@
+"""The right-hand side of a whole machine: a rotor in matrices, AMB and TDB stations.
+
+The rotor obeys (``docs/design.md#whole-machines``)
+
+    M q'' + (C + Omega G) q' + K q = sum_s B_s^T f_s,
+
+with ``f_s`` the force at station ``s`` (AMB, TDB contact, unbalance,
+synchronous AMB force) and ``B_s`` the map from the rotor's coordinates
+``q`` to the station's lateral displacement ``(x, y)``. The AMB of each
+station pulls ``f = k_s a + k_i i`` per axis, ``a`` the displacement at
+the actuator, under the current ``i = -(k_p s + k_I w + k_D r)`` from the
+displacement ``s`` at its sensor, clipped to the amplifier limit; ``r``
+is the sensed rate, or its first-order filtered estimate. Each TDB is
+today's contact (:mod:`.contact`, :mod:`.friction`) at its own plane,
+with a rigid ring or a ring on a mount. Indices: :mod:`.machine_layout`.
+
+Nothing here allocates: the integrator's core is compiled without
+reference counting, and the generalised forces and the diagnostics go
+into the model's own ``scratch`` array.
+"""
+
+import math
+
+import numpy as np
+from numba import njit
+
+from . import machine_layout as ML
+from .actuation import ramp, synchronous
+from .contact import normal_force, penetration
+from .friction import friction_force, slip_velocity
+
+_INLINE = {"cache": True, "error_model": "numpy", "inline": "always"}
+
+
+@njit(**_INLINE)
+def _station(mat, row, y, start, n):
+    """``B y[start:start + n]`` at the station whose map starts at ``row``: ``(x, y)``."""
+    x = 0.0
+    yy = 0.0
+    for j in range(n):
+        x += mat[row, j] * y[start + j]
+        yy += mat[row + 1, j] * y[start + j]
+    return x, yy
+
+
+@njit(**_INLINE)
+def _apply(mat, row, fx, fy, forces, n):
+    """Add ``B^T (fx, fy)`` of the station at ``row`` to the generalised forces."""
+    for j in range(n):
+        forces[j] += mat[row, j] * fx + mat[row + 1, j] * fy
+
+
+@njit(**_INLINE)
+def _clip(value, limit):
+    return min(max(value, -limit), limit)
+
+
+@njit(**_INLINE)
+def _ambs(y, p, ip, mat, forces, diag, dydt, n):
+    """Every AMB's force on the rotor and its controller states' rates."""
+    start = ip[ML.IP_AMB_START]
+    d0 = ip[ML.IP_DIAG]
+    for a in range(ip[ML.IP_N_AMB]):
+        rec = start + a * ML.IA_SIZE
+        po = ip[rec + ML.IA_P]
+        row_a, row_s = ip[rec + ML.IA_ACTUATOR_ROW], ip[rec + ML.IA_SENSOR_ROW]
+        k_int, k_fil = ip[rec + ML.IA_INTEGRAL], ip[rec + ML.IA_FILTER]
+        ax, ay = _station(mat, row_a, y, 0, n)
+        sx, sy = _station(mat, row_s, y, 0, n)
+        rx, ry = _station(mat, row_s, y, n, n)
+        if k_fil >= 0:
+            inv_tau = p[po + ML.A_INV_TAU]
+            rx = (sx - y[k_fil]) * inv_tau
+            ry = (sy - y[k_fil + 1]) * inv_tau
+            dydt[k_fil] = rx
+            dydt[k_fil + 1] = ry
+        wx = wy = 0.0
+        if k_int >= 0:
+            wx, wy = y[k_int], y[k_int + 1]
+            dydt[k_int] = sx
+            dydt[k_int + 1] = sy
+        kp, kint, kd = p[po + ML.A_KP], p[po + ML.A_KINT], p[po + ML.A_KD]
+        imax = p[po + ML.A_IMAX]
+        ix = _clip(-(kp * sx + kint * wx + kd * rx), imax)
+        iy = _clip(-(kp * sy + kint * wy + kd * ry), imax)
+        ks, ki = p[po + ML.A_KS], p[po + ML.A_KI]
+        fx = ks * ax + ki * ix
+        fy = ks * ay + ki * iy
+        _apply(mat, row_a, fx, fy, forces, n)
+        d = d0 + a * ML.N_DA
+        diag[d + ML.DA_FX] = fx
+        diag[d + ML.DA_FY] = fy
+        diag[d + ML.DA_IX] = ix
+        diag[d + ML.DA_IY] = iy
+
+
+@njit(**_INLINE)
+def _tdbs(y, p, ip, mat, forces, diag, dydt, gap, n):
+    """Every TDB's contact force on the rotor and ring, and the contacts into ``gap``."""
+    start = ip[ML.IP_TDB_START]
+    n_tdb = ip[ML.IP_N_TDB]
+    d0 = ip[ML.IP_DIAG] + ip[ML.IP_N_AMB] * ML.N_DA
+    speed = p[ML.P_SPEED]
+    for k in range(n_tdb):
+        rec = start + k * ML.IT_SIZE
+        po, row, k_ring = ip[rec + ML.IT_P], ip[rec + ML.IT_ROW], ip[rec + ML.IT_RING]
+        x, yy = _station(mat, row, y, 0, n)
+        vx, vy = _station(mat, row, y, n, n)
+        xb = yb = vxb = vyb = 0.0
+        if k_ring >= 0:
+            xb, yb, vxb, vyb = y[k_ring], y[k_ring + 1], y[k_ring + 2], y[k_ring + 3]
+        delta, nx, ny = penetration(x, yy, xb, yb, p[po + ML.T_CLEARANCE])
+        fn = ft = slip = cfx = cfy = 0.0
+        if delta > 0.0:
+            vx_rel = vx - vxb
+            vy_rel = vy - vyb
+            fn = normal_force(delta, vx_rel * nx + vy_rel * ny, ip[rec + ML.IT_LAW],
+                              p[po + ML.T_CONTACT_K], p[po + ML.T_CONTACT_C])
+            slip = slip_velocity(vx_rel, vy_rel, nx, ny, speed * p[po + ML.T_JOURNAL_RADIUS])
+            ft = friction_force(slip, fn, p[po + ML.T_MU], p[po + ML.T_SLIP_REG])
+            cfx = -fn * nx - ft * ny
+            cfy = -fn * ny + ft * nx
+            _apply(mat, row, cfx, cfy, forces, n)
+        if k_ring >= 0:
+            kb, cb = p[po + ML.T_MOUNT_K], p[po + ML.T_MOUNT_C]
+            inv_mb = p[po + ML.T_INV_RING_MASS]
+            dydt[k_ring] = vxb
+            dydt[k_ring + 1] = vyb
+            dydt[k_ring + 2] = (-kb * xb - cb * vxb - cfx) * inv_mb
+            dydt[k_ring + 3] = (-kb * yb - cb * vyb - cfy) * inv_mb
+        gap[k] = delta
+        gap[n_tdb + k] = fn
+        d = d0 + k * ML.N_DT
+        diag[d + ML.DT_PENETRATION] = delta
+        diag[d + ML.DT_NORMAL] = fn
+        diag[d + ML.DT_FRICTION] = ft
+        diag[d + ML.DT_SLIP] = slip
+        diag[d + ML.DT_FX] = cfx
+        diag[d + ML.DT_FY] = cfy
+        diag[d + ML.DT_X] = x
+        diag[d + ML.DT_Y] = yy
+        diag[d + ML.DT_RING_X] = xb
+        diag[d + ML.DT_RING_Y] = yb
+
+
+@njit(**_INLINE)
+def _inputs(t, c, s, p, ip, mat, forces, n):
+    """The unbalances and the synchronous AMB force; ``c, s = cos, sin(Omega t)``.
+
+    Phases are from the key mark (``docs/design.md#whole-machines``); a
+    step of the AMB force switches on the segment start.
+    """
+    start = ip[ML.IP_UNB_START]
+    for u in range(ip[ML.IP_N_UNB]):
+        rec = start + u * ML.IU_SIZE
+        po = ip[rec + ML.IU_P]
+        fx, fy = synchronous(p[po + ML.U_FORCE], c, s, p[po + ML.U_COS], p[po + ML.U_SIN])
+        _apply(mat, ip[rec + ML.IU_ROW], fx, fy, forces, n)
+    row = ip[ML.IP_AMBF_ROW]
+    if row >= 0:
+        amp = ramp(p[ML.P_AMBF_AMP], p[ML.P_AMBF_START], p[ML.P_AMBF_TIME], t,
+                   p[ML.P_SEGMENT_START])
+        fx, fy = synchronous(amp, c, s, p[ML.P_AMBF_COS], p[ML.P_AMBF_SIN])
+        _apply(mat, row, fx, fy, forces, n)
+
+
+@njit(**_INLINE)
+def evaluate_machine(t, c, s, y, p, ip, mat, scratch, dydt, gap):
+    """Write ``dy/dt`` of the machine into ``dydt``, its contacts into ``gap``.
+
+    ``c, s = cos, sin(Omega t)``. ``gap[k]`` is the penetration at TDB
+    ``k``, ``gap[n_tdb + k]`` its normal force; the diagnostics of every
+    station are left in ``scratch`` (:mod:`.machine_layout`).
+    """
+    n = ip[ML.IP_N_Q]
+    for j in range(n):
+        scratch[j] = 0.0
+    _inputs(t, c, s, p, ip, mat, scratch, n)
+    _ambs(y, p, ip, mat, scratch, scratch, dydt, n)
+    _tdbs(y, p, ip, mat, scratch, scratch, dydt, gap, n)
+    speed = p[ML.P_SPEED]
+    for i in range(n):
+        acc = scratch[i]
+        for j in range(n):
+            acc -= ((mat[n + i, j] + speed * mat[2 * n + i, j]) * y[n + j]
+                    + mat[3 * n + i, j] * y[j])
+        scratch[n + i] = acc
+    for i in range(n):
+        qdd = 0.0
+        for j in range(n):
+            qdd += mat[i, j] * scratch[n + j]
+        dydt[i] = y[n + i]
+        dydt[n + i] = qdd
+
+
+@njit(cache=True, error_model="numpy")
+def machine_diagnostics(t, y, p, ip, mat, scratch):
+    """Every station's diagnostics at each sample: shape ``(len(t), n_diagnostics)``.
+
+    Columns: per AMB ``DA_*``, then per TDB ``DT_*`` (:mod:`.machine_layout`).
+    As for the disk, the segment start of each sample is the sample time itself.
+    """
+    q = p.copy()
+    d0 = ip[ML.IP_DIAG]
+    out = np.zeros((t.size, scratch.size - d0))
+    dydt = np.empty(y.shape[1])
+    gap = np.empty(2 * ip[ML.IP_N_TDB])
+    for j in range(t.size):
+        q[ML.P_SEGMENT_START] = t[j]
+        angle = q[ML.P_SPEED] * t[j]
+        evaluate_machine(t[j], math.cos(angle), math.sin(angle), y[j], q, ip, mat, scratch, dydt,
+                         gap)
+        for k in range(out.shape[1]):
+            out[j, k] = scratch[d0 + k]
+    return out

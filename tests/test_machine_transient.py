@@ -1,0 +1,183 @@
+"""Transient runs of whole machines: the general engine against independent references.
+
+References (docs/design.md#independent-references):
+- the paper's disk engine (physics/rhs.py), which a one-disk machine on
+  one equivalent AMB and one TDB must reproduce (the disk is the smallest
+  case of the general engine);
+- a symmetric rigid body forced at its centre moves as a disk of its mass
+  on both bearings (cylindrical mode; Friswell et al., *Dynamics of
+  Rotating Machines*, 2010, sec. 3.6), and a couple unbalance leaves its
+  centre of mass at rest (conical mode);
+- the plain-numpy right-hand side of crosscheck/machine_reference.py;
+- the penetration itself at each located event (every plane).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from ambcontact import presets, simulate
+from ambcontact.crosscheck.machine_reference import reference_machine_rhs
+from ambcontact.engine import integrator as I
+from ambcontact.engine.model import Solver
+from ambcontact.errors import ParameterError
+from ambcontact.machine import (
+    AMBStation,
+    Machine,
+    RigidBodyRotor,
+    RigidDiskRotor,
+    TDBStation,
+    Unbalance,
+)
+from ambcontact.machine.packing import pack_machine
+from ambcontact.machine.run import MachineInitial, MachineRun, StationForce
+from ambcontact.machine.transient import simulate_machine
+
+KICK = MachineInitial(rotor_velocity=(0.3, 0.0))
+
+
+def disk_as_machine(case):
+    """The paper's disk case as a machine: one disk, one equivalent AMB, one TDB."""
+    s = case.system
+    r, a, t, c = s.rotor, s.amb, s.tdb, s.contact
+    amb = AMBStation.equivalent("amb", 0.0, r.mass * a.natural_frequency**2,
+                                2 * a.damping_ratio * a.natural_frequency * r.mass,
+                                current_limit=1e12, air_gap=1e-3)
+    tdb = TDBStation(name="tdb", clearance=t.clearance, ring_mass=t.mass,
+                     mount_stiffness=t.mount_stiffness, mount_damping=t.mount_damping,
+                     contact_stiffness=c.stiffness, friction_coefficient=c.friction_coefficient,
+                     journal_radius=t.rotor_radius, slip_regularisation=c.slip_regularisation)
+    unb = Unbalance(magnitude=r.unbalance_force / r.speed**2, phase_deg=r.unbalance_phase_deg)
+    machine = Machine(rotor=RigidDiskRotor(mass=r.mass), ambs=(amb,), tdbs=(tdb,),
+                      unbalances=(unb,), speed=r.speed, max_speed=r.speed)
+    run = MachineRun(solver=case.solver, initial=MachineInitial(
+        rotor_position=case.initial.rotor_position, rotor_velocity=case.initial.rotor_velocity))
+    return machine, run
+
+
+@pytest.mark.parametrize("name", ["fig1", "fig3"])
+def test_a_disk_machine_moves_as_the_disk_engine(name):
+    """Fig 1 (kick into persistent rub) and Fig 3 (contact-free whirl) to 1e-9 c_r, same events."""
+    case = presets.paper(name).with_solver(rtol=1e-10)
+    disk = simulate(case)
+    machine, run = disk_as_machine(case)
+    r = simulate_machine(machine, run)
+    c_r = case.system.tdb.clearance
+    trace = r.tdbs[0]
+    assert np.max(np.abs(trace.position - disk.rotor_position)) < 1e-9 * c_r
+    assert np.max(np.abs(trace.ring_position - disk.tdb_position)) < 1e-9 * c_r
+    assert len(trace.episodes) == len(disk.episodes)
+    for mine, theirs in zip(trace.episodes, disk.episodes, strict=True):
+        assert mine.start == pytest.approx(theirs.start, abs=1e-9)
+        # a peak is the largest force at a step end, so it moves with where the steps fall
+        assert mine.peak_force == pytest.approx(theirs.peak_force, rel=1e-3)
+    assert trace.in_contact_at_end == disk.in_contact_at_end
+
+
+def _symmetric_body(unbalances, n_planes=2):
+    rotor = RigidBodyRotor(mass=37.0, transverse_inertia=1.13, polar_inertia=0.046, length=0.6,
+                           centre_of_mass=0.3)
+    amb = {"stiffness": 5e5, "damping": 800.0, "current_limit": 1e12}
+    ambs = (AMBStation.equivalent("a1", 0.1, **amb), AMBStation.equivalent("a2", 0.5, **amb))
+    ring = {"clearance": 0.25e-3, "ring_mass": 0.3, "mount_stiffness": 5e7,
+            "mount_damping": 2e3, "friction_coefficient": 0.1}
+    tdbs = (TDBStation(name="t1", position=0.05, **ring),
+            TDBStation(name="t2", position=0.55, **ring))
+    return Machine(rotor=rotor, ambs=ambs, tdbs=tdbs[:n_planes], unbalances=unbalances,
+                   speed=1000.0)
+
+
+def test_a_symmetric_rigid_body_with_static_unbalance_moves_as_a_disk():
+    """Cylindrical mode through contact at both planes: the disk of the same mass, to 1e-9 c_r."""
+    body = _symmetric_body((Unbalance(position=0.3, magnitude=4e-4),))
+    stations = {s.name: s for s in (*body.ambs, *body.tdbs)}
+    disk = Machine(rotor=RigidDiskRotor(mass=37.0),
+                   ambs=tuple(stations[k].replace(position=0.0) for k in ("a1", "a2")),
+                   tdbs=tuple(stations[k].replace(position=0.0) for k in ("t1", "t2")),
+                   unbalances=(Unbalance(position=0.0, magnitude=4e-4),), speed=1000.0)
+    run = MachineRun(solver=Solver(t_end=0.2, rtol=1e-11), initial=KICK)
+    rb, rd = simulate_machine(body, run), simulate_machine(disk, run)
+    assert len(rb.tdbs[0].episodes) >= 3          # it does rub, at both planes
+    c_r = 0.25e-3
+    for k in range(2):
+        assert np.max(np.abs(rb.tdbs[k].position - rd.tdbs[k].position)) < 1e-9 * c_r
+    assert np.max(np.abs(rb.coordinates[:, 2:])) < 1e-12         # no tilt
+
+
+def test_a_couple_unbalance_drives_the_conical_mode_alone():
+    """Opposite unbalances at +-0.2 m: the centre of mass stays put while the rotor tilts."""
+    body = _symmetric_body((Unbalance(position=0.1, magnitude=1e-4, phase_deg=0.0),
+                            Unbalance(position=0.5, magnitude=1e-4, phase_deg=180.0)))
+    r = simulate_machine(body, MachineRun(solver=Solver(t_end=0.1)))
+    q = r.coordinates
+    tilt = np.max(np.abs(q[:, 2:]))
+    assert tilt > 1e-6
+    assert np.max(np.abs(q[:, :2])) < 1e-9 * tilt * 0.3
+
+
+@pytest.mark.parametrize("in_contact", [False, True])
+def test_the_kernel_matches_the_plain_numpy_reference(in_contact):
+    """Every state's derivative, with the shipped gyroscopic non-collocated machine."""
+    machine = presets.machine("rigid-body")
+    run = MachineRun()
+    packed = pack_machine(machine, run)
+    ref = reference_machine_rhs(machine, run)
+    rng = np.random.default_rng(3)
+    scale = packed.atol / run.solver.rtol
+    for _ in range(20):
+        y = rng.normal(size=scale.size) * scale * 0.3
+        if in_contact:
+            y[0], y[2:4] = 0.4e-3, 0.0          # both TDB planes touched by a translation
+        t = rng.uniform(0.0, 0.1)
+        dydt, gap = I.evaluate_fixed(t, y, packed.model(), machine.speed, packed.n_contacts)
+        expected = ref(t, y)
+        assert (gap[:2] > 0).all() == in_contact
+        np.testing.assert_allclose(dydt, expected, rtol=1e-10, atol=1e-12 * np.abs(expected).max())
+
+
+def test_events_are_located_on_each_planes_boundary():
+    """At every onset and loss, the penetration at that event's plane is zero to 1e-2 rtol c_r."""
+    machine = presets.machine("rigid-body")
+    run = MachineRun(solver=Solver(t_end=0.05), initial=KICK)
+    r = simulate_machine(machine, run)
+    packed = pack_machine(machine, run)
+    events = sorted((t, k) for k, tr in enumerate(r.tdbs) for e in tr.episodes
+                    for t in (e.start, e.end) if t is not None)
+    assert {k for _, k in events} == {0, 1} and len(events) >= 10
+    times = np.array([t for t, _ in events])
+    h = I.initial_step(0.0, packed.y0, packed.model(), machine.speed, 2, 1e-8, packed.atol,
+                       packed.max_step)
+    out = I.integrate(0.0, times[-1], packed.y0, h, [False, False], [0.0, 0.0],
+                      packed.model(packed.p.copy()), packed.frame, packed.tolerances(1e-8),
+                      packed.max_step, 10**7, times, packed.breakpoints)
+    assert list(out.ev_plane) == [k for _, k in events]
+    for (t, k), y in zip(events, out.y_out, strict=True):
+        gap = I.evaluate_fixed(t, y, packed.model(), machine.speed, 2)[1]
+        assert abs(gap[k]) < 1e-2 * 1e-8 * 0.25e-3 + 1e-15
+
+
+def test_progress_is_reported_and_a_run_in_segments_agrees_with_one_call():
+    """Segments end on their own times, so the steps differ: agreement to tolerance, not bits."""
+    machine = presets.machine("rigid-body")
+    run = MachineRun(solver=Solver(t_end=0.05))
+    whole = simulate_machine(machine, run)
+    ticks = []
+    parts = simulate_machine(machine, run, progress=ticks.append)
+    assert len(ticks) > 1 and ticks == sorted(ticks) and ticks[-1] == 1.0
+    size = pack_machine(machine, run).atol / run.solver.rtol
+    assert np.max(np.abs(whole.states - parts.states) / size) < 1e-6
+
+
+def test_a_synchronous_amb_force_needs_a_named_amb():
+    machine = presets.machine("rigid-body")
+    bad = MachineRun(amb_force=StationForce(station="nowhere", amplitude=100.0))
+    with pytest.raises(ParameterError, match=r"amb_force\.station"):
+        simulate_machine(machine, bad)
+
+
+def test_gains_that_do_not_levitate_are_refused():
+    machine = presets.machine("rigid-body")
+    weak = machine.replace(ambs=tuple(a.replace(proportional_gain=1000.0) for a in machine.ambs))
+    with pytest.raises(ParameterError, match="levitate"):
+        simulate_machine(weak)
