@@ -24,13 +24,14 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from ..engine import integrator
 from ..engine.result import ContactEpisode, SolverStats, Status
 from ..engine.runs import RunBuilder, RunState, episodes, start_state
+from ..errors import ParameterError
 from ..physics import machine_layout as ML
 from ..physics.machine_rhs import machine_diagnostics
 from .layout import StateLayout
@@ -184,20 +185,35 @@ def _traces(machine: Machine, state: RunState, diag: np.ndarray
     return tuple(traces), forces, currents
 
 
+def _checked_start(start, packed: PackedMachine) -> np.ndarray:
+    y = np.asarray(start, dtype=float)
+    if y.shape != (packed.layout.size,) or not np.all(np.isfinite(y)):
+        raise ParameterError("start", f"an array of shape {y.shape}",
+                             f"{packed.layout.size} finite states in the order "
+                             f"{', '.join(packed.layout.names)}")
+    return y.copy()
+
+
 def simulate_machine(machine: Machine, run: MachineRun | None = None, *,
-                     progress: Callable[[float], None] | None = None) -> MachineResult:
+                     progress: Callable[[float], None] | None = None,
+                     start: np.ndarray | None = None) -> MachineResult:
     """Simulate ``machine`` as ``run`` says (default: 0.5 s from the centre, at rest).
 
     Refuses, with a :class:`~ambcontact.errors.ParameterError`, a run that
     does not fit the machine and AMB gains that do not levitate it
     (:func:`~ambcontact.machine.check_levitation`). ``progress``, if
-    given, is called with the fraction done, at most 200 times.
+    given, is called with the fraction done, at most 200 times. ``start``,
+    if given, is the whole state at ``t = 0`` (fixed frame, the order of
+    :func:`~ambcontact.machine.layout.state_layout`) in place of
+    ``run.initial``: e.g. a steady rub of the theory, to run from it.
     """
     run = MachineRun() if run is None else run
     if not isinstance(machine, Machine):
         raise TypeError(f"simulate_machine() takes a Machine, not {type(machine).__name__}")
     check_levitation(machine)
     packed = pack_machine(machine, run)
+    if start is not None:
+        packed = replace(packed, y0=_checked_start(start, packed))
     t_out = output_times(machine, run)
     wall = time.perf_counter()
     state = _integrate(packed, run, t_out, progress)

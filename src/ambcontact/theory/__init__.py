@@ -8,6 +8,9 @@
   steady rub;
 * :mod:`.machine_rub`: the rub of a whole machine at one TDB and its AMB
   recovery force, paper form, from the closed-loop receptances;
+* :mod:`.machine_rub_planes`: every rub with two TDBs in contact at once;
+* :mod:`.machine_rub_stability`: a machine's steady rub in its transient
+  model and its stability, from the rotating-frame Jacobian;
 * :mod:`.maps`: the same over grids (speed x unbalance regions, recovery
   regions), as xarray Datasets.
 
@@ -30,8 +33,11 @@ from .machine_rub import (
     machine_rub_min_response,
     machine_summary,
     synchronous_receptance,
+    synchronous_state,
     unbalance_response,
 )
+from .machine_rub_planes import MachineRubPair, machine_rub_pairs
+from .machine_rub_stability import SteadyRub, branch_contacts, steady_rub
 from .maps import REGIONS, amb_recovery_map, bistability_map, machine_maps, tdb_recovery_map
 from .orbit import contact_free_orbit, dynamic_stiffness, step_response_rotating
 from .recovery import (
@@ -57,11 +63,14 @@ __all__ = [
     "FORMS",
     "REGIONS",
     "MachineRubBranch",
+    "MachineRubPair",
     "RubBranch",
+    "SteadyRub",
     "amb_force_recovers",
     "amb_recovery_map",
     "amb_recovery_min_force",
     "bistability_map",
+    "branch_contacts",
     "contact_free_max_unbalance",
     "contact_free_orbit",
     "dynamic_stiffness",
@@ -69,6 +78,7 @@ __all__ = [
     "machine_maps",
     "machine_rub_branches",
     "machine_rub_min_response",
+    "machine_rub_pairs",
     "machine_summary",
     "rotating_eigenvalues",
     "rub_branches",
@@ -76,9 +86,11 @@ __all__ = [
     "rub_model",
     "rub_position",
     "rub_stiffness",
+    "steady_rub",
     "step_response_rotating",
     "summary",
     "synchronous_receptance",
+    "synchronous_state",
     "tdb_best_phase_deg",
     "tdb_recovery_map",
     "tdb_recovery_phase_window",

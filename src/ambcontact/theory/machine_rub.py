@@ -81,25 +81,39 @@ def synchronous_receptance(machine: Machine, speed: float | None = None
     (0.5-0.5j)
     """
     omega = machine.speed if speed is None else float(speed)
-    system = linear_system(machine, omega)
-    a, n = system.matrix, system.n_coordinates
-    rotor = machine.rotor
-    dynamic = 1j * omega * np.eye(a.shape[0]) - a
-    m_inv_bt = {}
-
-    def column(z_prime: float) -> np.ndarray:
-        if z_prime not in m_inv_bt:
-            b = np.zeros(a.shape[0], dtype=complex)
-            b[n:2 * n] = np.linalg.solve(rotor.mass_matrix(),
-                                         rotor.displacement_map(z_prime).T @ np.array([1.0, -1j]))
-            m_inv_bt[z_prime] = np.linalg.solve(dynamic, b)[:n]
-        return m_inv_bt[z_prime]
+    n = len(machine.rotor.dofs)
+    columns: dict[float, np.ndarray] = {}
 
     def receptance(z: float, z_prime: float) -> complex:
-        x = rotor.displacement_map(z) @ column(z_prime)
+        if z_prime not in columns:
+            columns[z_prime] = synchronous_state(machine, [(z_prime, 1.0)], omega)[:n]
+        x = machine.rotor.displacement_map(z) @ columns[z_prime]
         return complex((x[0] + 1j * x[1]) / 2.0)
 
     return receptance
+
+
+def synchronous_state(machine: Machine, forces: list[tuple[float, complex]],
+                      speed: float | None = None) -> np.ndarray:
+    """Steady complex amplitudes ``X`` of every state of the linear machine under forward forces.
+
+    ``forces`` lists ``(z, F)``: a forward synchronous force of complex
+    amplitude ``F`` at axial position ``z`` (as in
+    :func:`synchronous_receptance`). Each state of
+    :func:`~ambcontact.machine.linear_system` moves as ``Re(X e^{i Omega t})``;
+    on an isotropic machine the pair of an ``x`` state and its ``y`` twin is
+    then ``X_x e^{i Omega t}``, so ``X_x`` is that pair's constant value in
+    the rotating frame ``w = z e^{-i Omega t}``.
+    """
+    omega = machine.speed if speed is None else float(speed)
+    system = linear_system(machine, omega)
+    a, n = system.matrix, system.n_coordinates
+    rotor = machine.rotor
+    b = np.zeros(a.shape[0], dtype=complex)
+    for z, f in forces:
+        b[n:2 * n] += np.linalg.solve(rotor.mass_matrix(),
+                                      rotor.displacement_map(z).T @ np.array([1.0, -1j])) * f
+    return np.linalg.solve(1j * omega * np.eye(a.shape[0]) - a, b)
 
 
 def unbalance_response(machine: Machine, position: float, speed: float | None = None,
@@ -143,8 +157,8 @@ class MachineRubBranch:
     rotor_position : complex
         Rotating-frame position ``w_C = c_r n`` of the rotor at the TDB plane (m).
 
-    Stability is not given: on a whole machine it needs the Jacobian of the
-    rotating-frame equations in contact (left for later).
+    Stability: :func:`~ambcontact.theory.machine_rub_stability.steady_rub`
+    (the Jacobian of the transient's rotating-frame equations at the rub).
     """
 
     tdb: str
