@@ -181,3 +181,49 @@ def test_gains_that_do_not_levitate_are_refused():
     weak = machine.replace(ambs=tuple(a.replace(proportional_gain=1000.0) for a in machine.ambs))
     with pytest.raises(ParameterError, match="levitate"):
         simulate_machine(weak)
+
+
+def _rub_with_a_near_plane(margin):
+    """A steady rub at nde-tdb, with de-tdb's clearance ``margin`` outside the orbit there."""
+    from ambcontact.theory.machine_rub import machine_rub_branches
+    from ambcontact.theory.machine_rub_stability import branch_contacts, steady_rub
+    m = presets.machine("rigid-body")
+    tdbs = tuple(t.replace(ring_mass=0.0, contact_damping=2e4, friction_coefficient=0.05)
+                 for t in m.tdbs)
+    m = m.replace(ambs=tuple(a.replace(current_limit=1e3) for a in m.ambs), tdbs=tdbs,
+                  unbalances=(Unbalance(position=0.05, magnitude=1.2e-3),))
+    b = machine_rub_branches(m, "nde-tdb")[0]
+    rub = steady_rub(m, branch_contacts(["nde-tdb"], [b.contact_force], [b.rotor_position],
+                                        [2.5e-4], [0.05]))
+    radius = abs(complex(*(m.rotor.displacement_map(0.56) @ rub.state[:4])))
+    return m.replace(tdbs=(m.tdbs[0], m.tdbs[1].replace(clearance=radius + margin))), rub.state
+
+
+@pytest.mark.parametrize("kick", [6e-4, 5e-4], ids=["touches", "misses"])
+def test_a_grazing_touch_at_one_plane_during_a_steady_rub_at_the_other_is_not_missed(kick):
+    """A tilt-rate kick of the rub's fixed point brings the far plane to within nanometres.
+
+    Reference: the same run at rtol 1e-10 sampled 4096 times a revolution
+    (its largest sampled penetration says whether the plane touched). The
+    touch (9 nm deep, 0.31 ms) is shorter than the engine's largest step (0.79 ms).
+    """
+    machine, state = _rub_with_a_near_plane(2e-7)
+    y = state.copy()
+    y[7] += kick                                   # theta_y rate
+    runs = [simulate_machine(machine, MachineRun(solver=Solver(t_end=0.05, rtol=rtol,
+                                                               samples_per_revolution=spr)),
+                             start=y) for rtol, spr in ((1e-8, 64), (1e-10, 4096))]
+    engine, fine = (r.tdb("de-tdb") for r in runs)
+    touched = np.max(fine.penetration) > 0.0
+    assert touched == (kick == 6e-4)
+    assert len(engine.episodes) == int(touched)
+    for r in runs:                                 # the rub goes on undisturbed
+        nde = r.tdb("nde-tdb")
+        assert len(nde.episodes) == 1 and nde.in_contact_at_end
+    if touched:
+        mine, ref = engine.episodes[0], fine.episodes[0]
+        # a shallow touch crosses slowly (about 1e-4 m/s): a position error of rtol c_r
+        # (2.5e-12 m) moves its times by about 2.5e-8 s
+        assert mine.start == pytest.approx(ref.start, abs=5e-8)
+        assert mine.end == pytest.approx(ref.end, abs=5e-8)
+        assert mine.end - mine.start < pack_machine(machine, MachineRun()).max_step
