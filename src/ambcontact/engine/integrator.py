@@ -43,9 +43,10 @@ from typing import NamedTuple
 
 import numpy as np
 from numba import njit
+from numba.extending import overload
 from scipy.integrate._ivp import dop853_coefficients as _dop
 
-from ..physics.models import begin_segment, model_evaluate
+from ..physics.models import begin_segment, evaluator
 from ..physics.rhs import spin_phasor
 
 N_STAGES = _dop.N_STAGES  # 12
@@ -123,7 +124,6 @@ def _to_frame(t, y, frame):
         _rotate_pairs(y, math.cos(angle), -math.sin(angle))
 
 
-@njit(**_CORE)
 def _frame_evaluate(t, c, s, y, model, frame, dydt, yfix, gap):
     """Derivative of a state in the integrator's frame; the contacts into ``gap``.
 
@@ -134,19 +134,36 @@ def _frame_evaluate(t, c, s, y, model, frame, dydt, yfix, gap):
     as written (the nonlinear AMB is not rotationally symmetric), and its
     derivative is turned back. In the fixed frame the rotations are by
     exactly zero (``c, s = 1, 0``), which leaves every number unchanged.
+
+    Compiled code only: one compiled copy per kind of model (its
+    evaluator inlined), which every stage calls.
     """
-    w = frame[0]
-    cf, sf = c, s
-    if not frame[1]:
-        w, cf, sf = 0.0, 1.0, 0.0
-    for j in range(y.size):
-        yfix[j] = y[j]
-    _rotate_pairs(yfix, cf, sf)
-    model_evaluate(model, t, c, s, yfix, dydt, gap)
-    for j in range(0, y.size, 2):
-        dx, dy = dydt[j], dydt[j + 1]
-        dydt[j] = cf * dx + sf * dy + w * y[j + 1]
-        dydt[j + 1] = cf * dy - sf * dx - w * y[j]
+    raise NotImplementedError("_frame_evaluate runs in compiled code only")
+
+
+def _frame_body(evaluate_model):
+    """The body of :func:`_frame_evaluate` around one model's evaluator."""
+
+    def body(t, c, s, y, model, frame, dydt, yfix, gap):
+        w = frame[0]
+        cf, sf = c, s
+        if not frame[1]:
+            w, cf, sf = 0.0, 1.0, 0.0
+        for j in range(y.size):
+            yfix[j] = y[j]
+        _rotate_pairs(yfix, cf, sf)
+        evaluate_model(model, t, c, s, yfix, dydt, gap)
+        for j in range(0, y.size, 2):
+            dx, dy = dydt[j], dydt[j + 1]
+            dydt[j] = cf * dx + sf * dy + w * y[j + 1]
+            dydt[j + 1] = cf * dy - sf * dx - w * y[j]
+
+    return body
+
+
+@overload(_frame_evaluate, jit_options=_CORE)
+def _frame_evaluate_for(t, c, s, y, model, frame, dydt, yfix, gap):
+    return _frame_body(evaluator(model))
 
 
 @njit(inline="always", **_JIT)
@@ -403,7 +420,9 @@ def evaluate_fixed(t, y, model, omega, n_contacts):
     dydt = np.empty(y.size)
     gap = np.empty(2 * n_contacts)
     angle = omega * t
-    model_evaluate(model, t, math.cos(angle), math.sin(angle), y, dydt, gap)
+    yfix = np.empty(y.size)
+    _frame_evaluate(t, math.cos(angle), math.sin(angle), y, model, (omega, False), dydt, yfix,
+                    gap)
     return dydt, gap
 
 
@@ -707,7 +726,7 @@ def integrate(t0, t_end, y0, h, in_contact, peak, model, frame, tolerances, max_
     """Integrate from ``t0`` to ``t_end``; sample the state at the times ``t_out``.
 
     The integrator reads no model parameter: the model is evaluated
-    through :func:`ambcontact.physics.models.model_evaluate`, and the spin
+    through its evaluator (:mod:`ambcontact.physics.models`), and the spin
     speed, the frame and the tolerances come in here.
 
     Parameters

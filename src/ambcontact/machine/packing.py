@@ -4,7 +4,7 @@ Indices: :mod:`ambcontact.physics.machine_layout`.
 
 :func:`pack_machine` lays the rotor's matrices and every station into the
 model tuple ``(p, ip, matrices, scratch)`` that
-:func:`ambcontact.physics.models.model_evaluate` dispatches on, with the
+:mod:`ambcontact.physics.models` dispatches on, with the
 initial state, the absolute tolerances, the breakpoints and the largest
 step, all derived from the machine's :class:`~.layout.StateLayout`.
 """

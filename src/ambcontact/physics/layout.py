@@ -13,9 +13,8 @@ of the state by ``Omega t``, so each state must be one coordinate of a
 planar pair.
 
 The integrator (:mod:`ambcontact.engine.integrator`) reads none of these:
-it evaluates the model ``(p, ip)`` through
-:func:`ambcontact.physics.models.model_evaluate`, which also serves the
-whole machine's arrays (:mod:`.machine_layout`), and gets ``Omega``, the
+it evaluates the model ``(p, ip)`` through its evaluator
+(:mod:`ambcontact.physics.models`), as it does the whole machine's arrays (:mod:`.machine_layout`), and gets ``Omega``, the
 frame and the event tolerance as arguments
 (``docs/design.md#state-layout``, ``#integrator``).
 """
