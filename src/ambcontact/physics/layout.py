@@ -14,8 +14,9 @@ planar pair.
 
 The integrator (:mod:`ambcontact.engine.integrator`) reads none of these:
 it evaluates the model ``(p, ip)`` through its evaluator
-(:mod:`ambcontact.physics.models`), as it does the whole machine's arrays (:mod:`.machine_layout`), and gets ``Omega``, the
-frame and the event tolerance as arguments
+(:mod:`ambcontact.physics.models`), as it does the whole machine's arrays
+(:mod:`.machine_layout`), and gets ``Omega``, the frame and the event
+tolerance as arguments
 (``docs/design.md#state-layout``, ``#integrator``).
 """
 
