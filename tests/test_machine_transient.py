@@ -37,13 +37,26 @@ from ambcontact.machine.transient import simulate_machine
 KICK = MachineInitial(rotor_velocity=(0.3, 0.0))
 
 
+def _disk_amb(case):
+    """The disk's AMB as a station: the equivalent spring-damper, or the 8-pole AMB under PID."""
+    r, a = case.system.rotor, case.system.amb
+    if a.kind == "linear":
+        return AMBStation.equivalent("amb", 0.0, r.mass * a.natural_frequency**2,
+                                     2 * a.damping_ratio * a.natural_frequency * r.mass,
+                                     current_limit=1e12, air_gap=1e-3)
+    kp, ki, kd = a.gains(r.mass)
+    return AMBStation(name="amb", model="nonlinear", air_gap=a.nominal_gap,
+                      force_displacement=a.negative_stiffness, force_current=a.current_gain,
+                      pole_angle_deg=a.pole_angle_deg, proportional_gain=kp, integral_gain=ki,
+                      derivative_gain=kd, derivative_filter_time=a.derivative_filter_time,
+                      current_limit=a.max_current - a.bias_current)
+
+
 def disk_as_machine(case):
-    """The paper's disk case as a machine: one disk, one equivalent AMB, one TDB."""
+    """The paper's disk case as a machine: one disk, its AMB as a station, one TDB."""
     s = case.system
-    r, a, t, c = s.rotor, s.amb, s.tdb, s.contact
-    amb = AMBStation.equivalent("amb", 0.0, r.mass * a.natural_frequency**2,
-                                2 * a.damping_ratio * a.natural_frequency * r.mass,
-                                current_limit=1e12, air_gap=1e-3)
+    r, t, c = s.rotor, s.tdb, s.contact
+    amb = _disk_amb(case)
     tdb = TDBStation(name="tdb", clearance=t.clearance, ring_mass=t.mass,
                      mount_stiffness=t.mount_stiffness, mount_damping=t.mount_damping,
                      contact_stiffness=c.stiffness, friction_coefficient=c.friction_coefficient,
@@ -51,22 +64,32 @@ def disk_as_machine(case):
     unb = Unbalance(magnitude=r.unbalance_force / r.speed**2, phase_deg=r.unbalance_phase_deg)
     machine = Machine(rotor=RigidDiskRotor(mass=r.mass), ambs=(amb,), tdbs=(tdb,),
                       unbalances=(unb,), speed=r.speed, max_speed=r.speed)
-    run = MachineRun(solver=case.solver, initial=MachineInitial(
+    f = case.amb_force
+    force = StationForce(station="amb", amplitude=f.amplitude, phase_deg=f.phase_deg,
+                         ramp_start=f.ramp_start, ramp_time=f.ramp_time)
+    run = MachineRun(solver=case.solver, amb_force=force, initial=MachineInitial(
         rotor_position=case.initial.rotor_position, rotor_velocity=case.initial.rotor_velocity))
     return machine, run
 
 
-@pytest.mark.parametrize("name", ["fig1", "fig3"])
+@pytest.mark.parametrize("name", ["fig1", "fig3", "fig4", "fig5"])
 def test_a_disk_machine_moves_as_the_disk_engine(name):
-    """Fig 1 (kick into persistent rub) and Fig 3 (contact-free whirl) to 1e-9 c_r, same events."""
+    """The paper's cases as one-disk machines, to 1e-9 c_r with the same events.
+
+    Fig 1: kick into persistent rub, linear AMB; Fig 3: contact-free
+    whirl; Fig 4: the nonlinear 8-pole AMB under PID (as a nonlinear AMB
+    station); Fig 5: Fig 4 plus the synchronous AMB force ramped in at
+    the station, which ends the rub.
+    """
     case = presets.paper(name).with_solver(rtol=1e-10)
     disk = simulate(case)
     machine, run = disk_as_machine(case)
     r = simulate_machine(machine, run)
     c_r = case.system.tdb.clearance
+    bound = (1e-9 if case.system.amb.kind == "linear" else 1e-7) * c_r
     trace = r.tdbs[0]
-    assert np.max(np.abs(trace.position - disk.rotor_position)) < 1e-9 * c_r
-    assert np.max(np.abs(trace.ring_position - disk.tdb_position)) < 1e-9 * c_r
+    assert np.max(np.abs(trace.position - disk.rotor_position)) < bound
+    assert np.max(np.abs(trace.ring_position - disk.tdb_position)) < bound
     assert len(trace.episodes) == len(disk.episodes)
     for mine, theirs in zip(trace.episodes, disk.episodes, strict=True):
         assert mine.start == pytest.approx(theirs.start, abs=1e-9)
@@ -116,10 +139,12 @@ def test_a_couple_unbalance_drives_the_conical_mode_alone():
     assert np.max(np.abs(q[:, :2])) < 1e-9 * tilt * 0.3
 
 
+@pytest.mark.parametrize("model", ["linear", "nonlinear"])
 @pytest.mark.parametrize("in_contact", [False, True])
-def test_the_kernel_matches_the_plain_numpy_reference(in_contact):
+def test_the_kernel_matches_the_plain_numpy_reference(in_contact, model):
     """Every state's derivative, with the shipped gyroscopic non-collocated machine."""
     machine = presets.machine("rigid-body")
+    machine = machine.replace(ambs=tuple(a.replace(model=model) for a in machine.ambs))
     run = MachineRun()
     packed = pack_machine(machine, run)
     ref = reference_machine_rhs(machine, run)
@@ -134,6 +159,20 @@ def test_the_kernel_matches_the_plain_numpy_reference(in_contact):
         expected = ref(t, y)
         assert (gap[:2] > 0).all() == in_contact
         np.testing.assert_allclose(dydt, expected, rtol=1e-10, atol=1e-12 * np.abs(expected).max())
+
+
+def test_the_nonlinear_amb_linearises_to_the_linear_one():
+    """A small contact-free orbit: the 8-pole model's differs from the linear one's by O(s^2)."""
+    linear = presets.machine("rigid-body")
+    small = linear.replace(unbalances=tuple(u.replace(magnitude=u.magnitude / 10)
+                                            for u in linear.unbalances))
+    nonlinear = small.replace(ambs=tuple(a.replace(model="nonlinear") for a in small.ambs))
+    run = MachineRun(solver=Solver(t_end=0.3))
+    a, b = simulate_machine(small, run), simulate_machine(nonlinear, run)
+    za, zb = a.tdbs[0].position, b.tdbs[0].position
+    size = np.max(np.abs(za))
+    ratio = np.max(np.abs(za - zb)) / size
+    assert 0.0 < ratio < 10 * size / 0.5e-3      # relative gap s / g0 about 1e-3
 
 
 def test_events_are_located_on_each_planes_boundary():

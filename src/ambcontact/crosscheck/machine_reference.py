@@ -42,6 +42,18 @@ def _normal(delta: float, rate: float, law: str, k: float, c: float) -> float:
     return max(f, 0.0)
 
 
+def _magnets(amb, s: np.ndarray, current: np.ndarray) -> np.ndarray:
+    """Opposed magnets ``k_m i^2 / g^2`` per axis, coils ``i0 +- i_c`` in ``[0, i0 + limit]``."""
+    i0 = amb.bias_current
+    top = i0 + amb.current_limit
+    cos_a = math.cos(math.radians(amb.pole_angle_deg))
+    plus = np.clip(i0 + current, 0.0, top)
+    minus = np.clip(i0 - current, 0.0, top)
+    g_plus = amb.air_gap - s * cos_a
+    g_minus = amb.air_gap + s * cos_a
+    return amb.magnet_constant * (plus**2 / g_plus**2 - minus**2 / g_minus**2)
+
+
 def reference_machine_rhs(machine: Machine, run: MachineRun
                           ) -> Callable[[float, np.ndarray], np.ndarray]:
     """``f(t, y) -> dy/dt`` of ``machine`` in the fixed frame (no ramps: the force at its amplitude
@@ -78,7 +90,10 @@ def reference_machine_rhs(machine: Machine, run: MachineRun
             current = -(amb.proportional_gain * s + amb.integral_gain * w
                         + amb.derivative_gain * rate)
             current = np.clip(current, -amb.current_limit, amb.current_limit)
-            f_amb = amb.force_displacement * (b_a @ q) + amb.force_current * current
+            if amb.model == "nonlinear":
+                f_amb = _magnets(amb, b_a @ q, current)
+            else:
+                f_amb = amb.force_displacement * (b_a @ q) + amb.force_current * current
             if force.amplitude > 0.0 and amb.name == force.station and \
                     t >= force.ramp_start + force.ramp_time:
                 e = force.amplitude * np.exp(1j * (omega * t + math.radians(force.phase_deg)))

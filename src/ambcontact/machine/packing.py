@@ -106,13 +106,18 @@ def _pack_params(machine: Machine, run: MachineRun, layout: StateLayout,
     po = ML.N_HEADER
     for k, amb in enumerate(machine.ambs):
         tau = amb.derivative_filter_time
+        nonlinear = amb.model == "nonlinear"
         p[po:po + ML.AMB_SIZE] = (amb.force_displacement, amb.force_current,
                                   amb.proportional_gain, amb.integral_gain, amb.derivative_gain,
-                                  1.0 / tau if tau > 0.0 else 0.0, amb.current_limit)
+                                  1.0 / tau if tau > 0.0 else 0.0, amb.current_limit,
+                                  amb.magnet_constant if nonlinear else 0.0,
+                                  amb.bias_current if nonlinear else 0.0, amb.air_gap,
+                                  math.cos(math.radians(amb.pole_angle_deg)))
         rec = ip[ML.IP_AMB_START] + k * ML.IA_SIZE
         ip[rec:rec + ML.IA_SIZE] = (po, rows[("actuator", k)], rows[("sensor", k)],
                                     layout.offset(f"{amb.name}:integral"),
-                                    layout.offset(f"{amb.name}:filter"))
+                                    layout.offset(f"{amb.name}:filter"),
+                                    L.AMB_NONLINEAR if nonlinear else L.AMB_LINEAR)
         po += ML.AMB_SIZE
     for k, tdb in enumerate(machine.tdbs):
         p[po:po + ML.TDB_SIZE] = (tdb.clearance, 0.0 if tdb.rigid else 1.0 / tdb.ring_mass,

@@ -63,6 +63,35 @@ class AMBStation(Validated):
                                           "s")
     current_limit: float = param(3.0, positive("A"), "amplifier limit of the control current",
                                  "A")
+    model: str = param("linear", one_of("linear", "nonlinear"),
+                       "linear: f = k_s s + k_i i_c; nonlinear: the 8-pole magnets whose "
+                       "linearisation at the centre is k_s, k_i (bias from k_s, k_i, gap, "
+                       "pole angle)")
+    pole_angle_deg: float = param(22.5, positive("deg"),
+                                  "pole half-angle from the magnet axis (nonlinear model)", "deg")
+
+    def _check_consistency(self) -> None:
+        if self.model == "nonlinear" and self.force_displacement <= 0.0:
+            raise ParameterError(f"{self.section}.force_displacement", self.force_displacement,
+                                 "above 0 for the nonlinear model (k_s = 0 means no bias "
+                                 "current)")
+        if self.pole_angle_deg >= 90.0:
+            raise ParameterError(f"{self.section}.pole_angle_deg", self.pole_angle_deg,
+                                 "below 90 deg")
+
+    @property
+    def bias_current(self) -> float:
+        """Bias current ``i0 = k_s g0 / (k_i cos(alpha))`` of the 8-pole model (A).
+
+        From ``k_i = 4 k_m i0 / g0^2`` and ``k_s = 4 k_m i0^2 cos(alpha) / g0^3``.
+        """
+        return self.force_displacement * self.air_gap / (
+            self.force_current * math.cos(math.radians(self.pole_angle_deg)))
+
+    @property
+    def magnet_constant(self) -> float:
+        """Magnet constant ``k_m = k_i g0^2 / (4 i0)`` of the 8-pole model (N m^2/A^2)."""
+        return self.force_current * self.air_gap**2 / (4.0 * self.bias_current)
 
     @classmethod
     def from_geometry(cls, name: str, position: float, *, air_gap: float, pole_area: float,
@@ -93,7 +122,7 @@ class AMBStation(Validated):
         return cls(name=name, position=position, air_gap=air_gap,
                    force_current=4.0 * k_m * bias_current / air_gap**2,
                    force_displacement=4.0 * k_m * bias_current**2 * cos_a / air_gap**3,
-                   **fields)
+                   pole_angle_deg=pole_angle_deg, **fields)
 
     @property
     def sensor_position(self) -> float:

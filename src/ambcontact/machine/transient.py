@@ -77,7 +77,12 @@ class TDBTrace:
 
 @dataclass(frozen=True, eq=False)
 class MachineResult:
-    """A machine's run: its states, each TDB plane and each AMB over the samples."""
+    """A machine's run: its states, each TDB plane and each AMB over the samples.
+
+    ``amb_force`` (complex, N) and ``amb_current`` (control currents ``(i_x,
+    i_y)`` after the amplifier limit, A) are by AMB name; ``coil_currents``
+    holds ``(i_x+, i_x-, i_y+, i_y-)`` of each nonlinear AMB.
+    """
 
     machine: Machine
     run: MachineRun
@@ -89,6 +94,7 @@ class MachineResult:
     tdbs: tuple[TDBTrace, ...]
     amb_force: dict[str, np.ndarray]
     amb_current: dict[str, np.ndarray]
+    coil_currents: dict[str, np.ndarray]
     stats: SolverStats
     final_state: np.ndarray = field(repr=False)
 
@@ -163,14 +169,16 @@ def _integrate(packed: PackedMachine, run: MachineRun, t_out: np.ndarray,
 
 
 def _traces(machine: Machine, state: RunState, diag: np.ndarray
-            ) -> tuple[tuple[TDBTrace, ...], dict, dict]:
+            ) -> tuple[tuple[TDBTrace, ...], dict, dict, dict]:
     """Split the diagnostics into each TDB's trace and each AMB's force and currents."""
     n_amb = len(machine.ambs)
-    forces, currents = {}, {}
+    forces, currents, coils = {}, {}, {}
     for a, amb in enumerate(machine.ambs):
         d = diag[:, a * ML.N_DA:(a + 1) * ML.N_DA]
         forces[amb.name] = d[:, ML.DA_FX] + 1j * d[:, ML.DA_FY]
         currents[amb.name] = d[:, [ML.DA_IX, ML.DA_IY]].copy()
+        if amb.model == "nonlinear":
+            coils[amb.name] = d[:, ML.DA_I_XP:ML.DA_I_YM + 1].copy()
     traces = []
     for k, tdb in enumerate(machine.tdbs):
         start = n_amb * ML.N_DA + k * ML.N_DT
@@ -182,7 +190,7 @@ def _traces(machine: Machine, state: RunState, diag: np.ndarray
             friction_force=d[:, ML.DT_FRICTION].copy(), slip=d[:, ML.DT_SLIP].copy(),
             contact_force=d[:, ML.DT_FX] + 1j * d[:, ML.DT_FY],
             episodes=episodes(state, k)))
-    return tuple(traces), forces, currents
+    return tuple(traces), forces, currents, coils
 
 
 def _checked_start(start, packed: PackedMachine) -> np.ndarray:
@@ -222,12 +230,12 @@ def simulate_machine(machine: Machine, run: MachineRun | None = None, *,
     diag = machine_diagnostics(t_out, np.nan_to_num(y), packed.p, packed.ip, packed.matrices,
                                packed.scratch.copy())
     diag[np.isnan(y[:, 0])] = np.nan
-    tdbs, forces, currents = _traces(machine, state, diag)
+    tdbs, forces, currents, coils = _traces(machine, state, diag)
     n_steps, n_rej, n_rhs = (int(v) for v in state.totals)
     return MachineResult(
         machine=machine, run=run, status=Status.from_code(int(state.status)),
         t_final=float(state.t_final), t=t_out, states=y, layout=packed.layout, tdbs=tdbs,
-        amb_force=forces, amb_current=currents,
+        amb_force=forces, amb_current=currents, coil_currents=coils,
         stats=SolverStats(steps=n_steps, rejected_steps=n_rej, rhs_evaluations=n_rhs,
                           events=int(state.ev_time.size), wall_time_s=wall),
         final_state=np.asarray(state.y_final).copy())

@@ -46,7 +46,11 @@ A_KINT = 3
 A_KD = 4
 A_INV_TAU = 5  # 1 / derivative filter time (0: no filter)
 A_IMAX = 6  # amplifier current limit (A)
-AMB_SIZE = 7
+A_KMAG = 7  # nonlinear: magnet constant k_m (N m^2/A^2)
+A_BIAS = 8  # nonlinear: bias current i0 (A)
+A_GAP = 9  # nonlinear: nominal air gap g0 (m)
+A_COS_POLE = 10  # nonlinear: cos(pole angle)
+AMB_SIZE = 11
 
 # --- p, one TDB record ---
 T_CLEARANCE = 0
@@ -85,7 +89,8 @@ IA_ACTUATOR_ROW = 1
 IA_SENSOR_ROW = 2
 IA_INTEGRAL = 3  # state offset of (w_x, w_y), -1: none
 IA_FILTER = 4  # state offset of (v_x, v_y), -1: none
-IA_SIZE = 5
+IA_MODEL = 5  # layout.AMB_LINEAR or layout.AMB_NONLINEAR
+IA_SIZE = 6
 
 # --- ip, one TDB record ---
 IT_P = 0
@@ -104,7 +109,11 @@ DA_FX = 0
 DA_FY = 1
 DA_IX = 2  # control current of the x axis (A), after the limit
 DA_IY = 3
-N_DA = 4
+DA_I_XP = 4  # coil currents of the + and - magnets of each axis (nonlinear; 0 if linear)
+DA_I_XM = 5
+DA_I_YP = 6
+DA_I_YM = 7
+N_DA = 8
 
 # --- scratch diagnostics, per TDB ---
 DT_PENETRATION = 0

@@ -24,8 +24,10 @@ import math
 import numpy as np
 from numba import njit
 
+from . import layout as L
 from . import machine_layout as ML
 from .actuation import ramp, synchronous
+from .amb import axis_force, coil_currents
 from .contact import normal_force, penetration
 from .friction import friction_force, slip_velocity
 
@@ -56,6 +58,21 @@ def _clip(value, limit):
 
 
 @njit(**_INLINE)
+def _magnets(ax, ay, ix, iy, p, po, diag, d):
+    """The 8-pole AMB's force at actuator displacement ``(ax, ay)`` under control currents
+    ``(ix, iy)``: coils at ``i0 +- i_c``, clipped to ``[0, i0 + limit]`` (:mod:`.amb`)."""
+    bias, top = p[po + ML.A_BIAS], p[po + ML.A_BIAS] + p[po + ML.A_IMAX]
+    ixp, ixm = coil_currents(ix, bias, top)
+    iyp, iym = coil_currents(iy, bias, top)
+    km, gap, cp = p[po + ML.A_KMAG], p[po + ML.A_GAP], p[po + ML.A_COS_POLE]
+    diag[d + ML.DA_I_XP] = ixp
+    diag[d + ML.DA_I_XM] = ixm
+    diag[d + ML.DA_I_YP] = iyp
+    diag[d + ML.DA_I_YM] = iym
+    return axis_force(ax, ixp, ixm, km, gap, cp), axis_force(ay, iyp, iym, km, gap, cp)
+
+
+@njit(**_INLINE)
 def _ambs(y, p, ip, mat, forces, diag, dydt, n):
     """Every AMB's force on the rotor and its controller states' rates."""
     start = ip[ML.IP_AMB_START]
@@ -83,11 +100,14 @@ def _ambs(y, p, ip, mat, forces, diag, dydt, n):
         imax = p[po + ML.A_IMAX]
         ix = _clip(-(kp * sx + kint * wx + kd * rx), imax)
         iy = _clip(-(kp * sy + kint * wy + kd * ry), imax)
-        ks, ki = p[po + ML.A_KS], p[po + ML.A_KI]
-        fx = ks * ax + ki * ix
-        fy = ks * ay + ki * iy
-        _apply(mat, row_a, fx, fy, forces, n)
         d = d0 + a * ML.N_DA
+        if ip[rec + ML.IA_MODEL] == L.AMB_NONLINEAR:
+            fx, fy = _magnets(ax, ay, ix, iy, p, po, diag, d)
+        else:
+            ks, ki = p[po + ML.A_KS], p[po + ML.A_KI]
+            fx = ks * ax + ki * ix
+            fy = ks * ay + ki * iy
+        _apply(mat, row_a, fx, fy, forces, n)
         diag[d + ML.DA_FX] = fx
         diag[d + ML.DA_FY] = fy
         diag[d + ML.DA_IX] = ix
