@@ -12,6 +12,8 @@ supervise
     ``ambcontact supervise``.
 modes
     ``ambcontact modes``.
+machine_simulate
+    ``ambcontact simulate MACHINE.toml`` (a whole machine, summarised per TDB plane).
 """
 
 from .commands import main

@@ -43,7 +43,9 @@ def _add_simulate(sub) -> None:
     p = sub.add_parser("simulate", help="run one case and print or save its results")
     p.add_argument("scenario", nargs="?", metavar="FILE.toml",
                    help="scenario file (see 'ambcontact preset'); options override it, "
-                        "except --preset and --case, which it replaces")
+                        "except --preset and --case, which it replaces. A machine file "
+                        "(ambcontact preset rigid-body) runs the whole machine: the disk's "
+                        "own options are refused, --out is a folder")
     p.add_argument("--preset", choices=sorted(presets.PRESETS),
                    help="shipped parameter set (default: paper; not with a scenario file)")
     p.add_argument("--case", choices=sorted(presets.PAPER_CASES),
@@ -60,7 +62,10 @@ def _add_simulate(sub) -> None:
     p.add_argument("--amb-force", type=float, metavar="N",
                    help="synchronous AMB force amplitude after the ramp")
     p.add_argument("--amb-phase", type=float, metavar="DEG",
-                   help="phase of the AMB force from the unbalance force")
+                   help="phase of the AMB force from the unbalance force (machine: from the "
+                        "key mark)")
+    p.add_argument("--amb-station", metavar="NAME",
+                   help="AMB station of the synchronous force (machine files only)")
     p.add_argument("--ramp-start", type=float, metavar="S", help="start of the input ramps")
     p.add_argument("--ramp-time", type=float, metavar="S", help="duration of the input ramps")
     p.add_argument("--tdb-whirl", type=float, metavar="M", help="TDB base whirl radius (m)")
@@ -71,9 +76,12 @@ def _add_simulate(sub) -> None:
     p.add_argument("--frame", choices=("rotating", "fixed"),
                    help="coordinates the integrator works in (default rotating: synchronous "
                         "motion is constant there; results are in the fixed frame either way)")
-    p.add_argument("--out", metavar="FILE.nc", help="write the results as NetCDF")
+    p.add_argument("--out", metavar="FILE.nc",
+                   help="write the results as NetCDF (a machine file: a folder DIR, which "
+                        "gets results.nc, summary.json and tdb_planes.png)")
     p.add_argument("--csv", metavar="FILE.csv", help="write the time histories as CSV")
-    p.add_argument("--plot", metavar="FILE.png", help="draw the orbits (fixed and rotating)")
+    p.add_argument("--plot", metavar="FILE.png",
+                   help="draw the orbits (fixed and rotating; a machine file: each TDB plane)")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--verbose", action="store_true", help="log the run's solver statistics")
@@ -383,6 +391,15 @@ def _check_simulate_outputs(args: argparse.Namespace) -> None:
 
 
 def _run_simulate(args: argparse.Namespace) -> int:
+    from ..files.machine_file import is_machine_file
+
+    if args.scenario and is_machine_file(args.scenario):
+        from .machine_simulate import run_machine_simulate
+
+        return run_machine_simulate(args)
+    if args.amb_station is not None:
+        raise ParameterError("--amb-station", args.amb_station,
+                             "given with a machine file only (the disk has one AMB)")
     _check_simulate_outputs(args)
     scenario = scenario_from_args(args)
     bar = progress_bar(args.quiet)

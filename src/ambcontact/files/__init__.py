@@ -20,4 +20,6 @@ tables
     Parameter objects as tables and back (shared by every file format).
 machine_file
     Commented TOML machine files (rotor, AMB, TDB and unbalance stations).
+machine_results
+    A machine's run: the JSON summary per TDB plane, NetCDF with a ``tdb`` dimension.
 """

@@ -2,10 +2,14 @@
 
 Tables: ``[machine]`` (name, running speed, speed range), ``[rotor]`` with
 ``kind = "rigid-body"`` or ``"disk"``, and arrays of tables ``[[amb]]``,
-``[[tdb]]`` and ``[[unbalance]]``, one per station. SI units, angles in
-degrees, axial positions from the rotor's left end. Every key is written
-with its meaning and unit; a wrong key is named by its path
-(``amb[1].positon``) with the closest known key.
+``[[tdb]]`` and ``[[unbalance]]``, one per station. Optional tables
+``[solver]``, ``[initial]`` and ``[amb_force]`` hold the run that
+``ambcontact simulate MACHINE.toml`` makes (:class:`~ambcontact.machine.MachineRun`;
+:func:`run_from_dict`); the machine does not use them, but their keys are
+checked. SI units, angles in degrees (phases from the key mark), axial
+positions from the rotor's left end. Every key is written with its meaning
+and unit; a wrong key is named by its path (``amb[1].positon``) with the
+closest known key.
 
 >>> from ambcontact.presets import machine
 >>> text = machine_to_toml(machine("rigid-body"))
@@ -13,6 +17,8 @@ with its meaning and unit; a wrong key is named by its path
 True
 >>> machine_from_toml(text) == machine("rigid-body")
 True
+>>> run_from_toml(text).solver.t_end
+0.5
 """
 
 from __future__ import annotations
@@ -23,8 +29,19 @@ from pathlib import Path
 from typing import Any
 
 from .._version import __version__
+from ..engine.model import Solver
 from ..errors import MISSING, AmbContactError, ParameterError
-from ..machine import AMBStation, Machine, RigidBodyRotor, RigidDiskRotor, TDBStation, Unbalance
+from ..machine import (
+    AMBStation,
+    Machine,
+    MachineInitial,
+    MachineRun,
+    RigidBodyRotor,
+    RigidDiskRotor,
+    StationForce,
+    TDBStation,
+    Unbalance,
+)
 from .tables import (
     build,
     commented_table,
@@ -37,12 +54,21 @@ from .tables import (
 
 ROTOR_KINDS: dict[str, type] = {"rigid-body": RigidBodyRotor, "disk": RigidDiskRotor}
 STATIONS: dict[str, type] = {"amb": AMBStation, "tdb": TDBStation, "unbalance": Unbalance}
+#: Optional tables of the run (fields of :class:`~ambcontact.machine.MachineRun`), in file order.
+RUN_TABLES: dict[str, type] = {"solver": Solver, "initial": MachineInitial,
+                               "amb_force": StationForce}
 _MACHINE_KEYS = ("name", "speed", "max_speed")
 
 HEADER = """\
 # ambcontact machine (version {version})
 # SI units; angles in degrees. Axial positions are measured from the rotor's left
 # end along the spin axis; the spin is positive about +z, from x towards y.
+"""
+
+RUN_HEADER = """\
+# The run of 'ambcontact simulate MACHINE.toml' (optional tables; options on the
+# command line override them). Phases are measured from the key mark: the
+# rotating frame is w = z exp(-i Omega t), as for the unbalances.
 """
 
 
@@ -91,7 +117,7 @@ def machine_from_dict(d: Mapping[str, Any]) -> Machine:
     """
     if not isinstance(d, Mapping):
         raise ParameterError("machine file", d, "a document of tables")
-    known = ["machine", "rotor", *STATIONS]
+    known = ["machine", "rotor", *STATIONS, *RUN_TABLES]
     for key in d:
         if key not in known:
             raise unknown_key(str(key), d[key], str(key), known, "a machine file", what="table")
@@ -102,14 +128,55 @@ def machine_from_dict(d: Mapping[str, Any]) -> Machine:
         if key not in _MACHINE_KEYS:
             raise unknown_key(f"machine.{key}", head[key], str(key), list(_MACHINE_KEYS),
                               "[machine]")
+    run_from_dict(d)  # the run tables are not the machine's, but their keys are checked too
     rotor = _rotor(d.get("rotor", {"kind": "rigid-body"}))
     stations = {f"{k}s" if k != "unbalance" else "unbalances": _stations(k, d.get(k, []))
                 for k in STATIONS}
     return Machine(rotor=rotor, **stations, **head)
 
 
-def machine_to_toml(m: Machine) -> str:
-    """The machine as a commented TOML document."""
+def run_from_dict(d: Mapping[str, Any]) -> MachineRun:
+    """The run the optional ``[solver]``, ``[initial]``, ``[amb_force]`` tables describe.
+
+    Missing tables and keys take their defaults; the other tables (the
+    machine's) are left to :func:`machine_from_dict`.
+
+    Examples
+    --------
+    >>> run = run_from_dict({"solver": {"t_end": 0.2}, "amb_force": {"station": "nde"}})
+    >>> run.solver.t_end, run.amb_force.station, run.initial.rotor_velocity
+    (0.2, 'nde', (0.0, 0.0))
+    >>> run_from_dict({"solver": {"t_ned": 0.2}})
+    Traceback (most recent call last):
+    ...
+    ambcontact.errors.ParameterError: solver.t_ned = 0.2: must be a known key of [solver]; \
+did you mean 't_end'? ...
+    """
+    if not isinstance(d, Mapping):
+        raise ParameterError("machine file", d, "a document of tables")
+    return MachineRun(**{name: build(cls, name, d[name]) for name, cls in RUN_TABLES.items()
+                         if name in d})
+
+
+def default_run(m: Machine) -> MachineRun:
+    """The run a machine file is written with: the defaults, the AMB force at the first AMB.
+
+    The force is off (amplitude 0); naming a station makes it one key to switch on.
+    """
+    station = m.ambs[0].name if m.ambs else ""
+    return MachineRun(amb_force=StationForce(station=station))
+
+
+def _run_lines(run: MachineRun) -> list[str]:
+    lines = [RUN_HEADER]
+    for name in RUN_TABLES:
+        part = getattr(run, name)
+        lines += commented_table(f"[{name}]", to_table(part), field_comments(part))
+    return lines
+
+
+def machine_to_toml(m: Machine, run: MachineRun | None = None) -> str:
+    """The machine as a commented TOML document, with its run (default :func:`default_run`)."""
     tables = machine_to_dict(m)
     notes = {"name": "machine name", "speed": "running speed Omega (rad/s)",
              "max_speed": "top of the speed range (rad/s), for Campbell diagrams"}
@@ -121,6 +188,7 @@ def machine_to_toml(m: Machine) -> str:
     for key, attr in (("amb", "ambs"), ("tdb", "tdbs"), ("unbalance", "unbalances")):
         for station, table in zip(getattr(m, attr), tables[key], strict=True):
             lines += commented_table(f"[[{key}]]", table, field_comments(station))
+    lines += _run_lines(default_run(m) if run is None else run)
     return "\n".join(lines)
 
 
@@ -130,9 +198,36 @@ def machine_from_toml(text: str, source: str = "machine") -> Machine:
     return machine_from_dict(data)
 
 
+def run_from_toml(text: str, source: str = "machine") -> MachineRun:
+    """Parse the run tables of a TOML machine (errors name the key's path)."""
+    return run_from_dict(parse_toml(text, source, MachineFileError))
+
+
 def is_machine_document(data: Mapping[str, Any]) -> bool:
-    """Whether parsed TOML describes a machine (it has ``[machine]`` or station arrays)."""
-    return "machine" in data or any(isinstance(data.get(k), list) for k in STATIONS)
+    """Whether parsed TOML describes a machine.
+
+    It does when it has a ``[machine]`` table, station arrays (``[[amb]]``,
+    ...) or a ``[rotor]`` table with a ``kind`` (a scenario's has none).
+
+    >>> is_machine_document({"rotor": {"kind": "disk"}}), is_machine_document({"rotor": {}})
+    (True, False)
+    """
+    rotor = data.get("rotor")
+    return ("machine" in data or any(isinstance(data.get(k), list) for k in STATIONS)
+            or (isinstance(rotor, Mapping) and "kind" in rotor))
+
+
+def is_machine_file(path: str | os.PathLike) -> bool:
+    """Whether ``path`` is a readable TOML file that describes a machine.
+
+    False for anything else (missing, unreadable, not TOML, a scenario):
+    the reader of the other kind then says what is wrong with it.
+    """
+    try:
+        text = read_text(Path(path), MachineFileError, "machine")
+        return is_machine_document(parse_toml(text, os.fspath(path), MachineFileError))
+    except (MachineFileError, OSError, ValueError):
+        return False
 
 
 def load_machine(path: str | os.PathLike) -> Machine:
@@ -140,3 +235,16 @@ def load_machine(path: str | os.PathLike) -> Machine:
     p = Path(path)
     text = read_text(p, MachineFileError, "machine")
     return machine_from_toml(text, str(p))
+
+
+def load_machine_run(path: str | os.PathLike) -> tuple[Machine, MachineRun]:
+    """Read a machine file: the machine and its run (the optional run tables).
+
+    The run is checked against the machine (an AMB force at a station it
+    has, no tilt of a rotor that cannot tilt).
+    """
+    p = Path(path)
+    data = parse_toml(read_text(p, MachineFileError, "machine"), str(p), MachineFileError)
+    machine, run = machine_from_dict(data), run_from_dict(data)
+    run.check_against(machine)
+    return machine, run

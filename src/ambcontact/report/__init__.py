@@ -18,6 +18,8 @@ html
     Self-contained HTML reports.
 campbell
     The Campbell diagram of a machine.
+machine_figures
+    A machine's run: every TDB plane side by side (orbit, contact force).
 paper
     ``ambcontact paper``: every case of the paper (computed, drawn, written apart).
 """

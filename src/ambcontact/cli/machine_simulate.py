@@ -1,0 +1,195 @@
+"""``ambcontact simulate MACHINE.toml``: a whole machine's transient, summarised per TDB plane.
+
+The machine and its run come from the machine file (its optional
+``[solver]``, ``[initial]`` and ``[amb_force]`` tables); the options that
+make sense for a machine override them, the disk's own options are refused
+with the reason. ``--out DIR`` writes :data:`OUT_FILES`: the NetCDF results
+(``time``, ``tdb``, ``amb``, ``state`` and ``episode`` dimensions), the JSON
+summary and the figure of every TDB plane side by side.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import math
+from pathlib import Path
+from typing import Any
+
+from ..engine.model import MAX_OUTPUT_SAMPLES
+from ..errors import ParameterError
+from ..files.json_safe import to_json
+from ..files.output_paths import OutputPathError, check_output_folder
+from ..machine import Machine, MachineResult, MachineRun
+from .options import fraction_ticker, given, progress_bar
+
+log = logging.getLogger(__name__)
+
+#: The files ``simulate MACHINE.toml --out DIR`` writes in ``DIR``.
+OUT_FILES = ("results.nc", "summary.json", "tdb_planes.png")
+
+#: The disk's options a machine file cannot take: (option, attribute of the namespace, why).
+DISK_ONLY: tuple[tuple[str, str, str], ...] = (
+    ("--preset", "preset", "the file is the whole machine"),
+    ("--case", "case", "the file is the whole machine"),
+    ("--amb", "amb", "the machine's AMBs are its [[amb]] stations, each under its PID"),
+    ("--contact-stiffness", "contact_stiffness",
+     "each [[tdb]] of the file has its own contact_stiffness"),
+    ("--rigid-tdb", "rigid_tdb", "a TDB ring is rigid with ring_mass = 0 in its [[tdb]]"),
+    ("--unbalance", "unbalance", "the unbalances are the file's [[unbalance]] stations"),
+    ("--tdb-whirl", "tdb_whirl", "a machine's TDB bases do not whirl"),
+    ("--tdb-phase", "tdb_phase", "a machine's TDB bases do not whirl"),
+    ("--csv", "csv", "--out DIR writes the results as NetCDF, the summary and the figure"),
+)
+
+_EXIT_OK = 0
+_EXIT_NUMERICAL = 3
+
+
+def refuse_disk_options(args: argparse.Namespace) -> None:
+    """Raise a :class:`ParameterError` for the first disk-only option given with a machine file."""
+    for option, attribute, why in DISK_ONLY:
+        value = getattr(args, attribute, None)
+        if value is not None and value is not False:
+            raise ParameterError(option, value, f"left out with a machine file ({why})")
+
+
+def check_outputs(args: argparse.Namespace) -> None:
+    """Refuse, before the run, an ``--out`` folder or ``--plot`` file that could not be written."""
+    if args.out:
+        out = Path(args.out)
+        if out.suffix.lower() == ".nc" and not out.is_dir():
+            raise OutputPathError("--out", args.out, "a folder with a machine file (it gets "
+                                  + ", ".join(OUT_FILES) + "), not a .nc file name")
+        check_output_folder(out, "--out", OUT_FILES)
+    if args.plot:
+        from ..report.figures import check_figure_path
+
+        check_figure_path(args.plot, "--plot")
+
+
+def machine_of_args(machine: Machine, args: argparse.Namespace) -> Machine:
+    """``machine`` at the ``--speed`` given (its speed range widened to it if need be)."""
+    if args.speed is None:
+        return machine
+    if not (math.isfinite(args.speed) and args.speed > 0.0):
+        raise ParameterError("--speed", args.speed, "a finite speed > 0 (rad/s)")
+    return machine.replace(speed=args.speed, max_speed=max(machine.max_speed, args.speed))
+
+
+def run_of_args(run: MachineRun, args: argparse.Namespace) -> MachineRun:
+    """The machine file's ``run`` with the options given on the command line."""
+    solver = run.solver.replace(**given(t_end=args.t_end, rtol=args.rtol,
+                                        max_steps=args.max_steps, frame=args.frame))
+    initial = run.initial
+    if args.kick is not None:
+        initial = initial.replace(rotor_velocity=tuple(args.kick))
+    force = run.amb_force.replace(**given(
+        station=args.amb_station, amplitude=args.amb_force, phase_deg=args.amb_phase,
+        ramp_start=args.ramp_start, ramp_time=args.ramp_time))
+    return run.replace(solver=solver, initial=initial, amb_force=force)
+
+
+def check_run(machine: Machine, run: MachineRun) -> None:
+    """Refuse a run the machine cannot take, or too long to keep, before any work.
+
+    The checks of the disk's scenario: at most ``MAX_OUTPUT_SAMPLES`` output
+    samples, an AMB force ramp that ends within the run; then
+    :meth:`~ambcontact.machine.MachineRun.check_against`.
+    """
+    solver = run.solver
+    samples = solver.t_end * machine.speed / (2.0 * math.pi) * solver.samples_per_revolution
+    if samples > MAX_OUTPUT_SAMPLES:
+        raise ParameterError(
+            "solver.t_end", solver.t_end,
+            f"short enough for at most {MAX_OUTPUT_SAMPLES:.0e} output samples (this run "
+            f"would write {samples:.2e}; lower solver.samples_per_revolution or t_end)")
+    force = run.amb_force
+    if force.amplitude > 0.0 and force.ramp_start + force.ramp_time > solver.t_end:
+        raise ParameterError(
+            "amb_force.ramp_time", force.ramp_time,
+            "short enough for the ramp to end within the run (amb_force.ramp_start + "
+            f"amb_force.ramp_time <= solver.t_end = {solver.t_end} s)")
+    run.check_against(machine)
+
+
+def machine_and_run(args: argparse.Namespace) -> tuple[Machine, MachineRun]:
+    """The machine file of ``args.scenario`` and its run, with the options applied and checked."""
+    from ..files.machine_file import load_machine_run
+
+    machine, run = load_machine_run(args.scenario)
+    machine = machine_of_args(machine, args)
+    run = run_of_args(run, args)
+    check_run(machine, run)
+    return machine, run
+
+
+def write_outputs(result: MachineResult, info: dict[str, Any], args: argparse.Namespace) -> None:
+    """Write what ``--out`` and ``--plot`` ask for."""
+    if not (args.out or args.plot):
+        return
+    from ..files.machine_results import save_summary_json, to_dataset
+    from ..files.results import save_dataset
+    from ..report.figures import save
+    from ..report.machine_figures import tdb_planes
+
+    ds = to_dataset(result)
+    if args.out:
+        folder = Path(args.out)
+        folder.mkdir(parents=True, exist_ok=True)
+        nc, summary, png = (folder / name for name in OUT_FILES)
+        save_dataset(ds, nc, "the results file")
+        save_summary_json(info, summary)
+        save(tdb_planes(ds), png)
+    if args.plot:
+        save(tdb_planes(ds), args.plot)
+
+
+def _statistic(value: float | str | None, text: str) -> str:
+    return "none (the run stopped early)" if value is None else text.format(value)
+
+
+def print_summary(info: dict[str, Any], out: str | None = None) -> None:
+    """The text summary of a machine's run: the run, then each TDB plane."""
+    print(f"machine {info['machine']} at {info['speed_rad_s']:g} rad/s (rotating frame "
+          "w = z exp(-i Omega t), angles from the key mark)")
+    print(f"status: {info['status_message']}")
+    for tdb in info["tdbs"]:
+        w, r = tdb["rotating_frame_final"], tdb["orbit_radius_last_10_revs_mm"]
+        print(f"{tdb['name']}: contact episodes: {tdb['contact_episodes']}, "
+              f"in contact at end: {tdb['in_contact_at_end']}")
+        print("  mean contact force, last 10 revolutions: "
+              + _statistic(tdb["mean_contact_force_last_10_revs_N"], "{:.1f} N"))
+        print(f"  final rotating-frame position: u = {w['u_mm']:.4f} mm, v = {w['v_mm']:.4f} mm "
+              f"(radius {w['radius_mm']:.4f} mm, angle {w['angle_deg']:.1f} deg)")
+        radius = None if r["min"] is None else f"{r['min']:.4f} to {r['max']:.4f} mm"
+        print("  orbit radius, last 10 revolutions: " + _statistic(radius, "{}"))
+    if not info["tdbs"]:
+        print("the machine has no TDB plane")
+    print(f"steps: {info['steps']} in {info['wall_time_s'] * 1e3:.0f} ms")
+    if out:
+        print(f"wrote {', '.join(OUT_FILES)} in {out}")
+
+
+def run_machine_simulate(args: argparse.Namespace) -> int:
+    """``simulate MACHINE.toml``: check, run with a progress bar, write, print; the exit code."""
+    from ..files.machine_results import run_summary
+    from ..machine import simulate_machine
+
+    refuse_disk_options(args)
+    check_outputs(args)
+    machine, run = machine_and_run(args)
+    bar = progress_bar(args.quiet)
+    with bar:
+        result = simulate_machine(machine, run, progress=fraction_ticker(bar))
+    log.info("%s at t = %.6g s: %d steps (%d rejected), %d contact episodes, %.3f s",
+             result.status.value, result.t_final, result.stats.steps,
+             result.stats.rejected_steps, sum(len(t.episodes) for t in result.tdbs),
+             result.stats.wall_time_s)
+    info = run_summary(result)
+    write_outputs(result, info, args)
+    if args.json:
+        print(to_json(info))
+    else:
+        print_summary(info, args.out)
+    return _EXIT_OK if result.status.ok else _EXIT_NUMERICAL
