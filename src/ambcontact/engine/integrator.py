@@ -427,6 +427,32 @@ def evaluate_fixed(t, y, model, omega, n_contacts):
 
 
 @njit(**_JIT)
+def scratch_samples(t, y, model, omega, n_contacts, start, count):
+    """A model's own diagnostics at each sample: ``scratch[start:start + count]`` after evaluating.
+
+    For models that leave their diagnostics in a scratch array, the last
+    element of the model tuple (the whole machine). Each sample is
+    evaluated in the fixed frame by the same compiled copy of the model as
+    the integration, its segment starting at the sample itself (right
+    everywhere except exactly at a step input). ``model``'s parameters are
+    written: pass a copy.
+    """
+    out = np.zeros((t.size, count))
+    dydt = np.empty(y.shape[1])
+    yfix = np.empty(y.shape[1])
+    gap = np.empty(2 * n_contacts)
+    scratch = model[-1]
+    for j in range(t.size):
+        begin_segment(model, t[j])
+        angle = omega * t[j]
+        _frame_evaluate(t[j], math.cos(angle), math.sin(angle), y[j], model, (omega, False),
+                        dydt, yfix, gap)
+        for k in range(count):
+            out[j, k] = scratch[start + k]
+    return out
+
+
+@njit(**_JIT)
 def initial_step(t, y, model, omega, n_contacts, rtol, atol, max_step):
     """A starting step size (Hairer's algorithm, as in scipy's ``select_initial_step``)."""
     n = y.size

@@ -6,7 +6,8 @@ number of AMB, TDB and unbalance stations at axial positions. Its linear
 system at a spin speed (:mod:`.linear`) gives the closed-loop modes, the
 Campbell diagram and the levitation check (:mod:`.modes`);
 :func:`~.transient.simulate_machine` runs its transient with contact at
-every TDB plane (:mod:`.layout`, :mod:`.packing`, :mod:`.run`). Conventions:
+every TDB plane (:mod:`ambcontact.machine.layout`, :mod:`ambcontact.machine.packing`,
+:mod:`ambcontact.machine.run`). Conventions:
 ``docs/design.md#whole-machines``.
 
 >>> from ambcontact.presets import machine

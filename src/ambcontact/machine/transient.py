@@ -1,6 +1,6 @@
 """Transient runs of a whole machine: any number of AMB and TDB planes, events per plane.
 
-:func:`simulate_machine` packs the machine (:mod:`.packing`), checks that
+:func:`simulate_machine` packs the machine (:mod:`ambcontact.machine.packing`), checks that
 its AMBs levitate it, and integrates it with the engine's compiled
 integrator (the same one as the disk's: each TDB plane is a contact
 whose onset and loss are located as events). The
@@ -33,7 +33,6 @@ from ..engine.result import ContactEpisode, SolverStats, Status
 from ..engine.runs import RunBuilder, RunState, episodes, start_state
 from ..errors import ParameterError
 from ..physics import machine_layout as ML
-from ..physics.machine_rhs import machine_diagnostics
 from .layout import StateLayout
 from .machine import Machine
 from .modes import check_levitation
@@ -227,8 +226,10 @@ def simulate_machine(machine: Machine, run: MachineRun | None = None, *,
     state = _integrate(packed, run, t_out, progress)
     wall = time.perf_counter() - wall
     y = state.y_out
-    diag = machine_diagnostics(t_out, np.nan_to_num(y), packed.p, packed.ip, packed.matrices,
-                               packed.scratch.copy())
+    d0 = int(packed.ip[ML.IP_DIAG])
+    diag = integrator.scratch_samples(t_out, np.nan_to_num(y),
+                                      packed.model(packed.p.copy()), machine.speed,
+                                      packed.n_contacts, d0, packed.scratch.size - d0)
     diag[np.isnan(y[:, 0])] = np.nan
     tdbs, forces, currents, coils = _traces(machine, state, diag)
     n_steps, n_rej, n_rhs = (int(v) for v in state.totals)

@@ -19,9 +19,6 @@ reference counting, and the generalised forces and the diagnostics go
 into the model's own ``scratch`` array.
 """
 
-import math
-
-import numpy as np
 from numba import njit
 
 from . import layout as L
@@ -212,24 +209,3 @@ def evaluate_machine(t, c, s, y, p, ip, mat, scratch, dydt, gap):
         dydt[i] = y[n + i]
         dydt[n + i] = qdd
 
-
-@njit(cache=True, error_model="numpy")
-def machine_diagnostics(t, y, p, ip, mat, scratch):
-    """Every station's diagnostics at each sample: shape ``(len(t), n_diagnostics)``.
-
-    Columns: per AMB ``DA_*``, then per TDB ``DT_*`` (:mod:`.machine_layout`).
-    As for the disk, the segment start of each sample is the sample time itself.
-    """
-    q = p.copy()
-    d0 = ip[ML.IP_DIAG]
-    out = np.zeros((t.size, scratch.size - d0))
-    dydt = np.empty(y.shape[1])
-    gap = np.empty(2 * ip[ML.IP_N_TDB])
-    for j in range(t.size):
-        q[ML.P_SEGMENT_START] = t[j]
-        angle = q[ML.P_SPEED] * t[j]
-        evaluate_machine(t[j], math.cos(angle), math.sin(angle), y[j], q, ip, mat, scratch, dydt,
-                         gap)
-        for k in range(out.shape[1]):
-            out[j, k] = scratch[d0 + k]
-    return out

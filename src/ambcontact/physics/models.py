@@ -4,7 +4,7 @@ A *model* is a tuple of arrays whose numba type says which equations it
 holds (``docs/design.md#state-layout``):
 
 * ``(p, ip)``: the paper's rigid disk (:mod:`.rhs`, parameters as
-  :mod:`.layout`), one TDB plane;
+  :mod:`ambcontact.physics.layout`), one TDB plane;
 * ``(p, ip, matrices, scratch)``: a whole machine
   (:mod:`.machine_rhs`), any number of AMB and TDB planes.
 
