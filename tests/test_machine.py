@@ -132,6 +132,29 @@ def test_theory_command_takes_a_machine_file(tmp_path, capsys):
     assert "rub branch 1" in capsys.readouterr().out
 
 
+def test_theory_stability_of_two_plane_rubs_from_the_transient(tmp_path, capsys):
+    """A machine that rubs at both ends: each two-plane branch and its stability (Jacobian)."""
+    from ambcontact.theory import branch_contacts, machine_rub_pairs, steady_rub
+
+    m = machine("rigid-body")
+    m = m.replace(ambs=tuple(a.replace(current_limit=1e3) for a in m.ambs),
+                  unbalances=tuple(u.replace(magnitude=5e-3) for u in m.unbalances))
+    path = tmp_path / "rubbing.toml"
+    path.write_text(machine_to_toml(m))
+    assert cli.main(["theory", str(path), "--stability", "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    (pair,) = info["rub_pairs"]
+    assert pair["contact_forces_N"] == list(machine_rub_pairs(m)[0].contact_forces)
+    hw = machine_rub_pairs(m, form="hardware")[0]
+    rub = steady_rub(m, branch_contacts(hw.tdbs, hw.contact_forces, hw.normals, [0.1, 0.1]))
+    assert pair["stable"] == rub.stable is True
+    assert pair["leading_eigenvalue_per_s"]["real"] == pytest.approx(rub.eigenvalues[0].real)
+    assert cli.main(["theory", str(path), "--stability"]) == 0
+    assert "rub at nde-tdb and de-tdb at once" in capsys.readouterr().out
+    assert cli.main(["theory", "--stability"]) == 2
+    assert "machine file only" in capsys.readouterr().err
+
+
 def test_theory_with_a_machine_file_refuses_disk_options(tmp_path, capsys):
     path, _ = _unbalanced_machine_file(tmp_path)
     for extra in (["--unbalance", "300"], ["--form", "hardware"], ["--map", str(tmp_path)]):

@@ -232,8 +232,7 @@ def _rub_with_a_near_plane(margin):
     m = m.replace(ambs=tuple(a.replace(current_limit=1e3) for a in m.ambs), tdbs=tdbs,
                   unbalances=(Unbalance(position=0.05, magnitude=1.2e-3),))
     b = machine_rub_branches(m, "nde-tdb")[0]
-    rub = steady_rub(m, branch_contacts(["nde-tdb"], [b.contact_force], [b.rotor_position],
-                                        [2.5e-4], [0.05]))
+    rub = steady_rub(m, branch_contacts(["nde-tdb"], [b.contact_force], [b.normal], [0.05]))
     radius = abs(complex(*(m.rotor.displacement_map(0.56) @ rub.state[:4])))
     return m.replace(tdbs=(m.tdbs[0], m.tdbs[1].replace(clearance=radius + margin))), rub.state
 

@@ -98,8 +98,8 @@ def _one_plane(contact_stiffness: float) -> Machine:
 
 def _start(machine: Machine, branch) -> dict:
     tdb = next(t for t in machine.tdbs if t.name == branch.tdb)
-    return branch_contacts([tdb.name], [branch.contact_force], [branch.rotor_position],
-                           [tdb.clearance], [tdb.friction_coefficient])
+    return branch_contacts([tdb.name], [branch.contact_force], [branch.normal],
+                           [tdb.friction_coefficient])
 
 
 @pytest.mark.parametrize("stiffness, rel", [(1e9, 1e-2), (1e11, 1e-4)])
@@ -144,8 +144,8 @@ def test_a_saddle_is_left_and_a_two_plane_fixed_point_is_held_by_the_simulation(
         r.tdb("nde-tdb").position)[0])) > 0.1 * 0.25e-3
     body = _symmetric(1e-2, ring_mass=0.0, contact_stiffness=1e9, contact_damping=2e4)
     pair = machine_rub_pairs(body)[0]
-    rub = steady_rub(body, branch_contacts(pair.tdbs, pair.contact_forces, pair.rotor_positions,
-                                           [2.5e-4, 2.5e-4], [0.1, 0.1]))
+    rub = steady_rub(body, branch_contacts(pair.tdbs, pair.contact_forces, pair.normals,
+                                           [0.1, 0.1]))
     assert all(rub.contact_forces[k] > 0.0 for k in ("t1", "t2"))
     r = simulate_machine(body, MachineRun(solver=Solver(t_end=0.2)), start=rub.state)
     both = [r.tdb(k) for k in ("t1", "t2")]
@@ -155,3 +155,54 @@ def test_a_saddle_is_left_and_a_two_plane_fixed_point_is_held_by_the_simulation(
         assert drift < 1e-6 * 2.5e-4
     else:
         assert drift > 1e-6 * 2.5e-4
+
+
+def test_the_machine_hardware_form_on_the_paper_disk_is_the_disks_hardware_form():
+    """Resilient ring and linear contact: theory.rub_branches(form="hardware") to 1e-12."""
+    from ambcontact import TDB, Contact, System, theory
+    from ambcontact.engine.model import LinearAMB, Rotor
+
+    mass, wn, xi, speed = 4.25, 638.0, 0.086, 1000.0
+    for fu, mu in ((425.0, 0.05), (600.0, 0.15)):
+        sysm = System(rotor=Rotor(mass=mass, unbalance_force=fu, speed=speed),
+                      amb=LinearAMB(natural_frequency=wn, damping_ratio=xi),
+                      tdb=TDB(clearance=0.4e-3), contact=Contact(friction_coefficient=mu))
+        tdb = sysm.tdb
+        disk = Machine(rotor=RigidDiskRotor(mass=mass), speed=speed,
+                       ambs=(AMBStation.equivalent("amb", 0.0, mass * wn**2,
+                                                   2 * xi * wn * mass),),
+                       tdbs=(TDBStation(name="tdb", clearance=tdb.clearance,
+                                        friction_coefficient=mu, ring_mass=tdb.mass,
+                                        mount_stiffness=tdb.mount_stiffness,
+                                        mount_damping=tdb.mount_damping,
+                                        contact_stiffness=sysm.contact.stiffness),),
+                       unbalances=(Unbalance(magnitude=fu / speed**2),))
+        ours = machine_rub_branches(disk, "tdb", form="hardware")
+        theirs = theory.rub_branches(sysm, form="hardware")
+        assert len(ours) == len(theirs) == 2
+        for a, b in zip(ours, theirs, strict=True):
+            assert a.contact_force == pytest.approx(b.contact_force, rel=1e-12)
+            assert a.angle_deg == pytest.approx(b.angle_deg, abs=1e-9)
+            assert abs(a.rotor_position - b.rotor_position) < 1e-12 * 0.4e-3
+
+
+def test_on_resilient_rings_the_hardware_form_is_the_transients_rub():
+    """The shipped machine's own rings (0.4 kg on 5e7 N/m) and 1e9 N/m contact, one plane in
+    contact: hardware-form branch, fixed point and simulation agree; the paper form is 19 % off."""
+    m = presets.machine("rigid-body")
+    m = m.replace(ambs=tuple(a.replace(current_limit=1e3) for a in m.ambs),
+                  tdbs=tuple(t.replace(contact_damping=2e4) for t in m.tdbs),
+                  unbalances=(Unbalance(position=0.05, magnitude=3e-3),))
+    (hw,) = machine_rub_branches(m, "nde-tdb", form="hardware")
+    (paper,) = machine_rub_branches(m, "nde-tdb")
+    assert paper.contact_force < 0.85 * hw.contact_force
+    rub = steady_rub(m, branch_contacts(["nde-tdb"], [hw.contact_force], [hw.normal], [0.1]))
+    assert rub.contact_forces["nde-tdb"] == pytest.approx(hw.contact_force, rel=1e-8)
+    assert rub.stable
+    r = simulate_machine(m, MachineRun(solver=Solver(t_end=0.5)))
+    nde = r.tdb("nde-tdb")
+    last = r.last_revolutions(10)
+    assert len(nde.episodes) == 1 and nde.in_contact_at_end
+    assert nde.normal_force[last].mean() == pytest.approx(hw.contact_force, rel=1e-5)
+    angle = math.degrees(np.angle(r.rotating(nde.position)[last].mean()))
+    assert angle == pytest.approx(hw.angle_deg, abs=1e-3)

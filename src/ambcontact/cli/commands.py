@@ -203,6 +203,10 @@ def _add_theory(sub) -> None:
     p.add_argument("--rigid-tdb", action="store_true", help="TDB fixed to its base")
     p.add_argument("--map", metavar="DIR",
                    help="write the speed x unbalance and recovery maps (PNG and NetCDF)")
+    p.add_argument("--stability", action="store_true",
+                   help="a machine file: also the stability of each rub branch, from the "
+                        "rotating-frame Jacobian of the transient's model (compiles it on "
+                        "first use)")
     p.add_argument("--json", action="store_true", help="print the results as JSON")
 
 
@@ -250,6 +254,9 @@ def _run_theory(args: argparse.Namespace) -> int:
 
     if args.machine:
         return _run_machine_theory(args)
+    if args.stability:
+        raise ParameterError("--stability", True, "given with a machine file only (the disk's "
+                             "branches always carry their stability)")
     args.form = args.form or "hardware"
     sysm = presets.PRESETS[args.preset]("fig1").system
     sysm = sysm.replace(rotor=sysm.rotor.replace(
@@ -284,6 +291,24 @@ def _run_theory(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _stability_text(branch: dict) -> str:
+    """`` (stable)``, `` (unstable: ...)`` or nothing, for a branch of ``theory --stability``."""
+    if "stable" not in branch:
+        return ""
+    if branch["stable"] is None:
+        return " (stability: no steady rub of the transient model near it)"
+    lead = branch["leading_eigenvalue_per_s"]
+    kind = "stable" if branch["stable"] else "unstable"
+    return f" ({kind}: leading eigenvalue {lead['real']:.3g} +- {lead['imag']:.4g}i 1/s)"
+
+
+def _print_pairs(pairs: list[dict]) -> None:
+    for pair in pairs:
+        (a, b), (fa, fb) = pair["tdbs"], pair["contact_forces_N"]
+        print(f"rub at {a} and {b} at once: {fa:.1f} N at {pair['angles_deg'][0]:.2f} deg, "
+              f"{fb:.1f} N at {pair['angles_deg'][1]:.2f} deg{_stability_text(pair)}")
+
+
 def _run_machine_theory(args: argparse.Namespace) -> int:
     """``theory MACHINE.toml``: the receptance form of the rub at every TDB of a machine."""
     from ..files.machine_file import load_machine
@@ -299,7 +324,7 @@ def _run_machine_theory(args: argparse.Namespace) -> int:
     machine = load_machine(args.machine)
     if args.speed is not None and not (math.isfinite(args.speed) and args.speed > 0):
         raise ParameterError("--speed", args.speed, "a finite speed > 0 (rad/s)")
-    info = machine_summary(machine, args.phases, args.speed)
+    info = machine_summary(machine, args.phases, args.speed, stability=args.stability)
     if args.json:
         print(to_json(info))
         return EXIT_OK
@@ -316,11 +341,12 @@ def _run_machine_theory(args: argparse.Namespace) -> int:
             continue
         for i, b in enumerate(tdb["rub_branches"], 1):
             print(f"  rub branch {i}: f_c = {b['contact_force_N']:.1f} N at "
-                  f"{b['angle_deg']:.2f} deg")
+                  f"{b['angle_deg']:.2f} deg{_stability_text(b)}")
         for amb, forces in tdb["amb_recovery_min_force_N"].items():
             text = ", ".join(f"{p} deg: " + ("none" if f is None else f"{f:.1f} N")
                              for p, f in forces.items())
             print(f"  AMB force at {amb} that leaves no rub: {text}")
+    _print_pairs(info["rub_pairs"])
     return EXIT_OK
 
 

@@ -11,6 +11,8 @@
 * :mod:`.machine_rub_planes`: every rub with two TDBs in contact at once;
 * :mod:`.machine_rub_stability`: a machine's steady rub in its transient
   model and its stability, from the rotating-frame Jacobian;
+* :mod:`.machine_summary`: all of these for one machine, as ``theory
+  MACHINE.toml`` prints them;
 * :mod:`.maps`: the same over grids (speed x unbalance regions, recovery
   regions), as xarray Datasets.
 
@@ -31,13 +33,13 @@ from .machine_rub import (
     machine_amb_recovery_min_force,
     machine_rub_branches,
     machine_rub_min_response,
-    machine_summary,
     synchronous_receptance,
     synchronous_state,
     unbalance_response,
 )
 from .machine_rub_planes import MachineRubPair, machine_rub_pairs
 from .machine_rub_stability import SteadyRub, branch_contacts, steady_rub
+from .machine_summary import machine_summary
 from .maps import REGIONS, amb_recovery_map, bistability_map, machine_maps, tdb_recovery_map
 from .orbit import contact_free_orbit, dynamic_stiffness, step_response_rotating
 from .recovery import (

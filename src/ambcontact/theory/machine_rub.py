@@ -155,7 +155,13 @@ class MachineRubBranch:
     driving_force : float
         ``c_r / |H_TT|`` (N), the disk's ``f_s = f_u c_r / r_E = |Z|``.
     rotor_position : complex
-        Rotating-frame position ``w_C = c_r n`` of the rotor at the TDB plane (m).
+        Rotating-frame position of the rotor at the TDB plane (m): ``w_C = c_r
+        n`` in the paper form, ``w_E - H_TT q f_c n`` in the hardware form.
+    normal : complex
+        The unit contact normal ``n`` (the contact force on the rotor is
+        ``-f_c q n``).
+    form : str
+        ``"paper"`` or ``"hardware"`` (:data:`FORMS`).
 
     Stability: :func:`~ambcontact.theory.machine_rub_stability.steady_rub`
     (the Jacobian of the transient's rotating-frame equations at the rub).
@@ -167,6 +173,42 @@ class MachineRubBranch:
     angle_deg: float
     driving_force: float
     rotor_position: complex
+    normal: complex = 1.0 + 0j
+    form: str = "paper"
+
+
+#: The forms of the machine rub theory: the paper's, and one with the TDB's own compliance.
+FORMS = {
+    "paper": "rigid TDB ring, rigid contact",
+    "hardware": "the TDB ring on its mount and the linear contact's compliance, "
+                "H_TT + H_B + 1/k_c at each plane in contact",
+}
+
+
+def stator_compliance(station, omega: float, form: str = "hardware") -> complex:
+    """What a TDB in contact adds to the rotor's receptance at its plane (m/N).
+
+    Per unit of ``q f_c n`` (the contact force on the ring, ``q = 1 + i
+    mu``), so that it adds to ``H_TT``. The hardware form: the ring on its
+    mount moves by ``H_B q f_c n``, ``H_B = 1 / (k_B - m_B Omega^2 + i c_B
+    Omega)`` (0 for a rigid ring), and the rotor sits ``f_c / k_c`` past the
+    clearance along ``n`` (a linear contact; a steady rub has no penetration
+    rate, so the contact damping plays no part): ``H_B + 1 / (k_c q)``. 0 in
+    the paper form. A Hertzian law is not linear in the force: refused.
+    """
+    if form == "paper":
+        return 0j
+    if form != "hardware":
+        raise ParameterError("form", form, "one of " + ", ".join(FORMS))
+    if station.contact_law != "linear":
+        raise ParameterError(f"tdb {station.name!r} contact_law", station.contact_law,
+                             "linear for the hardware form (a Hertzian contact's compliance "
+                             "depends on the force; use the paper form)")
+    ring = 0j if station.rigid else 1.0 / (station.mount_stiffness
+                                           - station.ring_mass * omega**2
+                                           + 1j * omega * station.mount_damping)
+    q = 1.0 + 1j * station.friction_coefficient
+    return ring + 1.0 / (station.contact_stiffness * q)
 
 
 def _station(stations, name: str, kind: str):
@@ -193,14 +235,15 @@ def _roots(c_r: float, h_q: complex, r_e: float) -> list[float]:
     return sorted((r for r in roots if r > 0.0), reverse=True)
 
 
-def machine_rub_branches(machine: Machine, tdb: str, speed: float | None = None
-                         ) -> list[MachineRubBranch]:
+def machine_rub_branches(machine: Machine, tdb: str, speed: float | None = None,
+                         form: str = "paper") -> list[MachineRubBranch]:
     """Every steady synchronous rub at TDB ``tdb`` (others free), largest force first.
 
     Paper form: the TDB ring rigid and centred, rigid contact, friction
     ``mu`` the station's ``friction_coefficient``. The roots ``f_c > 0`` of
     ``|c_r + H_TT q f_c| = |w_E|`` (module docstring), each with
-    ``n = w_E / (c_r + H_TT q f_c)``.
+    ``n = w_E / (c_r + H_TT q f_c)``. The hardware form replaces ``H_TT``
+    by ``H_TT + H_B + 1/k_c`` (:func:`stator_compliance`).
 
     Parameters
     ----------
@@ -210,6 +253,8 @@ def machine_rub_branches(machine: Machine, tdb: str, speed: float | None = None
     speed : float, optional
         Spin speed (rad/s); default the machine's running speed. The
         unbalance forces scale with its square.
+    form : str
+        ``"paper"`` (default) or ``"hardware"``.
 
     Examples
     --------
@@ -232,15 +277,16 @@ def machine_rub_branches(machine: Machine, tdb: str, speed: float | None = None
     w_e = unbalance_response(machine, station.position, omega, h)
     h_tt = h(station.position, station.position)
     c_r = station.clearance
-    h_q = h_tt * (1.0 + 1j * station.friction_coefficient)
+    q = 1.0 + 1j * station.friction_coefficient
+    h_q = (h_tt + stator_compliance(station, omega, form)) * q
     out = []
     for fc in _roots(c_r, h_q, abs(w_e)):
         n = w_e / (c_r + h_q * fc)
-        w_c = c_r * n
+        w_c = c_r * n if form == "paper" else w_e - h_tt * q * fc * n
         out.append(MachineRubBranch(
             tdb=tdb, contact_force=fc, psi_deg=wrap_deg(-math.degrees(cmath.phase(n))),
             angle_deg=wrap_deg(math.degrees(cmath.phase(w_c))),
-            driving_force=c_r / abs(h_tt), rotor_position=w_c))
+            driving_force=c_r / abs(h_tt), rotor_position=w_c, normal=complex(n), form=form))
     return out
 
 
@@ -304,46 +350,3 @@ def machine_amb_recovery_min_force(machine: Machine, tdb: str, amb: str, phase_d
         return None
     return (-b - math.sqrt(disc)) / abs(g) ** 2
 
-
-def machine_summary(machine: Machine, phases_deg=(180.0, 150.0, -150.0),
-                    speed: float | None = None) -> dict:
-    """The closed-form rub numbers of a machine at every TDB (the ``theory FILE.toml`` JSON).
-
-    Per TDB: the contact-free response there (``|w_E|`` and its angle), whether
-    it lies inside the clearance, the smallest response at which a rub exists,
-    every rub branch, and for each AMB and phase (from the key mark) the
-    smallest synchronous AMB force that leaves no rub (None: no amplitude).
-
-    Examples
-    --------
-    >>> from ambcontact.presets import machine
-    >>> info = machine_summary(machine("rigid-body"), [180.0])
-    >>> [t["name"] for t in info["tdbs"]], info["tdbs"][0]["contact_free"]
-    (['nde-tdb', 'de-tdb'], True)
-    """
-    omega = machine.speed if speed is None else float(speed)
-    h = synchronous_receptance(machine, omega)
-    tdbs = []
-    for station in machine.tdbs:
-        w_e = unbalance_response(machine, station.position, omega, receptance=h)
-        tdbs.append({
-            "name": station.name,
-            "clearance_mm": station.clearance * 1e3,
-            "contact_free_response_mm": abs(w_e) * 1e3,
-            "contact_free_angle_deg": wrap_deg(math.degrees(cmath.phase(w_e))),
-            "contact_free": abs(w_e) < station.clearance,
-            "rub_min_response_mm": machine_rub_min_response(machine, station.name, omega) * 1e3,
-            "rub_branches": [{"contact_force_N": b.contact_force, "angle_deg": b.angle_deg,
-                              "psi_deg": b.psi_deg}
-                             for b in machine_rub_branches(machine, station.name, omega)],
-            "amb_recovery_min_force_N": {
-                amb.name: {f"{p:g}": machine_amb_recovery_min_force(machine, station.name,
-                                                                   amb.name, p, omega)
-                           for p in phases_deg}
-                for amb in machine.ambs},
-        })
-    return {"machine": machine.name, "speed_rad_s": omega, "form": "paper", "tdbs": tdbs,
-            "conventions": {
-                "rotating_frame": "w = z exp(-i Omega t): from the rotor's key mark",
-                "phases": "AMB force phases from the key mark (each unbalance has its own)",
-                "form": "paper: rigid TDB ring, rigid contact, one TDB in contact at a time"}}

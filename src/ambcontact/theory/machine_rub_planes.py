@@ -29,7 +29,7 @@ from scipy.optimize import root
 
 from ..errors import ParameterError
 from ..machine import Machine
-from .machine_rub import synchronous_receptance, unbalance_response
+from .machine_rub import stator_compliance, synchronous_receptance, unbalance_response
 from .rub import wrap_deg
 
 #: Scan points per angle (the torus is scanned on SCAN x SCAN points).
@@ -49,9 +49,13 @@ class MachineRubPair:
     angles_deg : tuple of float
         Rotating-frame angle ``arg(w)`` of the rotor at each plane (deg).
     rotor_positions : tuple of complex
-        Rotating-frame position ``c_k n_k`` at each plane (m).
+        Rotating-frame position at each plane (m): ``c_k n_k`` in the paper form.
     residual : float
         Largest residual of the two equations over the smaller clearance.
+    normals : tuple of complex
+        The unit contact normals ``n_k``.
+    form : str
+        ``"paper"`` or ``"hardware"`` (:data:`~.machine_rub.FORMS`).
     """
 
     tdbs: tuple[str, str]
@@ -59,17 +63,23 @@ class MachineRubPair:
     angles_deg: tuple[float, float]
     rotor_positions: tuple[complex, complex]
     residual: float
+    normals: tuple[complex, complex] = (1.0 + 0j, 1.0 + 0j)
+    form: str = "paper"
 
 
 class _Equations:
     """The two-plane contact equations of one machine and one pair of TDBs."""
 
-    def __init__(self, machine: Machine, names: tuple[str, str], speed: float | None):
+    def __init__(self, machine: Machine, names: tuple[str, str], speed: float | None,
+                 form: str = "paper"):
         stations = {t.name: t for t in machine.tdbs}
         self.tdbs = [stations[n] for n in names]
-        h = synchronous_receptance(machine, speed)
+        omega = machine.speed if speed is None else float(speed)
+        h = synchronous_receptance(machine, omega)
         z = [t.position for t in self.tdbs]
-        self.h = np.array([[h(z[k], z[j]) for j in range(2)] for k in range(2)])
+        self.rotor = np.array([[h(z[k], z[j]) for j in range(2)] for k in range(2)])
+        # the rings and contacts add to the diagonal only: each moves with its own force
+        self.h = self.rotor + np.diag([stator_compliance(t, omega, form) for t in self.tdbs])
         self.q = np.array([1.0 + 1j * t.friction_coefficient for t in self.tdbs])
         self.c = np.array([t.clearance for t in self.tdbs])
         self.w_e = np.array([unbalance_response(machine, zk, speed, h) for zk in z])
@@ -120,10 +130,13 @@ def _polish(eq: _Equations, forces: np.ndarray, angles: np.ndarray):
 
 
 def machine_rub_pairs(machine: Machine, tdbs: tuple[str, str] | None = None,
-                      speed: float | None = None, scan: int = SCAN) -> list[MachineRubPair]:
+                      speed: float | None = None, scan: int = SCAN,
+                      form: str = "paper") -> list[MachineRubPair]:
     """Every steady rub with both ``tdbs`` in contact at once (default: the machine's two TDBs).
 
-    Paper form; sorted by total contact force, largest first.
+    Paper form, or the hardware form (each plane's ring and contact
+    compliance on the diagonal, :func:`~.machine_rub.stator_compliance`);
+    sorted by total contact force, largest first.
 
     Examples
     --------
@@ -144,7 +157,7 @@ def machine_rub_pairs(machine: Machine, tdbs: tuple[str, str] | None = None,
     if len(names) != 2 or len(set(names)) != 2 or not set(names) <= set(known):
         raise ParameterError("tdbs", names, "two different TDB names of the machine: "
                              + ", ".join(known))
-    eq = _Equations(machine, names, speed)
+    eq = _Equations(machine, names, speed, form)
     grid = np.linspace(-math.pi, math.pi, scan, endpoint=False)
     a1, a2 = np.meshgrid(grid, grid, indexing="ij")
     forces, norm = eq.least_squares(a1, a2)
@@ -157,9 +170,11 @@ def machine_rub_pairs(machine: Machine, tdbs: tuple[str, str] | None = None,
         ang = np.array([math.remainder(a, 2 * math.pi) for a in ang])
         if any(np.allclose(ang, np.radians(b.angles_deg), atol=1e-7) for b in found):
             continue
-        pos = eq.c * np.exp(1j * ang)
+        n = np.exp(1j * ang)
+        pos = eq.c * n if form == "paper" else eq.w_e - eq.rotor @ (eq.q * f * n)
         found.append(MachineRubPair(
             tdbs=names, contact_forces=(float(f[0]), float(f[1])),
             angles_deg=tuple(wrap_deg(math.degrees(cmath.phase(p))) for p in pos),
-            rotor_positions=(complex(pos[0]), complex(pos[1])), residual=res))
+            rotor_positions=(complex(pos[0]), complex(pos[1])), residual=res,
+            normals=(complex(n[0]), complex(n[1])), form=form))
     return sorted(found, key=lambda b: -sum(b.contact_forces))

@@ -120,7 +120,9 @@ def steady_rub(machine: Machine, contacts: dict[str, complex],
     contacts : dict
         TDB name -> complex contact force on the rotor of the branch to start
         from (key-mark frame), e.g. ``-f_c (1 + i mu) n`` from
-        :func:`branch_contacts`.
+        :func:`branch_contacts`. The hardware-form branches
+        (``form="hardware"``) start closest: they include the rings and the
+        contact compliance.
     run : MachineRun, optional
         Only its solver frame and tolerances matter (and no AMB force is allowed).
 
@@ -158,14 +160,13 @@ def steady_rub(machine: Machine, contacts: dict[str, complex],
                      stable=bool(eig[0].real < 0.0))
 
 
-def branch_contacts(tdbs, forces, positions, clearances, frictions) -> dict[str, complex]:
-    """Contact forces ``-f (1 + i mu) n`` of a paper-form branch, by TDB name.
+def branch_contacts(tdbs, forces, normals, frictions) -> dict[str, complex]:
+    """Contact forces ``-f (1 + i mu) n`` on the rotor of a branch, by TDB name.
 
     Examples
     --------
-    >>> branch_contacts(["t"], [100.0], [0.25e-3 + 0j], [0.25e-3], [0.0])
+    >>> branch_contacts(["t"], [100.0], [1.0 + 0j], [0.0])
     {'t': (-100+0j)}
     """
-    return {name: -f * (1.0 + 1j * mu) * (w / c)
-            for name, f, w, c, mu in zip(tdbs, forces, positions, clearances, frictions,
-                                         strict=True)}
+    return {name: -f * (1.0 + 1j * mu) * n
+            for name, f, n, mu in zip(tdbs, forces, normals, frictions, strict=True)}
