@@ -165,6 +165,19 @@ def test_a_failed_run_exits_3_with_null_statistics(machine_file):
         assert plane["orbit_radius_last_10_revs_mm"] == {"min": None, "max": None}
 
 
+def test_a_tdb_whirl_moves_its_base_in_the_results_file(machine_file, folder):
+    out = folder / "whirl"
+    code, _, err = _main(["simulate", str(machine_file), "--t-end", "0.03", "--tdb-whirl",
+                          "2e-5", "--tdb-station", "de-tdb", "--tdb-phase", "0",
+                          "--ramp-start", "0.0", "--ramp-time", "0.01", "--out", str(out),
+                          "--quiet"])
+    assert code == 0, err
+    ds = load_machine_dataset(out / "results.nc")
+    base = ds["base_x"] + 1j * ds["base_y"]
+    assert float(np.abs(base.sel(tdb="nde-tdb")).max()) == 0.0
+    assert float(np.abs(base.sel(tdb="de-tdb")).max()) == pytest.approx(2e-5, rel=1e-9)
+
+
 def test_options_reach_the_machine_and_its_run(machine_file):
     args = cli.build_parser().parse_args(
         ["simulate", str(machine_file), "--t-end", "0.3", "--rtol", "1e-7", "--frame", "fixed",
@@ -187,6 +200,7 @@ def test_options_reach_the_machine_and_its_run(machine_file):
     (["--csv", "x.csv"], "--csv = 'x.csv': must be left out with a machine file"),
     (["--out", "x.nc"], "a folder with a machine file"),
     (["--amb-force", "10", "--amb-station", "bogus"], "amb_force.station = 'bogus'"),
+    (["--tdb-whirl", "1e-5", "--tdb-station", "nde"], "tdb_whirl.station = 'nde'"),
 ])
 def test_options_a_machine_cannot_take_are_refused(machine_file, option, message):
     code, out, err = _main(["simulate", str(machine_file), "--quiet", *option])
@@ -196,10 +210,10 @@ def test_options_a_machine_cannot_take_are_refused(machine_file, option, message
 
 def test_a_disk_option_with_a_machine_file_exits_2_without_traceback(machine_file):
     proc = subprocess.run([sys.executable, "-m", "ambcontact.cli", "simulate",
-                           str(machine_file), "--tdb-whirl", "1e-5"],
+                           str(machine_file), "--unbalance", "100"],
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2 and proc.stdout == ""
-    assert proc.stderr.startswith("ambcontact: error: --tdb-whirl = 1e-05: must be left out "
+    assert proc.stderr.startswith("ambcontact: error: --unbalance = 100.0: must be left out "
                                   "with a machine file")
     assert "Traceback" not in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
 

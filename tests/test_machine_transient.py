@@ -31,7 +31,7 @@ from ambcontact.machine import (
     Unbalance,
 )
 from ambcontact.machine.packing import pack_machine
-from ambcontact.machine.run import MachineInitial, MachineRun, StationForce
+from ambcontact.machine.run import MachineInitial, MachineRun, StationForce, StationWhirl
 from ambcontact.machine.transient import simulate_machine
 
 KICK = MachineInitial(rotor_velocity=(0.3, 0.0))
@@ -64,15 +64,17 @@ def disk_as_machine(case):
     unb = Unbalance(magnitude=r.unbalance_force / r.speed**2, phase_deg=r.unbalance_phase_deg)
     machine = Machine(rotor=RigidDiskRotor(mass=r.mass), ambs=(amb,), tdbs=(tdb,),
                       unbalances=(unb,), speed=r.speed, max_speed=r.speed)
-    f = case.amb_force
+    f, w = case.amb_force, case.tdb_whirl
     force = StationForce(station="amb", amplitude=f.amplitude, phase_deg=f.phase_deg,
                          ramp_start=f.ramp_start, ramp_time=f.ramp_time)
-    run = MachineRun(solver=case.solver, amb_force=force, initial=MachineInitial(
+    whirl = StationWhirl(station="tdb", radius=w.radius, phase_deg=w.phase_deg,
+                         ramp_start=w.ramp_start, ramp_time=w.ramp_time)
+    run = MachineRun(solver=case.solver, amb_force=force, tdb_whirl=whirl, initial=MachineInitial(
         rotor_position=case.initial.rotor_position, rotor_velocity=case.initial.rotor_velocity))
     return machine, run
 
 
-@pytest.mark.parametrize("name", ["fig1", "fig3", "fig4", "fig5"])
+@pytest.mark.parametrize("name", ["fig1", "fig3", "fig4", "fig5", "fig8"])
 def test_a_disk_machine_moves_as_the_disk_engine(name):
     """The paper's cases as one-disk machines, to 1e-9 c_r with the same events.
 
@@ -90,6 +92,7 @@ def test_a_disk_machine_moves_as_the_disk_engine(name):
     trace = r.tdbs[0]
     assert np.max(np.abs(trace.position - disk.rotor_position)) < bound
     assert np.max(np.abs(trace.ring_position - disk.tdb_position)) < bound
+    assert np.max(np.abs(trace.base_position - disk.base_position)) < 1e-12 * c_r
     assert len(trace.episodes) == len(disk.episodes)
     for mine, theirs in zip(trace.episodes, disk.episodes, strict=True):
         assert mine.start == pytest.approx(theirs.start, abs=1e-9)
@@ -141,17 +144,27 @@ def test_a_couple_unbalance_drives_the_conical_mode_alone():
 
 @pytest.mark.parametrize("model", ["linear", "nonlinear"])
 @pytest.mark.parametrize("in_contact", [False, True])
-def test_the_kernel_matches_the_plain_numpy_reference(in_contact, model):
-    """Every state's derivative, with the shipped gyroscopic non-collocated machine."""
+@pytest.mark.parametrize("rigid", [False, True], ids=["mounted-rings", "rigid-rings"])
+def test_the_kernel_matches_the_plain_numpy_reference(in_contact, model, rigid):
+    """Every state's derivative, with the shipped gyroscopic non-collocated machine.
+
+    Both inputs act: a synchronous force at the de AMB and a whirl of the
+    de-tdb's base, stepped in at t = 0.
+    """
     machine = presets.machine("rigid-body")
     machine = machine.replace(ambs=tuple(a.replace(model=model) for a in machine.ambs))
-    run = MachineRun()
+    if rigid:
+        machine = machine.replace(tdbs=tuple(t.replace(ring_mass=0.0) for t in machine.tdbs))
+    run = MachineRun(amb_force=StationForce(station="de", amplitude=50.0, phase_deg=30.0,
+                                            ramp_start=0.0, ramp_time=0.0),
+                     tdb_whirl=StationWhirl(station="de-tdb", radius=2e-5, phase_deg=-60.0,
+                                            ramp_start=0.0, ramp_time=0.0))
     packed = pack_machine(machine, run)
     ref = reference_machine_rhs(machine, run)
     rng = np.random.default_rng(3)
     scale = packed.atol / run.solver.rtol
     for _ in range(20):
-        y = rng.normal(size=scale.size) * scale * 0.3
+        y = rng.normal(size=scale.size) * scale * 0.1
         if in_contact:
             y[0], y[2:4] = 0.4e-3, 0.0          # both TDB planes touched by a translation
         t = rng.uniform(0.0, 0.1)
@@ -208,10 +221,13 @@ def test_progress_is_reported_and_a_run_in_segments_agrees_with_one_call():
     assert np.max(np.abs(whole.states - parts.states) / size) < 1e-6
 
 
-def test_a_synchronous_amb_force_needs_a_named_amb():
+def test_a_synchronous_input_needs_a_named_station():
     machine = presets.machine("rigid-body")
     bad = MachineRun(amb_force=StationForce(station="nowhere", amplitude=100.0))
     with pytest.raises(ParameterError, match=r"amb_force\.station"):
+        simulate_machine(machine, bad)
+    bad = MachineRun(tdb_whirl=StationWhirl(station="nde", radius=1e-4))   # an AMB, not a TDB
+    with pytest.raises(ParameterError, match=r"tdb_whirl\.station"):
         simulate_machine(machine, bad)
 
 

@@ -66,6 +66,8 @@ def _add_simulate(sub) -> None:
                         "key mark)")
     p.add_argument("--amb-station", metavar="NAME",
                    help="AMB station of the synchronous force (machine files only)")
+    p.add_argument("--tdb-station", metavar="NAME",
+                   help="TDB station whose base whirls (machine files only)")
     p.add_argument("--ramp-start", type=float, metavar="S", help="start of the input ramps")
     p.add_argument("--ramp-time", type=float, metavar="S", help="duration of the input ramps")
     p.add_argument("--tdb-whirl", type=float, metavar="M", help="TDB base whirl radius (m)")
@@ -426,6 +428,9 @@ def _run_simulate(args: argparse.Namespace) -> int:
     if args.amb_station is not None:
         raise ParameterError("--amb-station", args.amb_station,
                              "given with a machine file only (the disk has one AMB)")
+    if args.tdb_station is not None:
+        raise ParameterError("--tdb-station", args.tdb_station,
+                             "given with a machine file only (the disk has one TDB)")
     _check_simulate_outputs(args)
     scenario = scenario_from_args(args)
     bar = progress_bar(args.quiet)

@@ -37,8 +37,6 @@ DISK_ONLY: tuple[tuple[str, str, str], ...] = (
      "each [[tdb]] of the file has its own contact_stiffness"),
     ("--rigid-tdb", "rigid_tdb", "a TDB ring is rigid with ring_mass = 0 in its [[tdb]]"),
     ("--unbalance", "unbalance", "the unbalances are the file's [[unbalance]] stations"),
-    ("--tdb-whirl", "tdb_whirl", "a machine's TDB bases do not whirl"),
-    ("--tdb-phase", "tdb_phase", "a machine's TDB bases do not whirl"),
     ("--csv", "csv", "--out DIR writes the results as NetCDF, the summary and the figure"),
 )
 
@@ -87,7 +85,10 @@ def run_of_args(run: MachineRun, args: argparse.Namespace) -> MachineRun:
     force = run.amb_force.replace(**given(
         station=args.amb_station, amplitude=args.amb_force, phase_deg=args.amb_phase,
         ramp_start=args.ramp_start, ramp_time=args.ramp_time))
-    return run.replace(solver=solver, initial=initial, amb_force=force)
+    whirl = run.tdb_whirl.replace(**given(
+        station=args.tdb_station, radius=args.tdb_whirl, phase_deg=args.tdb_phase,
+        ramp_start=args.ramp_start, ramp_time=args.ramp_time))
+    return run.replace(solver=solver, initial=initial, amb_force=force, tdb_whirl=whirl)
 
 
 def check_run(machine: Machine, run: MachineRun) -> None:
@@ -104,12 +105,13 @@ def check_run(machine: Machine, run: MachineRun) -> None:
             "solver.t_end", solver.t_end,
             f"short enough for at most {MAX_OUTPUT_SAMPLES:.0e} output samples (this run "
             f"would write {samples:.2e}; lower solver.samples_per_revolution or t_end)")
-    force = run.amb_force
-    if force.amplitude > 0.0 and force.ramp_start + force.ramp_time > solver.t_end:
-        raise ParameterError(
-            "amb_force.ramp_time", force.ramp_time,
-            "short enough for the ramp to end within the run (amb_force.ramp_start + "
-            f"amb_force.ramp_time <= solver.t_end = {solver.t_end} s)")
+    for name, inp, size in (("amb_force", run.amb_force, run.amb_force.amplitude),
+                            ("tdb_whirl", run.tdb_whirl, run.tdb_whirl.radius)):
+        if size > 0.0 and inp.ramp_start + inp.ramp_time > solver.t_end:
+            raise ParameterError(
+                f"{name}.ramp_time", inp.ramp_time,
+                f"short enough for the ramp to end within the run ({name}.ramp_start + "
+                f"{name}.ramp_time <= solver.t_end = {solver.t_end} s)")
     run.check_against(machine)
 
 

@@ -56,8 +56,8 @@ def _magnets(amb, s: np.ndarray, current: np.ndarray) -> np.ndarray:
 
 def reference_machine_rhs(machine: Machine, run: MachineRun
                           ) -> Callable[[float, np.ndarray], np.ndarray]:
-    """``f(t, y) -> dy/dt`` of ``machine`` in the fixed frame (no ramps: the force at its amplitude
-    from ``ramp_start + ramp_time`` on)."""
+    """``f(t, y) -> dy/dt`` of ``machine`` in the fixed frame (no ramps: the AMB force and the
+    TDB whirl at their full size from ``ramp_start + ramp_time`` on)."""
     rotor = machine.rotor
     layout = state_layout(machine)
     n = layout.n_coordinates
@@ -65,6 +65,14 @@ def reference_machine_rhs(machine: Machine, run: MachineRun
     g = rotor.gyroscopic_matrix()
     omega = machine.speed
     force = run.amb_force
+    whirl = run.tdb_whirl
+
+    def base(name: str, t: float) -> np.ndarray:
+        """The TDB base's position and velocity: the whirl at full radius after its ramp."""
+        if whirl.radius == 0.0 or name != whirl.station or t < whirl.ramp_start + whirl.ramp_time:
+            return np.zeros(4)
+        b = whirl.radius * np.exp(1j * (omega * t + math.radians(whirl.phase_deg)))
+        return np.array([b.real, b.imag, (1j * omega * b).real, (1j * omega * b).imag])
 
     def rhs(t: float, y: np.ndarray) -> np.ndarray:
         q, dq = y[:n], y[n:2 * n]
@@ -102,7 +110,8 @@ def reference_machine_rhs(machine: Machine, run: MachineRun
         for tdb in machine.tdbs:
             b = rotor.displacement_map(tdb.position)
             z, v = b @ q, b @ dq
-            ring = np.zeros(4)
+            housing = base(tdb.name, t)
+            ring = housing
             k = layout.offset(f"{tdb.name}:ring")
             if k >= 0:
                 ring = y[k:k + 4]
@@ -121,8 +130,9 @@ def reference_machine_rhs(machine: Machine, run: MachineRun
                 gen += b.T @ f_c
             if k >= 0:
                 dydt[k:k + 2] = ring[2:]
-                dydt[k + 2:k + 4] = (-tdb.mount_stiffness * ring[:2]
-                                     - tdb.mount_damping * ring[2:] - f_c) / tdb.ring_mass
+                dydt[k + 2:k + 4] = (-tdb.mount_stiffness * (ring[:2] - housing[:2])
+                                     - tdb.mount_damping * (ring[2:] - housing[2:])
+                                     - f_c) / tdb.ring_mass
         dydt[:n] = dq
         dydt[n:2 * n] = m_inv @ gen
         return dydt

@@ -3,7 +3,7 @@
 Tables: ``[machine]`` (name, running speed, speed range), ``[rotor]`` with
 ``kind = "rigid-body"`` or ``"disk"``, and arrays of tables ``[[amb]]``,
 ``[[tdb]]`` and ``[[unbalance]]``, one per station. Optional tables
-``[solver]``, ``[initial]`` and ``[amb_force]`` hold the run that
+``[solver]``, ``[initial]``, ``[amb_force]`` and ``[tdb_whirl]`` hold the run that
 ``ambcontact simulate MACHINE.toml`` makes (:class:`~ambcontact.machine.MachineRun`;
 :func:`run_from_dict`); the machine does not use them, but their keys are
 checked. SI units, angles in degrees (phases from the key mark), axial
@@ -39,6 +39,7 @@ from ..machine import (
     RigidBodyRotor,
     RigidDiskRotor,
     StationForce,
+    StationWhirl,
     TDBStation,
     Unbalance,
 )
@@ -56,7 +57,7 @@ ROTOR_KINDS: dict[str, type] = {"rigid-body": RigidBodyRotor, "disk": RigidDiskR
 STATIONS: dict[str, type] = {"amb": AMBStation, "tdb": TDBStation, "unbalance": Unbalance}
 #: Optional tables of the run (fields of :class:`~ambcontact.machine.MachineRun`), in file order.
 RUN_TABLES: dict[str, type] = {"solver": Solver, "initial": MachineInitial,
-                               "amb_force": StationForce}
+                               "amb_force": StationForce, "tdb_whirl": StationWhirl}
 _MACHINE_KEYS = ("name", "speed", "max_speed")
 
 HEADER = """\
@@ -136,7 +137,8 @@ def machine_from_dict(d: Mapping[str, Any]) -> Machine:
 
 
 def run_from_dict(d: Mapping[str, Any]) -> MachineRun:
-    """The run the optional ``[solver]``, ``[initial]``, ``[amb_force]`` tables describe.
+    """The run the optional ``[solver]``, ``[initial]``, ``[amb_force]``, ``[tdb_whirl]`` tables
+    describe.
 
     Missing tables and keys take their defaults; the other tables (the
     machine's) are left to :func:`machine_from_dict`.
@@ -159,12 +161,15 @@ did you mean 't_end'? ...
 
 
 def default_run(m: Machine) -> MachineRun:
-    """The run a machine file is written with: the defaults, the AMB force at the first AMB.
+    """The run a machine file is written with: the defaults, the AMB force at the first AMB and
+    the TDB whirl at the first TDB.
 
-    The force is off (amplitude 0); naming a station makes it one key to switch on.
+    Both are off (amplitude and radius 0); naming a station makes each one key to switch on.
     """
     station = m.ambs[0].name if m.ambs else ""
-    return MachineRun(amb_force=StationForce(station=station))
+    tdb = m.tdbs[0].name if m.tdbs else ""
+    return MachineRun(amb_force=StationForce(station=station),
+                      tdb_whirl=StationWhirl(station=tdb))
 
 
 def _run_lines(run: MachineRun) -> list[str]:

@@ -253,13 +253,20 @@ def _plane_variables(result: MachineResult) -> dict[str, tuple]:
     dims = ("time", "tdb")
     pos = _stack(result, lambda t: t.position)
     ring = _stack(result, lambda t: t.ring_position)
+    base = _stack(result, lambda t: t.base_position)
     force = _stack(result, lambda t: t.contact_force)
     w = _stack(result, lambda t: result.rotating(t.position))
     return {
         "rotor_x": _var(dims, pos.real, "m", "rotor centre x at the TDB plane, fixed frame"),
         "rotor_y": _var(dims, pos.imag, "m", "rotor centre y at the TDB plane, fixed frame"),
-        "ring_x": _var(dims, ring.real, "m", "TDB ring centre x, fixed frame (0: rigid ring)"),
-        "ring_y": _var(dims, ring.imag, "m", "TDB ring centre y, fixed frame (0: rigid ring)"),
+        "ring_x": _var(dims, ring.real, "m", "TDB ring centre x, fixed frame (a rigid ring: "
+                                             "its base)"),
+        "ring_y": _var(dims, ring.imag, "m", "TDB ring centre y, fixed frame (a rigid ring: "
+                                             "its base)"),
+        "base_x": _var(dims, base.real, "m", "TDB base (housing) x, fixed frame (0 unless "
+                                             "it whirls)"),
+        "base_y": _var(dims, base.imag, "m", "TDB base (housing) y, fixed frame (0 unless "
+                                             "it whirls)"),
         "rotating_u": _var(dims, w.real, "m", f"rotor centre u at the TDB plane, {_ROTATING}"),
         "rotating_v": _var(dims, w.imag, "m", f"rotor centre v at the TDB plane, {_ROTATING}"),
         "penetration": _var(dims, _stack(result, lambda t: t.penetration), "m",
@@ -362,7 +369,7 @@ def to_dataset(result: MachineResult) -> xr.Dataset:
     -------
     xarray.Dataset
         Per plane (``time``, ``tdb``): ``rotor_x``, ``rotor_y``, ``ring_x``,
-        ``ring_y``, ``rotating_u``, ``rotating_v``, ``penetration``,
+        ``ring_y``, ``base_x``, ``base_y``, ``rotating_u``, ``rotating_v``, ``penetration``,
         ``normal_force``, ``friction_force``, ``slip``, ``contact_force_x``,
         ``contact_force_y``; per AMB (``time``, ``amb``): ``amb_force_x``,
         ``amb_force_y`` and ``amb_current`` (``time``, ``amb``, ``axis``);

@@ -21,7 +21,7 @@ from .linear import LinearSystem, linear_system
 from .machine import Machine
 from .modes import Modes, campbell, check_levitation, modes
 from .rotors import RigidBodyRotor, RigidDiskRotor
-from .run import MachineInitial, MachineRun, StationForce
+from .run import MachineInitial, MachineRun, StationForce, StationWhirl
 from .stations import AMBStation, TDBStation, Unbalance
 from .transient import MachineResult, TDBTrace, simulate_machine
 
@@ -36,6 +36,7 @@ __all__ = [
     "RigidBodyRotor",
     "RigidDiskRotor",
     "StationForce",
+    "StationWhirl",
     "TDBStation",
     "TDBTrace",
     "Unbalance",

@@ -143,6 +143,14 @@ def _pack_params(machine: Machine, run: MachineRun, layout: StateLayout,
         p[ML.P_AMBF_AMP], p[ML.P_AMBF_COS], p[ML.P_AMBF_SIN] = (force.amplitude,
                                                                 math.cos(phase), math.sin(phase))
         p[ML.P_AMBF_START], p[ML.P_AMBF_TIME] = force.ramp_start, force.ramp_time
+    whirl = run.tdb_whirl
+    if whirl.radius > 0.0:
+        ip[ML.IP_WHIRL_TDB] = [t.name for t in machine.tdbs].index(whirl.station)
+        phase = math.radians(whirl.phase_deg)
+        p[ML.P_WHIRL_RADIUS], p[ML.P_WHIRL_COS], p[ML.P_WHIRL_SIN] = (whirl.radius,
+                                                                      math.cos(phase),
+                                                                      math.sin(phase))
+        p[ML.P_WHIRL_START], p[ML.P_WHIRL_TIME] = whirl.ramp_start, whirl.ramp_time
     return p, ip
 
 
@@ -182,8 +190,18 @@ def _scales(machine: Machine, layout: StateLayout, station_maps: np.ndarray,
 
 
 def _initial_state(machine: Machine, run: MachineRun, layout: StateLayout) -> np.ndarray:
-    """The rotor as given, controller integrals zero, filters settled, rings centred."""
+    """The rotor as given, controller integrals zero, filters settled, rings on their bases.
+
+    A whirl stepped in at ``t = 0`` starts its ring on the moving base, as the disk's does.
+    """
     y0 = np.zeros(layout.size)
+    whirl = run.tdb_whirl
+    if whirl.radius > 0.0 and whirl.ramp_time == 0.0 and whirl.ramp_start <= 0.0:
+        k = layout.offset(f"{whirl.station}:ring")
+        if k >= 0:
+            base = whirl.radius * np.exp(1j * np.radians(whirl.phase_deg))
+            velocity = 1j * machine.speed * base
+            y0[k:k + 4] = base.real, base.imag, velocity.real, velocity.imag
     q, dq = run.initial.coordinates(machine.rotor)
     n = layout.n_coordinates
     y0[:n], y0[n:2 * n] = q, dq
@@ -195,8 +213,12 @@ def _initial_state(machine: Machine, run: MachineRun, layout: StateLayout) -> np
 
 
 def _breakpoints(run: MachineRun) -> np.ndarray:
-    force = run.amb_force
-    times = [force.ramp_start, force.ramp_start + force.ramp_time] if force.amplitude else []
+    """Times where an input jumps or kinks: the integrator stops on each."""
+    times = []
+    for inp, size in ((run.amb_force, run.amb_force.amplitude),
+                      (run.tdb_whirl, run.tdb_whirl.radius)):
+        if size > 0.0:
+            times += [inp.ramp_start, inp.ramp_start + inp.ramp_time]
     return np.array(sorted({t for t in times if 0.0 < t < run.solver.t_end}), dtype=float)
 
 

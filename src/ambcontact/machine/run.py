@@ -69,17 +69,36 @@ class StationForce(Validated):
 
 
 @dataclass(frozen=True)
+class StationWhirl(Validated):
+    """A synchronous whirl ``a(t) e^{i(Omega t + phase)}`` of one TDB's base (its housing).
+
+    ``a`` ramps from 0 at ``ramp_start`` to ``radius`` over ``ramp_time`` (0:
+    a step); a rigid ring moves with its base, a ring on a mount is pulled
+    along by it. ``radius = 0`` switches it off.
+    """
+
+    section = "tdb_whirl"
+    station: str = param("", lambda path, v: station_name(path, v) if v != "" else None,
+                         "name of the TDB station")
+    radius: float = param(0.0, nonnegative("m"), "whirl radius reached after the ramp", "m")
+    phase_deg: float = param(90.0, finite("deg"), "phase from the key mark", "deg")
+    ramp_start: float = param(0.1, nonnegative("s"), "ramp start time", "s")
+    ramp_time: float = param(0.1, nonnegative("s"), "ramp duration (0: step)", "s")
+
+
+@dataclass(frozen=True)
 class MachineRun(Validated):
-    """Solver settings, the initial state and the synchronous AMB force of a machine's run."""
+    """Solver settings, the initial state and the synchronous inputs of a machine's run."""
 
     section = "run"
     solver: Solver = field(default_factory=Solver)
     initial: MachineInitial = field(default_factory=MachineInitial)
     amb_force: StationForce = field(default_factory=StationForce)
+    tdb_whirl: StationWhirl = field(default_factory=StationWhirl)
 
     def _check_consistency(self) -> None:
         for name, kind in (("solver", Solver), ("initial", MachineInitial),
-                           ("amb_force", StationForce)):
+                           ("amb_force", StationForce), ("tdb_whirl", StationWhirl)):
             if not isinstance(getattr(self, name), kind):
                 raise ParameterError(f"run.{name}", getattr(self, name), f"a {kind.__name__}")
 
@@ -91,4 +110,10 @@ class MachineRun(Validated):
             raise ParameterError("amb_force.station", force.station,
                                  "the name of one of the machine's AMBs: " + ", ".join(names)
                                  if names else "an AMB station (the machine has none)")
+        tdbs = [t.name for t in machine.tdbs]
+        whirl = self.tdb_whirl
+        if whirl.radius > 0.0 and whirl.station not in tdbs:
+            raise ParameterError("tdb_whirl.station", whirl.station,
+                                 "the name of one of the machine's TDBs: " + ", ".join(tdbs)
+                                 if tdbs else "a TDB station (the machine has none)")
         self.initial.coordinates(machine.rotor)

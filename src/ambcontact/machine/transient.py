@@ -50,7 +50,9 @@ class TDBTrace:
     position : ndarray of complex
         Rotor centre at the TDB's plane, ``x + i y`` (m).
     ring_position : ndarray of complex
-        Centre of the TDB ring (0 for a rigid ring) (m).
+        Centre of the TDB ring (a rigid ring: its base) (m).
+    base_position : ndarray of complex
+        The TDB's base (housing): 0, or a TDB whirl (m).
     penetration, normal_force, friction_force, slip : ndarray
         ``|z - z_B| - c_r`` (m), normal and friction force (N), slip speed (m/s).
     contact_force : ndarray of complex
@@ -62,6 +64,7 @@ class TDBTrace:
     name: str
     position: np.ndarray
     ring_position: np.ndarray
+    base_position: np.ndarray
     penetration: np.ndarray
     normal_force: np.ndarray
     friction_force: np.ndarray
@@ -185,6 +188,7 @@ def _traces(machine: Machine, state: RunState, diag: np.ndarray
         traces.append(TDBTrace(
             name=tdb.name, position=d[:, ML.DT_X] + 1j * d[:, ML.DT_Y],
             ring_position=d[:, ML.DT_RING_X] + 1j * d[:, ML.DT_RING_Y],
+            base_position=d[:, ML.DT_BASE_X] + 1j * d[:, ML.DT_BASE_Y],
             penetration=d[:, ML.DT_PENETRATION].copy(), normal_force=d[:, ML.DT_NORMAL].copy(),
             friction_force=d[:, ML.DT_FRICTION].copy(), slip=d[:, ML.DT_SLIP].copy(),
             contact_force=d[:, ML.DT_FX] + 1j * d[:, ML.DT_FY],

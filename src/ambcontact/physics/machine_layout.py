@@ -36,7 +36,12 @@ P_AMBF_COS = 3
 P_AMBF_SIN = 4
 P_AMBF_START = 5
 P_AMBF_TIME = 6
-N_HEADER = 8
+P_WHIRL_RADIUS = 7  # synchronous whirl of one TDB's base (housing)
+P_WHIRL_COS = 8
+P_WHIRL_SIN = 9
+P_WHIRL_START = 10
+P_WHIRL_TIME = 11
+N_HEADER = 12
 
 # --- p, one AMB record ---
 A_KS = 0  # force-displacement factor (N/m)
@@ -81,7 +86,8 @@ IP_AMB_START = 6  # where the AMB records of ip begin
 IP_TDB_START = 7
 IP_UNB_START = 8
 IP_DIAG = 9  # where the diagnostics begin in scratch
-N_IHEADER = 10
+IP_WHIRL_TDB = 10  # index of the TDB whose base whirls, -1: none
+N_IHEADER = 11
 
 # --- ip, one AMB record ---
 IA_P = 0  # start of its record in p
@@ -126,4 +132,6 @@ DT_X = 6  # rotor at the TDB plane
 DT_Y = 7
 DT_RING_X = 8
 DT_RING_Y = 9
-N_DT = 10
+DT_BASE_X = 10  # the TDB's base (housing), moved by a TDB whirl
+DT_BASE_Y = 11
+N_DT = 12

@@ -23,7 +23,7 @@ from numba import njit
 
 from . import layout as L
 from . import machine_layout as ML
-from .actuation import ramp, synchronous
+from .actuation import ramp, synchronous, whirl_position_velocity
 from .amb import axis_force, coil_currents
 from .contact import normal_force, penetration
 from .friction import friction_force, slip_velocity
@@ -112,8 +112,21 @@ def _ambs(y, p, ip, mat, forces, diag, dydt, n):
 
 
 @njit(**_INLINE)
-def _tdbs(y, p, ip, mat, forces, diag, dydt, gap, n):
-    """Every TDB's contact force on the rotor and ring, and the contacts into ``gap``."""
+def _base(t, c, s, p, ip, k):
+    """Position and velocity of TDB ``k``'s base: its ramped synchronous whirl, or at rest."""
+    if k != ip[ML.IP_WHIRL_TDB]:
+        return 0.0, 0.0, 0.0, 0.0
+    return whirl_position_velocity(t, p[ML.P_SEGMENT_START], p[ML.P_WHIRL_RADIUS],
+                                   p[ML.P_SPEED], c, s, p[ML.P_WHIRL_COS], p[ML.P_WHIRL_SIN],
+                                   p[ML.P_WHIRL_START], p[ML.P_WHIRL_TIME])
+
+
+@njit(**_INLINE)
+def _tdbs(t, c, s, y, p, ip, mat, forces, diag, dydt, gap, n):
+    """Every TDB's contact force on the rotor and ring, and the contacts into ``gap``.
+
+    A rigid ring moves with its base; a ring on a mount is pulled towards it.
+    """
     start = ip[ML.IP_TDB_START]
     n_tdb = ip[ML.IP_N_TDB]
     d0 = ip[ML.IP_DIAG] + ip[ML.IP_N_AMB] * ML.N_DA
@@ -123,7 +136,8 @@ def _tdbs(y, p, ip, mat, forces, diag, dydt, gap, n):
         po, row, k_ring = ip[rec + ML.IT_P], ip[rec + ML.IT_ROW], ip[rec + ML.IT_RING]
         x, yy = _station(mat, row, y, 0, n)
         vx, vy = _station(mat, row, y, n, n)
-        xb = yb = vxb = vyb = 0.0
+        bx, by, bvx, bvy = _base(t, c, s, p, ip, k)
+        xb, yb, vxb, vyb = bx, by, bvx, bvy
         if k_ring >= 0:
             xb, yb, vxb, vyb = y[k_ring], y[k_ring + 1], y[k_ring + 2], y[k_ring + 3]
         delta, nx, ny = penetration(x, yy, xb, yb, p[po + ML.T_CLEARANCE])
@@ -143,8 +157,8 @@ def _tdbs(y, p, ip, mat, forces, diag, dydt, gap, n):
             inv_mb = p[po + ML.T_INV_RING_MASS]
             dydt[k_ring] = vxb
             dydt[k_ring + 1] = vyb
-            dydt[k_ring + 2] = (-kb * xb - cb * vxb - cfx) * inv_mb
-            dydt[k_ring + 3] = (-kb * yb - cb * vyb - cfy) * inv_mb
+            dydt[k_ring + 2] = (-kb * (xb - bx) - cb * (vxb - bvx) - cfx) * inv_mb
+            dydt[k_ring + 3] = (-kb * (yb - by) - cb * (vyb - bvy) - cfy) * inv_mb
         gap[k] = delta
         gap[n_tdb + k] = fn
         d = d0 + k * ML.N_DT
@@ -158,6 +172,8 @@ def _tdbs(y, p, ip, mat, forces, diag, dydt, gap, n):
         diag[d + ML.DT_Y] = yy
         diag[d + ML.DT_RING_X] = xb
         diag[d + ML.DT_RING_Y] = yb
+        diag[d + ML.DT_BASE_X] = bx
+        diag[d + ML.DT_BASE_Y] = by
 
 
 @njit(**_INLINE)
@@ -194,7 +210,7 @@ def evaluate_machine(t, c, s, y, p, ip, mat, scratch, dydt, gap):
         scratch[j] = 0.0
     _inputs(t, c, s, p, ip, mat, scratch, n)
     _ambs(y, p, ip, mat, scratch, scratch, dydt, n)
-    _tdbs(y, p, ip, mat, scratch, scratch, dydt, gap, n)
+    _tdbs(t, c, s, y, p, ip, mat, scratch, scratch, dydt, gap, n)
     speed = p[ML.P_SPEED]
     for i in range(n):
         acc = scratch[i]
