@@ -18,6 +18,7 @@ sampled so far. :func:`collect` turns the finished state into a
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -167,24 +168,37 @@ class RunBuilder:
 
 def run_segments(packed: Packed, scenario: Scenario, t_out: np.ndarray, progress,
                  start: RunState | None = None) -> RunState:
-    """Integrate in segments (one per progress tick) and join them.
+    """Integrate the disk in segments (one per progress tick) and join them.
 
     ``start`` is the run so far (stopped at a breakpoint); without it the
     run starts at ``t = 0``. ``progress``, if given, is called with the
     fraction done after each segment.
     """
     start = fresh_start(packed, scenario) if start is None else start
-    run = RunBuilder(start, t_out.size)
     p = packed.p.copy()
-    t_end = scenario.solver.t_end
+    return in_segments(start, t_out, scenario.solver.t_end, progress,
+                       lambda now, t, out: advance(packed, p, now, t, scenario, out))
+
+
+def in_segments(start: RunState, t_out: np.ndarray, t_end: float, progress,
+                step: Callable[[RunState, float, np.ndarray], integrator.Segment]) -> RunState:
+    """Integrate any model from ``start`` to ``t_end`` in segments and join them.
+
+    One segment without ``progress``; otherwise one per 20 output samples
+    (at most 200), ``progress`` called with the fraction done after each.
+    ``step(now, t_stop, t_out_part)`` integrates from ``now`` to ``t_stop``
+    and samples at ``t_out_part``. A failed segment ends the run.
+    """
+    run = RunBuilder(start, t_out.size)
     t0 = start.t_final
-    n_seg = 1 if progress is None else max(1, min(200, int(t_end / (20 * (t_out[1] - t_out[0])))))
+    n_seg = 1
+    if progress is not None and t_out.size > 1:
+        n_seg = max(1, min(200, int(t_end / (20 * (t_out[1] - t_out[0])))))
     edges = np.linspace(t0, t_end, n_seg + 1)
     for k in range(n_seg if start.status == integrator.ST_SUCCESS else 0):
         lo = np.searchsorted(t_out, edges[k], side="left" if k == 0 and t0 == 0.0 else "right")
         hi = np.searchsorted(t_out, edges[k + 1], side="right")
-        now = run.state
-        seg = advance(packed, p, now, edges[k + 1], scenario, t_out[lo:hi])
+        seg = step(run.state, edges[k + 1], t_out[lo:hi])
         run.add(seg)
         if progress is not None:
             progress(seg.t / t_end)

@@ -36,7 +36,6 @@ from __future__ import annotations
 import json
 import math
 import os
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -49,7 +48,7 @@ from ..machine import Machine, MachineResult, MachineRun, TDBTrace
 from .atomic import write_text
 from .json_safe import to_json
 from .machine_file import RUN_TABLES, machine_from_dict, machine_to_dict, run_from_dict
-from .results import ResultsFileError, save_dataset
+from .results import open_results, save_dataset
 from .tables import to_table
 
 __all__ = [
@@ -411,22 +410,7 @@ def load_machine_dataset(path: str | os.PathLike) -> xr.Dataset:
     ~ambcontact.files.results.ResultsFileError
         The file is missing, not NetCDF, or not a machine's results file.
     """
-    name = os.fspath(path)
-    if not Path(path).is_file():
-        raise ResultsFileError(f"no results file at {name!r}")
-    try:
-        with xr.open_dataset(Path(path), engine="netcdf4") as handle:
-            ds = handle.load()
-    except (OSError, ValueError, RuntimeError) as exc:
-        raise ResultsFileError(f"{name!r} is not a readable NetCDF file: {exc}") from exc
-    if ds.attrs.get("ambcontact_format") != FORMAT_NAME:
-        raise ResultsFileError(f"{name!r} is not a machine's results file (no "
-                               f"ambcontact_format = {FORMAT_NAME!r} global attribute)")
-    version = ds.attrs.get("ambcontact_format_version")
-    if version != FORMAT_VERSION:
-        raise ResultsFileError(f"{name!r} has machine results layout version {version!r}; "
-                               f"this ambcontact reads version {FORMAT_VERSION}")
-    return ds
+    return open_results(path, FORMAT_NAME, FORMAT_VERSION, "a machine's results file")
 
 
 def machine_of_dataset(ds: xr.Dataset) -> tuple[Machine, MachineRun]:

@@ -260,6 +260,31 @@ def _complex(ds: xr.Dataset, x: str, y: str) -> np.ndarray:
     return out
 
 
+def open_results(path: str | os.PathLike, format_name: str, format_version: int,
+                 kind: str) -> xr.Dataset:
+    """A results file read into memory, checked to be ``kind`` in the expected layout version.
+
+    Raises :class:`ResultsFileError` naming the file when it is missing, is
+    not NetCDF, or is not of ``format_name`` at ``format_version``.
+    """
+    name = os.fspath(path)
+    if not Path(path).is_file():
+        raise ResultsFileError(f"no results file at {name!r}")
+    try:
+        with xr.open_dataset(Path(path), engine="netcdf4") as handle:
+            ds = handle.load()
+    except (OSError, ValueError, RuntimeError) as exc:
+        raise ResultsFileError(f"{name!r} is not a readable NetCDF file: {exc}") from exc
+    if ds.attrs.get("ambcontact_format") != format_name:
+        raise ResultsFileError(f"{name!r} is not {kind} (no ambcontact_format = "
+                               f"{format_name!r} global attribute)")
+    version = ds.attrs.get("ambcontact_format_version")
+    if version != format_version:
+        raise ResultsFileError(f"{name!r} has layout version {version!r}; this ambcontact "
+                               f"reads version {format_version}")
+    return ds
+
+
 def load_netcdf(path: str | os.PathLike) -> Result:
     """Read a results file written by :func:`save_netcdf` back into a Result.
 
@@ -282,20 +307,7 @@ def load_netcdf(path: str | os.PathLike) -> Result:
         The stored scenario is not valid for this version of ambcontact.
     """
     name = os.fspath(path)
-    if not Path(path).is_file():
-        raise ResultsFileError(f"no results file at {name!r}")
-    try:
-        with xr.open_dataset(Path(path), engine="netcdf4") as handle:
-            ds = handle.load()
-    except (OSError, ValueError, RuntimeError) as exc:
-        raise ResultsFileError(f"{name!r} is not a readable NetCDF file: {exc}") from exc
-    if ds.attrs.get("ambcontact_format") != FORMAT_NAME:
-        raise ResultsFileError(f"{name!r} is not an ambcontact results file (no "
-                               f"ambcontact_format = {FORMAT_NAME!r} global attribute)")
-    version = ds.attrs.get("ambcontact_format_version")
-    if version != FORMAT_VERSION:
-        raise ResultsFileError(f"{name!r} has results-file layout version {version!r}; this "
-                               f"ambcontact reads version {FORMAT_VERSION}")
+    ds = open_results(path, FORMAT_NAME, FORMAT_VERSION, "an ambcontact results file")
     try:
         return _result_from_dataset(ds)
     except (KeyError, ValueError, TypeError, json.JSONDecodeError) as exc:

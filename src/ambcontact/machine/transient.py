@@ -30,7 +30,7 @@ import numpy as np
 
 from ..engine import integrator
 from ..engine.result import ContactEpisode, SolverStats, Status
-from ..engine.runs import RunBuilder, RunState, episodes, start_state
+from ..engine.runs import RunState, episodes, in_segments, start_state
 from ..errors import ParameterError
 from ..physics import machine_layout as ML
 from .layout import StateLayout
@@ -153,21 +153,9 @@ def _integrate(packed: PackedMachine, run: MachineRun, t_out: np.ndarray,
     solver = run.solver
     start = start_state(packed.y0, packed.model(), packed.frame, packed.n_contacts,
                         solver.rtol, packed.atol, packed.max_step)
-    builder = RunBuilder(start, t_out.size)
     p = packed.p.copy()
-    t_end = solver.t_end
-    n_seg = 1 if progress is None else max(1, min(200, t_out.size // 20))
-    edges = np.linspace(0.0, t_end, n_seg + 1)
-    for k in range(n_seg):
-        lo = np.searchsorted(t_out, edges[k], side="left" if k == 0 else "right")
-        hi = np.searchsorted(t_out, edges[k + 1], side="right")
-        seg = _advance(packed, p, builder.state, edges[k + 1], run, t_out[lo:hi])
-        builder.add(seg)
-        if progress is not None:
-            progress(seg.t / t_end)
-        if seg.status != integrator.ST_SUCCESS:
-            break
-    return builder.finish()
+    return in_segments(start, t_out, solver.t_end, progress,
+                       lambda now, t, out: _advance(packed, p, now, t, run, out))
 
 
 def _traces(machine: Machine, state: RunState, diag: np.ndarray
