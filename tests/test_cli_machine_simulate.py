@@ -257,3 +257,17 @@ def test_the_preset_file_carries_its_run(machine_file):
     m = presets.machine("rigid-body")
     assert load_machine_run(machine_file) == (m, default_run(m))
     assert default_run(m).amb_force.station == "nde"
+
+
+def test_plot_redraws_a_machines_planes_from_its_results_file(machine_file, folder):
+    out = folder / "replot"
+    code, _, err = _main(["simulate", str(machine_file), "--t-end", "0.02", "--out", str(out),
+                          "--quiet"])
+    assert code == 0, err
+    code, text, err = _main(["plot", str(out / "results.nc")])
+    assert code == 0, err
+    png = out / "results-planes.png"
+    assert png.is_file() and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert str(png) in text
+    code, _, err = _main(["plot", str(out / "results.nc"), "--kind", "tdb"])
+    assert code == 2 and "--kind = 'tdb'" in err and len(err.strip().splitlines()) == 1

@@ -137,23 +137,31 @@ def _run_report(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-PLOT_KINDS = ("orbits", "rotating", "contact-force", "tdb")
+PLOT_KINDS = ("orbits", "rotating", "contact-force", "tdb", "planes")
 
 
 def _add_plot(sub) -> None:
     p = sub.add_parser("plot", help="redraw a figure from a results file (no recomputation)")
     p.add_argument("results", metavar="RESULTS.nc", help="file written by simulate --out")
     p.add_argument("--kind", choices=PLOT_KINDS, default="orbits",
-                   help="orbits (fixed and rotating frame), rotating, contact-force, tdb")
+                   help="orbits (fixed and rotating frame), rotating, contact-force, tdb; a "
+                        "machine's results file: planes (every TDB plane side by side, also "
+                        "the default)")
     p.add_argument("-o", "--output", metavar="FILE.png", help="default: RESULTS-KIND.png")
 
 
 def _run_plot(args: argparse.Namespace) -> int:
     from pathlib import Path
 
+    from ..files.machine_results import is_machine_results
     from ..files.results import load_netcdf
     from ..report import figures as plotting
 
+    if is_machine_results(args.results):
+        return _plot_machine(args)
+    if args.kind == "planes":
+        raise ParameterError("--kind", "planes", "used with a machine's results file "
+                             "(simulate MACHINE.toml --out DIR writes DIR/results.nc)")
     out = args.output or str(Path(args.results).with_suffix("")) + f"-{args.kind}.png"
     plotting.check_figure_path(out, "-o")
     result = load_netcdf(args.results)
@@ -162,6 +170,23 @@ def _run_plot(args: argparse.Namespace) -> int:
             "contact-force": plotting.contact_force_figure,
             "tdb": plotting.tdb_motion}[args.kind]
     print(plotting.save(draw(result), out))
+    return EXIT_OK
+
+
+def _plot_machine(args: argparse.Namespace) -> int:
+    """``plot`` of a machine's results file: every TDB plane side by side."""
+    from pathlib import Path
+
+    from ..files.machine_results import load_machine_dataset
+    from ..report import figures as plotting
+    from ..report.machine_figures import tdb_planes
+
+    if args.kind not in ("orbits", "planes"):
+        raise ParameterError("--kind", args.kind, "planes (or the default) for a machine's "
+                             "results file: its TDB planes side by side")
+    out = args.output or str(Path(args.results).with_suffix("")) + "-planes.png"
+    plotting.check_figure_path(out, "-o")
+    print(plotting.save(tdb_planes(load_machine_dataset(args.results)), out))
     return EXIT_OK
 
 

@@ -55,6 +55,7 @@ __all__ = [
     "CONVENTIONS",
     "FORMAT_NAME",
     "FORMAT_VERSION",
+    "is_machine_results",
     "load_machine_dataset",
     "machine_of_dataset",
     "machine_summary_json",
@@ -400,6 +401,15 @@ def save_machine_netcdf(result: MachineResult, path: str | os.PathLike) -> None:
         The file could not be written; an existing file is unchanged.
     """
     save_dataset(to_dataset(result), path, "the results file")
+
+
+def is_machine_results(path: str | os.PathLike) -> bool:
+    """Whether ``path`` is a machine's results file (False for anything else, or no file)."""
+    try:
+        with xr.open_dataset(path, engine="netcdf4") as handle:
+            return handle.attrs.get("ambcontact_format") == FORMAT_NAME
+    except (OSError, ValueError, RuntimeError):
+        return False
 
 
 def load_machine_dataset(path: str | os.PathLike) -> xr.Dataset:
