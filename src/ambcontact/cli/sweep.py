@@ -5,6 +5,11 @@ Every study writes to ``--out DIR``: the dataset (``STUDY.nc``), its figure
 (``DIR/store`` unless ``--store`` says otherwise), from which an
 interrupted study continues with ``--resume``.
 
+A study file whose ``[base]`` names a machine file runs a machine study
+(:mod:`ambcontact.sweep.machines`): the same files, its outcomes per TDB
+plane, and a summary that counts the cases in persistent rub (at any
+plane and at each).
+
 A study is sized from its axis lengths before anything is built
 (:mod:`ambcontact.sweep.limits`): past a limit (cases, memory, batches,
 disk) it is refused with exit code 2 and its size. Notes (fewer workers
@@ -18,8 +23,12 @@ import argparse
 import json
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ..errors import ParameterError
+
+if TYPE_CHECKING:  # the sweep layer loads xarray only when a study runs
+    import xarray as xr
 
 STUDIES = ("recovery", "tdb-recovery", "basin", "bistability", "custom")
 # the sweep layer is imported only when a study runs (it loads xarray); these restate its
@@ -206,6 +215,8 @@ def _progress(quiet: bool, name: str):
 def _comparison(study_name: str, ds) -> dict | None:
     from ..sweep import compare
 
+    if "base_machine" in ds.attrs:  # the closed forms are the disk's
+        return None
     if study_name.startswith("recovery"):
         return {f: compare.recovery_agreement(ds, f) for f in ("hardware", "paper")}
     if study_name == "bistability":
@@ -270,7 +281,7 @@ def run_sweep(args: argparse.Namespace) -> int:
     ds = run.dataset
     out.mkdir(parents=True, exist_ok=True)
     write_netcdf(ds, out / f"{study.name}.nc")  # a full disk: exit 2 with the reason
-    save(figure_for(ds), out / f"{study.name}.png")
+    save(figure_for(drawable(ds)), out / f"{study.name}.png")
     info = run.summary()
     info["files"] = [f"{study.name}.nc", f"{study.name}.png", "summary.json"]
     info["store"] = str(store_of(args, out))
@@ -283,13 +294,31 @@ def run_sweep(args: argparse.Namespace) -> int:
     return 0
 
 
+def drawable(ds: xr.Dataset) -> xr.Dataset:
+    """``ds`` as the study figures read it (they draw the disk's ``persistent_contact``).
+
+    A machine study's ``persistent_rub`` (at any TDB plane) is drawn as
+    ``persistent_contact``; a disk study's dataset is returned as it is.
+    """
+    if "persistent_contact" in ds or "persistent_rub" not in ds:
+        return ds
+    return ds.assign(persistent_contact=ds["persistent_rub"])
+
+
+def _contact_line(info: dict) -> str:
+    if "persistent_rub" not in info:
+        return (f"persistent contact {info['persistent_contact']}, "
+                f"recovered {info['recovered']}")
+    planes = ", ".join(f"{k} {v}" for k, v in info["persistent_rub_by_tdb"].items())
+    return f"persistent rub {info['persistent_rub']} ({planes})"
+
+
 def _print(info: dict, out: Path) -> None:
     statuses = ", ".join(f"{k} {v}" for k, v in info["status"].items())
     print(f"{info['study']}: {info['cases']} cases ({info['computed_cases']} computed, "
           f"{info['reused_cases']} from the store) in {info['wall_time_s']:.1f} s, "
           f"{info['cases_per_s']:.1f} cases/s on {info['workers']} workers ({info['executor']})")
-    print(f"status: {statuses}; persistent contact {info['persistent_contact']}, "
-          f"recovered {info['recovered']}")
+    print(f"status: {statuses}; {_contact_line(info)}")
     for form, agree in (info["closed_form_agreement"] or {}).items():
         print(f"closed form ({form}): agrees at {100 * agree['agreement']:.1f}% of the cases")
     print(f"wrote {out}/: " + ", ".join(info["files"]))

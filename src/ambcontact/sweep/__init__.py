@@ -1,5 +1,8 @@
 """Parameter studies: many cases on all cores or a Dask cluster, kept on disk as they finish.
 
+The base is a scenario of the disk, or a whole machine (:class:`MachineCase`,
+:mod:`.machines`) varied by the machine file's own paths.
+
 >>> from ambcontact import presets
 >>> from ambcontact.sweep import Grid, InProcess, Study, run_study
 >>> study = Study("kicks", presets.paper("fig1").with_solver(t_end=0.05),
@@ -11,6 +14,8 @@
 
 from .executors import DaskCluster, ExecutorError, InProcess, LocalProcesses, make_executor
 from .limits import LimitError, Limits
+from .machine_parameters import with_machine_parameters
+from .machines import MachineCase, load_machine_case
 from .outcomes import OUTCOMES, case_outcomes
 from .parameters import DERIVED, with_parameters
 from .spaces import CaseList, Grid, RandomSample, space_from_dict
@@ -18,6 +23,7 @@ from .store import StoreError, StudyStore
 from .study import Study, StudyRun, run_study
 
 __all__ = ["DERIVED", "OUTCOMES", "CaseList", "DaskCluster", "ExecutorError", "Grid",
-           "InProcess", "LimitError", "Limits", "LocalProcesses", "RandomSample", "StoreError",
-           "Study", "StudyRun", "StudyStore", "case_outcomes", "make_executor", "run_study",
-           "space_from_dict", "with_parameters"]
+           "InProcess", "LimitError", "Limits", "LocalProcesses", "MachineCase", "RandomSample",
+           "StoreError", "Study", "StudyRun", "StudyStore", "case_outcomes",
+           "load_machine_case", "make_executor", "run_study", "space_from_dict",
+           "with_machine_parameters", "with_parameters"]

@@ -5,7 +5,7 @@ A study file names its base scenario and its cases::
     name = "unbalance-vs-kick"        # optional
     [base]
     case = "fig4"                     # a paper case (default fig4), or
-    # file = "machine.toml"           # a scenario file (path relative to this file)
+    # file = "scenario.toml"          # a scenario or machine file (relative to this file)
     [base.solver]                     # then any scenario tables, overriding the base
     t_end = 0.3
 
@@ -15,8 +15,13 @@ A study file names its base scenario and its cases::
 
     # ... or [sample] with n, seed and [sample.ranges], or [[cases]] tables.
 
-Parameter names are those of :mod:`ambcontact.sweep.parameters`. Every
-error names the key in the file. The number of cases is checked against
+Parameter names are those of :mod:`ambcontact.sweep.parameters`. A base
+``file`` that is a machine file (:func:`~ambcontact.files.machine_file.is_machine_file`)
+makes a machine study: ``[base.machine]``, ``[base.rotor]``,
+``[base.solver]``, ``[base.initial]`` and ``[base.amb_force]`` then override
+the machine file's tables, and the parameters are the machine file's paths
+(:mod:`ambcontact.sweep.machine_parameters`, e.g. ``"tdb[0].clearance"``).
+Every error names the key in the file. The number of cases is checked against
 the limits (:mod:`ambcontact.sweep.limits`) from the axis lengths, before
 any axis is made.
 
@@ -43,10 +48,13 @@ from typing import Any
 
 import numpy as np
 
+from ..engine.model import Scenario
 from ..errors import ParameterError
+from ..files.machine_file import is_machine_file
 from ..files.serialize import scenario_from_dict, scenario_to_dict
 from ..presets import PAPER_CASES, paper
 from .limits import Limits, check_cases
+from .machines import MachineCase, load_machine_case
 from .spaces import CaseList, Grid, RandomSample
 from .study import Study
 
@@ -64,7 +72,13 @@ def _axis_length(name: str, spec: Any) -> int:
         if isinstance(num, bool) or not isinstance(num, int) or num < 1:
             raise ParameterError(f"grid.{name}.num", num, "a whole number >= 1")
         return num
-    return len(spec) if isinstance(spec, (list, tuple)) else 1
+    if isinstance(spec, (list, tuple)):
+        if not spec:
+            # found by fuzzing: an empty axis made the study 0 cases long, so the size
+            # checks passed and the other axes were then made, however long
+            raise ParameterError(f"grid.{name}", [], "a list of at least one value")
+        return len(spec)
+    return 1
 
 
 def _axis_values(name: str, spec: Any) -> Any:
@@ -78,7 +92,30 @@ def _axis_values(name: str, spec: Any) -> Any:
     return spec
 
 
-def _base(table: Any, folder: Path) -> Any:
+def _from_file(file: Any, folder: Path, tables: dict[str, Any]) -> Scenario | MachineCase:
+    """The base a ``[base] file`` names: a machine file's machine, else a scenario file's."""
+    from ..files.scenario_file import load_scenario
+
+    if not isinstance(file, str):
+        raise ParameterError("base.file", file, "a path to a scenario or machine file")
+    if is_machine_file(folder / file):
+        return load_machine_case(folder / file, tables)
+    return _with_tables(load_scenario(folder / file), tables)
+
+
+def _with_tables(start: Scenario, table: Mapping[str, Any]) -> Scenario:
+    """``start`` with the scenario tables of ``[base]`` overriding its own."""
+    tables = scenario_to_dict(start)
+    for section, fields in table.items():
+        if not isinstance(fields, Mapping):
+            raise ParameterError(f"base.{section}", fields, "a table of scenario fields")
+        if section == "amb" and "model" in fields and fields["model"] != tables["amb"]["model"]:
+            tables["amb"] = {}
+        tables.setdefault(section, {}).update(fields)
+    return scenario_from_dict(tables)
+
+
+def _base(table: Any, folder: Path) -> Scenario | MachineCase:
     if table is None:
         return paper("fig4")
     if not isinstance(table, Mapping):
@@ -88,24 +125,11 @@ def _base(table: Any, folder: Path) -> Any:
     if case is not None and file is not None:
         raise ParameterError("base.file", file, "given alone (not with base.case)")
     if file is not None:
-        from ..files.scenario_file import load_scenario
-
-        if not isinstance(file, str):
-            raise ParameterError("base.file", file, "a path to a scenario file")
-        start = load_scenario(folder / file)
-    else:
-        case = "fig4" if case is None else case
-        if case not in PAPER_CASES:
-            raise ParameterError("base.case", case, "one of " + ", ".join(PAPER_CASES))
-        start = paper(case)
-    tables = scenario_to_dict(start)
-    for section, fields in table.items():
-        if not isinstance(fields, Mapping):
-            raise ParameterError(f"base.{section}", fields, "a table of scenario fields")
-        if section == "amb" and "model" in fields and fields["model"] != tables["amb"]["model"]:
-            tables["amb"] = {}
-        tables.setdefault(section, {}).update(fields)
-    return scenario_from_dict(tables)
+        return _from_file(file, folder, table)
+    case = "fig4" if case is None else case
+    if case not in PAPER_CASES:
+        raise ParameterError("base.case", case, "one of " + ", ".join(PAPER_CASES))
+    return _with_tables(paper(case), table)
 
 
 def _space(doc: Mapping[str, Any], limits: Limits) -> Grid | CaseList | RandomSample:

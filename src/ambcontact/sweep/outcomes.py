@@ -19,6 +19,7 @@ start of its ramp.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -127,8 +128,14 @@ def case_outcomes(result: Result) -> dict[str, Any]:
     }
 
 
-def failed_outcomes(status: str, message: str) -> dict[str, Any]:
-    """The outcomes of a case that did not run: its status and why, the rest missing."""
-    out = {name: o.missing for name, o in OUTCOMES.items()}
+def failed_outcomes(status: str, message: str,
+                    table: Mapping[str, Outcome] | None = None) -> dict[str, Any]:
+    """The outcomes of a case that did not run: its status and why, the rest missing.
+
+    ``table`` is the study's table of outcomes (default :data:`OUTCOMES`, the
+    disk's; a machine study's is
+    :func:`~ambcontact.sweep.machine_outcomes.machine_outcome_table`).
+    """
+    out = {name: o.missing for name, o in (OUTCOMES if table is None else table).items()}
     out["status"], out["message"] = status, message
     return out

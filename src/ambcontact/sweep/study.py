@@ -7,6 +7,13 @@ variable per outcome (:data:`~ambcontact.sweep.outcomes.OUTCOMES`), the
 parameters as coordinates. A resumed study computes only the missing
 batches and gives the same dataset as an uninterrupted one.
 
+The base may also be a whole machine, a
+:class:`~ambcontact.sweep.machines.MachineCase`: its parameters are then the
+machine file's paths (:mod:`.machine_parameters`), its cases run with
+:func:`~ambcontact.machine.simulate_machine`, and its outcomes are those of
+every TDB plane (:mod:`.machine_outcomes`); store, resume and executors are
+the same.
+
 >>> from ambcontact import presets
 >>> study = Study("demo", presets.paper("fig3").with_solver(t_end=0.05),
 ...               Grid({"rotor.unbalance_force": [100.0, 425.0]}))
@@ -49,6 +56,10 @@ from .limits import (
     default_batch_size,
     size_text,
 )
+from .machine_outcomes import CONVENTIONS as MACHINE_CONVENTIONS
+from .machine_outcomes import machine_outcome_table
+from .machine_parameters import check_machine_names, with_machine_parameters
+from .machines import MachineCase, run_machine_case, warm_up_machine
 from .outcomes import OUTCOMES, STATUS_LOST, Outcome, failed_outcomes
 from .parameters import check_names, with_parameters
 from .spaces import CaseList, Grid, RandomSample
@@ -74,27 +85,31 @@ class Study:
         the command line (``NAME.nc``, ``NAME.png``): a plain file name of
         letters, digits and ``_ . + -``, not starting with ``.``, ``+`` or ``-``
         (see :func:`check_name`).
-    base : Scenario
-        The scenario every case starts from.
+    base : Scenario or MachineCase
+        The scenario every case starts from, or a whole machine and its run
+        (:class:`~ambcontact.sweep.machines.MachineCase`).
     space : Grid, CaseList or RandomSample
         The cases.
     builder : callable
         ``builder(base, values) -> Scenario`` for one case; the default sets
-        parameters by name (:func:`~ambcontact.sweep.parameters.with_parameters`).
+        parameters by name (:func:`~ambcontact.sweep.parameters.with_parameters`;
+        for a machine, :func:`~ambcontact.sweep.machine_parameters.with_machine_parameters`).
         Must be a module-level function (it is sent to worker processes).
     extra_outcomes : callable, optional
         ``extra_outcomes(result) -> {name: number}``: more variables per
-        case (module-level function).
+        case (module-level function; not for a machine).
     runner : callable, optional
         ``runner(scenario, values) -> {outcome: value}`` in place of
         :func:`~ambcontact.engine.simulate.simulate` and the standard outcomes (e.g. a
-        closed-loop run); outcomes it leaves out are recorded as missing.
+        closed-loop run); outcomes it leaves out are recorded as missing. A
+        machine study's default is
+        :func:`~ambcontact.sweep.machines.run_machine_case`.
     attrs : dict
         More attributes for the dataset (e.g. the theory overlay's inputs).
     """
 
     name: str
-    base: Scenario
+    base: Scenario | MachineCase
     space: Grid | CaseList | RandomSample
     builder: Builder = with_parameters
     extra_outcomes: ExtraOutcomes | None = None
@@ -103,13 +118,37 @@ class Study:
 
     def __post_init__(self) -> None:
         check_name(self.name)
-        if not isinstance(self.base, Scenario):
-            raise ParameterError("base", type(self.base).__name__, "a Scenario")
         if not isinstance(self.space, (Grid, CaseList, RandomSample)):
             raise ParameterError("space", type(self.space).__name__,
                                  "a Grid, CaseList or RandomSample")
-        if self.builder is with_parameters:
+        if isinstance(self.base, MachineCase):
+            self._machine_defaults()
+        elif not isinstance(self.base, Scenario):
+            raise ParameterError("base", type(self.base).__name__, "a Scenario or a MachineCase")
+        elif self.builder is with_parameters:
             check_names(self.base, self.space.names)
+
+    def _machine_defaults(self) -> None:
+        """A machine study's own builder and runner, unless others are given."""
+        if self.extra_outcomes is not None:
+            raise ParameterError("extra_outcomes", _qualname(self.extra_outcomes),
+                                 "None for a machine study (give a runner instead)")
+        if self.builder is with_parameters:
+            object.__setattr__(self, "builder", with_machine_parameters)
+        if self.runner is None:
+            object.__setattr__(self, "runner", run_machine_case)
+        if self.builder is with_machine_parameters:
+            check_machine_names(self.base, self.space.names)
+
+    @property
+    def is_machine(self) -> bool:
+        """Whether the study varies a whole machine (its base is a MachineCase)."""
+        return isinstance(self.base, MachineCase)
+
+    @property
+    def outcomes(self) -> dict[str, Outcome]:
+        """The outcome variables of every case, in dataset order."""
+        return machine_outcome_table(self.base.machine) if self.is_machine else OUTCOMES
 
     @property
     def n_cases(self) -> int:
@@ -118,16 +157,20 @@ class Study:
     @property
     def n_values(self) -> int:
         """Values kept per case: the outcomes, the parameters, and room for a runner's own."""
-        extra = EXTRA_VALUES if self.runner is not None or self.extra_outcomes is not None else 0
-        return len(OUTCOMES) + len(self.space.names) + extra
+        own = self.runner not in (None, run_machine_case) or self.extra_outcomes is not None
+        return len(self.outcomes) + len(self.space.names) + (EXTRA_VALUES if own else 0)
 
-    def scenario(self, index: int) -> Scenario:
+    def scenario(self, index: int) -> Scenario | MachineCase:
         """The scenario of case ``index`` (raises ParameterError if it is invalid)."""
         return self.builder(self.base, self.space.case(index))
 
+    def base_dict(self) -> dict:
+        """The base as plain tables: a scenario file's, or a machine file's."""
+        return self.base.to_dict() if self.is_machine else scenario_to_dict(self.base)
+
     def identity(self) -> dict:
         """Everything that decides the results (what a store is checked against)."""
-        return {"name": self.name, "base": scenario_to_dict(self.base),
+        return {"name": self.name, "base": self.base_dict(),
                 "space": self.space.to_dict(), "builder": _qualname(self.builder),
                 "extra_outcomes": _qualname(self.extra_outcomes),
                 "runner": _qualname(self.runner), "version": __version__}
@@ -193,12 +236,24 @@ class StudyRun:
         rate = self.computed_cases / self.wall_time_s if self.wall_time_s > 0 else math.nan
         out = {"study": ds.attrs.get("study"), "cases": total,
                "computed_cases": self.computed_cases, "reused_cases": self.reused_cases,
-               "status": self.status_counts(),
-               "persistent_contact": int(ds["persistent_contact"].sum()),
-               "recovered": int(ds["recovered"].sum()),
+               "status": self.status_counts(), **_contact_counts(ds),
                "wall_time_s": self.wall_time_s, "cases_per_s": rate,
                "workers": self.workers, "executor": self.executor}
         return out
+
+
+def _contact_counts(ds: xr.Dataset) -> dict:
+    """How many cases end in contact (and recover): the disk's, or a machine's by TDB plane.
+
+    A disk study gives ``persistent_contact`` and ``recovered``; a machine
+    study ``persistent_rub`` (at any plane) and ``persistent_rub_by_tdb``.
+    """
+    if "persistent_contact" in ds:
+        return {"persistent_contact": int(ds["persistent_contact"].sum()),
+                "recovered": int(ds["recovered"].sum())}
+    planes = json.loads(ds.attrs.get("tdb_planes", "[]"))
+    return {"persistent_rub": int(ds["persistent_rub"].sum()),
+            "persistent_rub_by_tdb": {p: int(ds[f"{p}.persistent_rub"].sum()) for p in planes}}
 
 
 def _tasks(study: Study, batch_size: int, skip: set[int]) -> list[BatchTask]:
@@ -209,13 +264,15 @@ def _tasks(study: Study, batch_size: int, skip: set[int]) -> list[BatchTask]:
         tasks.append(BatchTask(index=index, cases=cases,
                                values=tuple(study.space.case(i) for i in cases),
                                base=study.base, builder=study.builder,
-                               extra=study.extra_outcomes, runner=study.runner))
+                               extra=study.extra_outcomes, runner=study.runner,
+                               outcomes=study.outcomes if study.is_machine else None))
     return tasks
 
 
 def _lost_result(lost: Lost) -> BatchResult:
     task = lost.task
-    records = tuple(failed_outcomes(STATUS_LOST, lost.reason) for _ in task.cases)
+    records = tuple(failed_outcomes(STATUS_LOST, lost.reason, task.outcomes)
+                    for _ in task.cases)
     return BatchResult(task.index, task.cases, records, 0.0, -1)
 
 
@@ -292,6 +349,8 @@ def run_study(study: Study, *, store: str | None = None, resume: bool = False,
                f"{batch_size:,} on {used} workers; about {size_text(memory)} of memory")
     if progress is not None:
         progress(reused, n)
+    if tasks and study.is_machine:
+        warm_up_machine(study.base)  # once here: forked local workers inherit the loaded core
     computed = 0
     results = executor.map_unordered(run_batch, tasks)
     try:
@@ -346,11 +405,12 @@ def assemble(study: Study, records: dict[int, dict]) -> xr.Dataset:
     missing = sorted(set(range(n)) - set(records))
     if missing:
         raise RuntimeError(f"{len(missing)} cases have no outcome (first: {missing[0]})")
-    extra = sorted({k for r in records.values() for k in r} - set(OUTCOMES))
+    table = study.outcomes
+    extra = sorted({k for r in records.values() for k in r} - set(table))
     data = {}
     space = study.space
-    for name in [*OUTCOMES, *extra]:
-        outcome = OUTCOMES.get(name)
+    for name in [*table, *extra]:
+        outcome = table.get(name)
         given = [records[i][name] for i in range(n) if name in records[i]]
         dtype = _dtype_of(given) if outcome is None else outcome.dtype
         fill = Outcome(dtype, "", "").missing
@@ -360,8 +420,20 @@ def assemble(study: Study, records: dict[int, dict]) -> xr.Dataset:
         attrs = {} if outcome is None else {"units": outcome.unit,
                                             "description": outcome.description}
         data[name] = (space.dims, values, attrs)
-    attrs = {"study": study.name, "n_cases": n, "ambcontact_version": __version__,
-             "base_scenario": json.dumps(scenario_to_dict(study.base)),
-             "space": json.dumps(study.space.to_dict()),
-             **{f"convention_{k}": v for k, v in CONVENTIONS.items()}, **study.attrs}
-    return xr.Dataset(data, coords=space.coords(), attrs=attrs)
+    return xr.Dataset(data, coords=space.coords(), attrs=_attrs(study))
+
+
+def _attrs(study: Study) -> dict:
+    """The dataset's attributes: the study, its base (scenario or machine), the conventions."""
+    attrs: dict = {"study": study.name, "n_cases": study.n_cases,
+                   "ambcontact_version": __version__}
+    if study.is_machine:
+        attrs["base_machine"] = json.dumps(study.base_dict())
+        attrs["tdb_planes"] = json.dumps(list(study.base.tdb_names))
+        conventions = MACHINE_CONVENTIONS
+    else:
+        attrs["base_scenario"] = json.dumps(study.base_dict())
+        conventions = CONVENTIONS
+    attrs["space"] = json.dumps(study.space.to_dict())
+    attrs.update({f"convention_{k}": v for k, v in conventions.items()})
+    return {**attrs, **study.attrs}

@@ -22,15 +22,16 @@ from ..engine.checkpoint import Checkpoint, checkpoint, history_of
 from ..engine.model import Scenario
 from ..engine.simulate import simulate
 from ..errors import ParameterError
-from .outcomes import STATUS_ERROR, STATUS_INVALID, case_outcomes, failed_outcomes
+from .outcomes import STATUS_ERROR, STATUS_INVALID, Outcome, case_outcomes, failed_outcomes
 from .parameters import with_parameters
 
-#: Scenario builder: (base, parameter values) -> the case's scenario.
-Builder = Callable[[Scenario, Mapping[str, Any]], Scenario]
+#: Scenario builder: (base, parameter values) -> the case's scenario (a
+#: :class:`~ambcontact.sweep.machines.MachineCase` in a machine study).
+Builder = Callable[[Any, Mapping[str, Any]], Any]
 #: Extra outcomes of a custom study: Result -> {name: float}.
 ExtraOutcomes = Callable[[Any], Mapping[str, float]]
 #: A study's own way to run a case: (scenario, parameter values) -> outcomes.
-Runner = Callable[[Scenario, Mapping[str, Any]], Mapping[str, Any]]
+Runner = Callable[[Any, Mapping[str, Any]], Mapping[str, Any]]
 
 _CACHE_SIZE = 8
 _checkpoints: OrderedDict[Scenario, Checkpoint] = OrderedDict()
@@ -38,16 +39,22 @@ _checkpoints: OrderedDict[Scenario, Checkpoint] = OrderedDict()
 
 @dataclass(frozen=True)
 class BatchTask:
-    """Cases ``cases`` of a study, with their parameter values."""
+    """Cases ``cases`` of a study, with their parameter values.
+
+    ``outcomes`` is the study's table of outcomes, which a case that did not
+    run fills with missing values (None: the disk's
+    :data:`~ambcontact.sweep.outcomes.OUTCOMES`).
+    """
 
     index: int
     cases: tuple[int, ...]
     values: tuple[dict, ...]
-    base: Scenario
+    base: Any
     builder: Builder = with_parameters
     extra: ExtraOutcomes | None = None
     share_history: bool = True
     runner: Runner | None = None
+    outcomes: Mapping[str, Outcome] | None = None
 
 
 @dataclass(frozen=True)
@@ -78,9 +85,9 @@ def run_case(task: BatchTask, values: Mapping[str, Any]) -> dict:
     try:
         scenario = task.builder(task.base, values)
     except ParameterError as exc:
-        return failed_outcomes(STATUS_INVALID, str(exc))
+        return failed_outcomes(STATUS_INVALID, str(exc), task.outcomes)
     except Exception as exc:  # a custom builder's bug: recorded like a failed run
-        return failed_outcomes(STATUS_ERROR, _describe(exc))
+        return failed_outcomes(STATUS_ERROR, _describe(exc), task.outcomes)
     try:
         if task.runner is not None:
             return dict(task.runner(scenario, values))
@@ -91,7 +98,7 @@ def run_case(task: BatchTask, values: Mapping[str, Any]) -> dict:
             record.update({k: float(v) for k, v in task.extra(result).items()})
         return record
     except Exception as exc:  # a failing case is recorded, never allowed to stop the study
-        return failed_outcomes(STATUS_ERROR, _describe(exc))
+        return failed_outcomes(STATUS_ERROR, _describe(exc), task.outcomes)
 
 
 def _describe(exc: Exception) -> str:

@@ -1,0 +1,129 @@
+"""What a machine study keeps of each case: run-wide outcomes and the outcomes of every TDB plane.
+
+A machine study's dataset has the run-wide variables :data:`RUN_OUTCOMES`
+and, for each TDB plane of the machine (``[[tdb]]`` of the machine file),
+the variables :data:`PLANE_OUTCOMES` named ``PLANE.KEY`` with the plane's
+station name, e.g. ``nde-tdb.persistent_rub``. Like the disk's
+(:mod:`.outcomes`), a case that could not be run keeps its ``status`` and
+``message`` and NaN (or ``False`` / ``-1``) elsewhere.
+
+Conventions (those of ``ambcontact simulate MACHINE.toml --json``,
+:func:`ambcontact.files.machine_results.plane_summary`): the key-mark
+frame ``w = z exp(-i Omega t)``, ``z`` the rotor centre at the TDB plane in
+the fixed frame; angles ``arg(w)`` in degrees in (-180, 180]. Statistics
+of the last revolutions are NaN unless the run succeeded and reached its
+end time.
+
+>>> from ambcontact.presets import machine
+>>> sorted(machine_outcome_table(machine("rigid-body")))[:3]
+['contact_episodes', 'de-tdb.contact_episodes', 'de-tdb.final_angle_deg']
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from ..files.machine_results import CONVENTIONS as SUMMARY_CONVENTIONS
+from ..files.machine_results import plane_summary
+from ..machine import Machine, MachineResult, TDBTrace
+from .outcomes import OUTCOMES, Outcome
+
+#: The conventions of a machine study's dataset (attributes ``convention_*``).
+CONVENTIONS: dict[str, str] = {
+    **SUMMARY_CONVENTIONS,
+    "units": "SI; variables ending _mm are in millimetres",
+    "outcomes": "run-wide variables, and PLANE.KEY for outcome KEY at the TDB plane PLANE "
+                "(its [[tdb]] name)",
+}
+
+#: Run-wide outcomes of a machine case, in dataset order.
+RUN_OUTCOMES: dict[str, Outcome] = {
+    "status": OUTCOMES["status"],
+    "message": OUTCOMES["message"],
+    "persistent_rub": Outcome("bool", "", "in contact at the end of the run at any TDB plane"),
+    "contact_episodes": Outcome("int64", "", "contact episodes of every TDB plane together"),
+    "peak_contact_force_N": Outcome("float64", "N", "largest normal contact force of the run "
+                                    "at any TDB plane"),
+    "t_final_s": OUTCOMES["t_final_s"],
+    "steps": OUTCOMES["steps"],
+}
+
+#: Outcomes of each TDB plane (dataset variables ``PLANE.KEY``), in dataset order.
+PLANE_OUTCOMES: dict[str, Outcome] = {
+    "persistent_rub": Outcome("bool", "", "in contact at this plane at the end of the run"),
+    "contact_episodes": Outcome("int64", "", "contact episodes at this plane"),
+    "peak_contact_force_N": Outcome("float64", "N", "largest normal contact force at this "
+                                    "plane (0 without contact)"),
+    "mean_contact_force_last_10_revs_N": Outcome("float64", "N", "mean normal contact force "
+                                                 "at this plane, last 10 revolutions (NaN "
+                                                 "unless the run reached its end)"),
+    "last_contact_end_s": Outcome("float64", "s", "when contact at this plane was last lost "
+                                  "(NaN if never, or still in contact)"),
+    "final_u_mm": Outcome("float64", "mm", "key-mark frame position at this plane at the end, "
+                          "u = Re w"),
+    "final_v_mm": Outcome("float64", "mm", "key-mark frame position at this plane at the end, "
+                          "v = Im w"),
+    "final_radius_mm": Outcome("float64", "mm", "|w| at this plane at the end"),
+    "final_angle_deg": Outcome("float64", "deg", "arg w at this plane at the end, (-180, 180]"),
+}
+
+
+def plane_key(plane: str, key: str) -> str:
+    """The dataset variable of outcome ``key`` at the TDB plane ``plane``.
+
+    >>> plane_key("nde-tdb", "persistent_rub")
+    'nde-tdb.persistent_rub'
+    """
+    return f"{plane}.{key}"
+
+
+def machine_outcome_table(machine: Machine) -> dict[str, Outcome]:
+    """Every outcome of a case of ``machine``: :data:`RUN_OUTCOMES`, then each plane's."""
+    table = dict(RUN_OUTCOMES)
+    for tdb in machine.tdbs:
+        for key, outcome in PLANE_OUTCOMES.items():
+            table[plane_key(tdb.name, key)] = Outcome(outcome.dtype, outcome.unit,
+                                                      f"{tdb.name}: {outcome.description}")
+    return table
+
+
+def _number(value: float | None) -> float:
+    return math.nan if value is None else float(value)
+
+
+def plane_outcomes(result: MachineResult, trace: TDBTrace) -> dict[str, Any]:
+    """The :data:`PLANE_OUTCOMES` of one TDB plane of a run (keys without the plane name)."""
+    summary = plane_summary(result, trace)
+    final = summary["rotating_frame_final"]
+    last_end = None if trace.in_contact_at_end or not trace.episodes else trace.episodes[-1].end
+    return {
+        "persistent_rub": bool(trace.in_contact_at_end),
+        "contact_episodes": len(trace.episodes),
+        "peak_contact_force_N": float(max((e.peak_force for e in trace.episodes), default=0.0)),
+        "mean_contact_force_last_10_revs_N": _number(
+            summary["mean_contact_force_last_10_revs_N"]),
+        "last_contact_end_s": _number(last_end),
+        "final_u_mm": _number(final["u_mm"]),
+        "final_v_mm": _number(final["v_mm"]),
+        "final_radius_mm": _number(final["radius_mm"]),
+        "final_angle_deg": _number(final["angle_deg"]),
+    }
+
+
+def machine_case_outcomes(result: MachineResult) -> dict[str, Any]:
+    """Every outcome of one machine run (:func:`machine_outcome_table` of its machine)."""
+    planes = {t.name: plane_outcomes(result, t) for t in result.tdbs}
+    out: dict[str, Any] = {
+        "status": result.status.name.lower(),
+        "message": "" if result.status.ok else result.status.value,
+        "persistent_rub": any(p["persistent_rub"] for p in planes.values()),
+        "contact_episodes": sum(p["contact_episodes"] for p in planes.values()),
+        "peak_contact_force_N": max((p["peak_contact_force_N"] for p in planes.values()),
+                                    default=0.0),
+        "t_final_s": float(result.t_final),
+        "steps": int(result.stats.steps),
+    }
+    for name, values in planes.items():
+        out.update({plane_key(name, k): v for k, v in values.items()})
+    return out

@@ -1,0 +1,181 @@
+"""Machine studies: a machine file's machine and run as a study's base, and the run of a case.
+
+A study whose ``[base]`` names a machine file (``file = "machine.toml"``,
+:func:`ambcontact.files.machine_file.is_machine_file`) varies a whole
+machine: its base is a :class:`MachineCase` (the
+:class:`~ambcontact.machine.Machine` and its
+:class:`~ambcontact.machine.MachineRun`), its parameters are the machine
+file's own paths (:mod:`.machine_parameters`), each case runs with
+:func:`~ambcontact.machine.simulate_machine` (:func:`run_machine_case`) and
+keeps the outcomes of every TDB plane (:mod:`.machine_outcomes`).
+
+>>> from ambcontact.presets import machine
+>>> from ambcontact.files.machine_file import default_run
+>>> base = MachineCase(machine("rigid-body"), default_run(machine("rigid-body")))
+>>> base.with_solver(t_end=0.05).run.solver.t_end, base.to_dict()["tdb"][1]["name"]
+(0.05, 'de-tdb')
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from ..engine.model import MAX_OUTPUT_SAMPLES
+from ..errors import ParameterError
+from ..files.machine_file import (
+    RUN_TABLES,
+    MachineFileError,
+    machine_from_dict,
+    machine_to_dict,
+    run_from_dict,
+)
+from ..files.tables import parse_toml, read_text, to_table
+from ..machine import Machine, MachineRun, simulate_machine
+from .machine_outcomes import machine_case_outcomes
+
+#: Tables of a machine file that ``[base]`` of a study may override (station arrays excepted).
+BASE_TABLES = ("machine", "rotor", *RUN_TABLES)
+#: Simulated time of the warm-up run that loads the compiled machine core (s).
+WARM_UP_T_END = 1e-3
+
+
+def check_fits(machine: Machine, run: MachineRun) -> None:
+    """Refuse a run that ``machine`` cannot take, as ``simulate MACHINE.toml`` does.
+
+    At most :data:`~ambcontact.engine.model.MAX_OUTPUT_SAMPLES` output
+    samples, an AMB force ramp that ends within the run, and
+    :meth:`~ambcontact.machine.MachineRun.check_against`.
+
+    Raises
+    ------
+    ParameterError
+        Naming the key of the machine file at fault.
+    """
+    solver = run.solver
+    samples = solver.t_end * machine.speed / (2.0 * math.pi) * solver.samples_per_revolution
+    if samples > MAX_OUTPUT_SAMPLES:
+        raise ParameterError("solver.t_end", solver.t_end,
+                             f"short enough for at most {MAX_OUTPUT_SAMPLES:.0e} output samples "
+                             f"(this run would keep {samples:.2e})")
+    force = run.amb_force
+    if force.amplitude > 0.0 and force.ramp_start + force.ramp_time > solver.t_end:
+        raise ParameterError("amb_force.ramp_time", force.ramp_time,
+                             "short enough for the ramp to end within the run (amb_force."
+                             "ramp_start + amb_force.ramp_time <= solver.t_end = "
+                             f"{solver.t_end} s)")
+    run.check_against(machine)
+
+
+@dataclass(frozen=True, eq=False)
+class MachineCase:
+    """A machine and its run: the base of a machine study, and each of its cases.
+
+    Parameters
+    ----------
+    machine : Machine
+    run : MachineRun
+        Checked against the machine (:func:`check_fits`).
+    """
+
+    machine: Machine
+    run: MachineRun
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.machine, Machine):
+            raise ParameterError("machine", type(self.machine).__name__, "a Machine")
+        if not isinstance(self.run, MachineRun):
+            raise ParameterError("run", type(self.run).__name__, "a MachineRun")
+        check_fits(self.machine, self.run)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Every table of the machine file (the machine's, then the run's), as plain values."""
+        tables = machine_to_dict(self.machine)
+        tables.update({name: to_table(getattr(self.run, name)) for name in RUN_TABLES})
+        return tables
+
+    def with_solver(self, **changes: Any) -> MachineCase:
+        """The same case with some solver settings changed (validated)."""
+        return MachineCase(self.machine, self.run.replace(solver=self.run.solver.replace(
+            **changes)))
+
+    @property
+    def tdb_names(self) -> tuple[str, ...]:
+        """Names of the TDB planes, in the machine file's order."""
+        return tuple(t.name for t in self.machine.tdbs)
+
+
+def case_from_dict(tables: Mapping[str, Any]) -> MachineCase:
+    """The case the tables of a machine file describe (errors name the key's path)."""
+    return MachineCase(machine_from_dict(tables), run_from_dict(tables))
+
+
+def _override(tables: dict[str, Any], overrides: Mapping[str, Any]) -> None:
+    for section, fields in overrides.items():
+        if section not in BASE_TABLES:
+            raise ParameterError(f"base.{section}", fields,
+                                 "a table of the machine file among " + ", ".join(BASE_TABLES)
+                                 + " (vary a station with a parameter such as "
+                                 "'tdb[0].clearance')")
+        if not isinstance(fields, Mapping):
+            raise ParameterError(f"base.{section}", fields, f"a table of [{section}] keys")
+        tables.setdefault(section, {}).update(fields)
+
+
+def load_machine_case(path: str | os.PathLike,
+                      overrides: Mapping[str, Any] | None = None) -> MachineCase:
+    """Read a machine file as a study's base, its tables updated by ``overrides``.
+
+    Parameters
+    ----------
+    path : path
+        The machine file.
+    overrides : mapping, optional
+        Table name to keys that replace the file's (``{"solver": {"t_end":
+        0.1}}``): the tables :data:`BASE_TABLES`.
+
+    Raises
+    ------
+    MachineFileError
+        If the file cannot be read or is not TOML.
+    ParameterError
+        For a wrong key or value, named by its path.
+    """
+    p = Path(path)
+    tables = parse_toml(read_text(p, MachineFileError, "machine"), str(p), MachineFileError)
+    _override(tables, overrides or {})
+    return case_from_dict(tables)
+
+
+def run_machine_case(case: MachineCase, values: Mapping[str, Any]) -> dict[str, Any]:
+    """The outcomes of one case of a machine study (the study's runner).
+
+    ``values`` (the case's parameters) are already in ``case``; a run that
+    fails ends with its status, as the disk's do.
+    """
+    return machine_case_outcomes(simulate_machine(case.machine, case.run))
+
+
+_warm = False
+
+
+def warm_up_machine(case: MachineCase) -> None:
+    """Load the compiled machine core (numba's disk cache) with a short run of ``case``.
+
+    Run once per process; local workers forked afterwards inherit it. A
+    base that cannot run (e.g. gains that do not levitate it) is skipped:
+    its cases say why.
+    """
+    global _warm
+    if _warm:
+        return
+    _warm = True
+    try:
+        short = case.run.replace(solver=case.run.solver.replace(t_end=WARM_UP_T_END))
+        simulate_machine(case.machine, short)
+    except Exception:  # the cases themselves report what is wrong
+        _warm = False
