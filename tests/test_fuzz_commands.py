@@ -174,3 +174,61 @@ def test_a_nul_in_an_output_path_is_one_line(results_file, tmp_path):
     with contextlib.redirect_stderr(err):
         assert cli.main(["simulate", "--out", "x\x00.nc"]) == 2
     assert "NUL" in err.getvalue()
+
+
+MACHINE_SIMULATE = ["--t-end", "--rtol", "--max-steps", "--frame", "--kick", "--speed",
+                    "--amb-force", "--amb-station", "--amb-phase", "--tdb-whirl",
+                    "--tdb-station", "--tdb-phase", "--ramp-start", "--ramp-time", "--unbalance",
+                    "--case", "--out", "--plot", "--bogus"]
+
+
+@pytest.fixture(scope="module")
+def machine_file(tmp_path_factory):
+    from ambcontact.files.machine_file import machine_to_toml
+
+    path = tmp_path_factory.mktemp("machine") / "machine.toml"
+    path.write_text(machine_to_toml(presets.machine("rigid-body")))
+    return path
+
+
+@settings(max_examples=500, deadline=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+@given(picks=_options(MACHINE_SIMULATE, ["--quiet", "--verbose", "--rigid-tdb"]))
+def test_simulate_machine_command_lines(picks, machine_file):
+    with mock.patch("ambcontact.machine.simulate_machine", _reached):
+        _run(_argv(["simulate", str(machine_file)], MACHINE_SIMULATE, picks))
+
+
+#: Keys of the shipped machine file a fuzzed value replaces (one per example).
+MACHINE_KEYS = ["speed", "max_speed", "mass", "transverse_inertia", "polar_inertia", "length",
+                "centre_of_mass", "position", "sensor_offset", "air_gap", "force_displacement",
+                "force_current", "proportional_gain", "integral_gain", "derivative_gain",
+                "derivative_filter_time", "current_limit", "model", "pole_angle_deg",
+                "clearance", "ring_mass", "mount_stiffness", "contact_stiffness",
+                "friction_coefficient", "contact_law", "journal_radius", "magnitude",
+                "phase_deg", "t_end", "rtol", "samples_per_revolution", "frame",
+                "rotor_velocity", "station", "amplitude", "radius", "kind", "name"]
+toml_values = st.one_of(
+    st.sampled_from(["nan", "inf", "-inf", "-1.0", "0", "0.0", "1e400", "1e-300", "3",
+                     '"x"', '"nonlinear"', '"hertz"', '"disk"', "[1.0]", "[1.0, 2.0]",
+                     "true", '""', '"de-tdb"', "{}"]),
+    st.floats(allow_nan=False, allow_infinity=False).map(repr))
+
+
+@settings(max_examples=400, deadline=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+@given(key=st.sampled_from(MACHINE_KEYS), occurrence=st.integers(0, 3), value=toml_values,
+       command=st.sampled_from(["simulate", "theory", "modes"]))
+def test_fuzzed_machine_files(key, occurrence, value, command, machine_file, tmp_path_factory):
+    """One key of the machine file (its n-th occurrence) set to a fuzzed value."""
+    import re
+
+    lines = machine_file.read_text().splitlines()
+    hits = [i for i, line in enumerate(lines) if re.match(rf"{key}\s*=", line)]
+    if hits:
+        i = hits[occurrence % len(hits)]
+        lines[i] = f"{key} = {value}"
+    path = tmp_path_factory.mktemp("fuzzed") / "m.toml"
+    path.write_text("\n".join(lines))
+    with mock.patch("ambcontact.machine.simulate_machine", _reached):
+        _run([command, str(path), *(["--json"] if command != "simulate" else ["--quiet"])])

@@ -10,6 +10,8 @@ import math
 import sys
 from collections.abc import Sequence
 
+import numpy as np
+
 from .. import presets
 from .._version import __version__
 from ..engine.analysis import summary
@@ -137,13 +139,15 @@ def _run_report(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-PLOT_KINDS = ("orbits", "rotating", "contact-force", "tdb", "planes")
+PLOT_KINDS = ("orbits", "rotating", "contact-force", "tdb")
+#: The figure ``plot`` draws of a machine's results file.
+MACHINE_PLOT_KINDS = ("planes",)
 
 
 def _add_plot(sub) -> None:
     p = sub.add_parser("plot", help="redraw a figure from a results file (no recomputation)")
     p.add_argument("results", metavar="RESULTS.nc", help="file written by simulate --out")
-    p.add_argument("--kind", choices=PLOT_KINDS, default="orbits",
+    p.add_argument("--kind", choices=(*PLOT_KINDS, *MACHINE_PLOT_KINDS), default="orbits",
                    help="orbits (fixed and rotating frame), rotating, contact-force, tdb; a "
                         "machine's results file: planes (every TDB plane side by side, also "
                         "the default)")
@@ -539,6 +543,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_BAD_INPUT
     except OSError as err:
         _error(f"{err.strerror or err}: {err.filename or ''}".rstrip(": "))
+        return EXIT_BAD_INPUT
+    except (OverflowError, np.linalg.LinAlgError) as err:  # last line of defence
+        _error(f"the computation failed ({err}): an input is far outside any physical range "
+               "(check the magnitudes of the machine's masses, speeds, stiffnesses and "
+               "unbalances)")
         return EXIT_BAD_INPUT
     except RecursionError:  # last line of defence: input nested beyond what Python parses
         _error("the input is nested too deeply")

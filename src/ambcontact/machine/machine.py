@@ -55,6 +55,11 @@ class Machine(Validated):
                     raise ParameterError(f"tdb[{k}].clearance", tdb.clearance,
                                          f"below the smallest AMB air gap, {gap} m (the rotor "
                                          "must land on the TDB before it touches a magnet)")
+        for k, unb in enumerate(self.unbalances):
+            if unb.magnitude > self.rotor.mass * 1.0:
+                raise ParameterError(f"unbalance[{k}].magnitude", unb.magnitude,
+                                     f"at most rotor.mass x 1 m = {self.rotor.mass:g} kg m (an "
+                                     "eccentricity U / m below 1 m)")
         if self.max_speed < self.speed:
             raise ParameterError("machine.max_speed", self.max_speed,
                                  f"at least the running speed, {self.speed} rad/s")

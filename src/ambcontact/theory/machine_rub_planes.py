@@ -101,8 +101,9 @@ class _Equations:
         r = np.concatenate([rhs.real, rhs.imag])
         m = np.moveaxis(m, 0, -2)                                          # (., ., 4, 2)
         r = np.moveaxis(r, 0, -1)[..., None]                               # (., ., 4, 1)
-        mt = np.swapaxes(m, -1, -2)
-        forces = np.linalg.solve(mt @ m, mt @ r)
+        # the pseudo-inverse: where both columns point alike (a degenerate pair of
+        # angles) it still gives the least-squares forces instead of failing
+        forces = np.linalg.pinv(m) @ r
         norm = np.linalg.norm(m @ forces - r, axis=(-2, -1))
         return forces[..., 0], norm
 
