@@ -1,4 +1,10 @@
-"""``ambcontact supervise``: one closed-loop case, or the Monte Carlo evaluation of policies."""
+"""``ambcontact supervise``: one closed-loop case, or the Monte Carlo evaluation of policies.
+
+``supervise run MACHINE.toml`` runs the supervisor around a whole machine
+(:func:`ambcontact.control.machine_loop.simulate_supervised_machine`),
+watching the TDB ``--watch`` and acting at ``--station``; the disk's own
+options are refused with the reason (:data:`MACHINE_REFUSED`).
+"""
 
 from __future__ import annotations
 
@@ -15,6 +21,17 @@ from .options import amb_of, fraction_ticker, given, progress_bar
 
 #: The files ``supervise run --out DIR`` and ``supervise evaluate --out DIR`` write.
 RUN_FILES = ("orbits.png", "timeline.png", "results.nc", "timeline.nc", "summary.json")
+#: The files ``supervise run MACHINE.toml --out DIR`` writes.
+MACHINE_RUN_FILES = ("tdb_planes.png", "timeline.png", "results.nc", "timeline.nc",
+                     "summary.json")
+#: The disk's options a machine file cannot take: (option, attribute of the namespace, why).
+MACHINE_REFUSED: tuple[tuple[str, str, str], ...] = (
+    ("--case", "case", "the file is the whole machine"),
+    ("--amb", "amb", "the machine's AMBs are its [[amb]] stations, each under its PID"),
+    ("--unbalance", "unbalance", "the unbalances are the file's [[unbalance]] stations"),
+    ("--unbalance-phase", "unbalance_phase",
+     "each [[unbalance]] of the file has its own phase_deg"),
+)
 EVALUATE_FILES = ("campaign.nc", "campaign.png", "summary.json")
 
 
@@ -26,7 +43,11 @@ def add_supervise(sub) -> None:
     p = sub.add_parser("supervise", help="contact detection and recovery supervisor, closed loop")
     cmds = p.add_subparsers(dest="supervise", required=True, parser_class=type(p))
     run = cmds.add_parser("run", help="one closed-loop case with plots")
-    run.add_argument("--case", default="fig4", choices=sorted(PAPER_CASES),
+    run.add_argument("machine", nargs="?", metavar="MACHINE.toml",
+                     help="a machine file (ambcontact preset rigid-body): the supervisor watches "
+                          "one TDB plane of the whole machine (--watch) and acts at one station "
+                          "(--station)")
+    run.add_argument("--case", choices=sorted(PAPER_CASES),
                      help="paper case to start from, without its inputs (default fig4)")
     run.add_argument("--amb", choices=["linear", "nonlinear"], help="AMB model")
     run.add_argument("--policy", default="amb", choices=sorted(POLICIES))
@@ -43,7 +64,17 @@ def add_supervise(sub) -> None:
                      help="sensor offset (m)")
     run.add_argument("--sample-rate", type=float, default=5000.0, metavar="HZ")
     run.add_argument("--t-end", type=float, default=0.7, metavar="S")
-    run.add_argument("--out", metavar="DIR", help="write orbits, timeline, results and summary")
+    run.add_argument("--limit", type=float, metavar="N_OR_M",
+                     help="largest amplitude of the action (N, or m for the TDB whirl; default "
+                          "the policy's, 600 N or 0.2 mm)")
+    run.add_argument("--watch", metavar="TDB",
+                     help="machine files only: the TDB whose plane the sensors watch (default "
+                          "the file's first)")
+    run.add_argument("--station", metavar="NAME",
+                     help="machine files only: the AMB that acts (default the one moving the "
+                          "watched plane most), or the watched TDB for --policy tdb")
+    run.add_argument("--out", metavar="DIR", help="write orbits (a machine file: every TDB "
+                     "plane), timeline, results and summary")
     run.add_argument("--json", action="store_true", help="print the summary as JSON")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
     det = cmds.add_parser("detector", help="detection delay and false-alarm table")
@@ -72,7 +103,8 @@ def _scenario(args: argparse.Namespace):
     from ..engine.model import SynchronousAMBForce, TDBWhirl
     from ..presets import paper
 
-    sc = paper(args.case).replace(amb_force=SynchronousAMBForce(), tdb_whirl=TDBWhirl())
+    sc = paper(args.case or "fig4").replace(amb_force=SynchronousAMBForce(),
+                                             tdb_whirl=TDBWhirl())
     rotor = sc.system.rotor.replace(**given(unbalance_force=args.unbalance,
                                              unbalance_phase_deg=args.unbalance_phase,
                                              speed=args.speed))
@@ -82,19 +114,41 @@ def _scenario(args: argparse.Namespace):
     return sc.replace(system=system, initial=initial).with_solver(t_end=args.t_end)
 
 
+def _policy(args: argparse.Namespace):
+    from ..control import POLICIES
+
+    limit = {} if args.limit is None else {"limit": args.limit}
+    if args.limit is not None and not (math.isfinite(args.limit) and args.limit > 0.0):
+        raise ParameterError("--limit", args.limit, "a finite number > 0 (N, or m)")
+    if args.policy == "baseline":
+        return POLICIES["baseline"](args.baseline_phase, **limit)
+    return POLICIES[args.policy](**limit)
+
+
+def _sensors(args: argparse.Namespace):
+    from ..control import Sensors
+
+    return Sensors(sample_rate_hz=args.sample_rate, noise_m=args.noise,
+                   offset_m=tuple(args.offset))
+
+
 def _run(args: argparse.Namespace) -> int:
-    from ..control import POLICIES, Sensors, simulate_supervised
+    from ..control import simulate_supervised
     from ..control.closed_loop import check_sample_count, sample_rate_warning
     from ..files.results import save_dataset, save_netcdf
     from ..report import figures as plotting
     from ..report.control_figures import timeline_figure
 
+    if args.machine:
+        return _run_machine(args)
+    for option, value in (("--watch", args.watch), ("--station", args.station)):
+        if value is not None:
+            raise ParameterError(option, value, "given with a machine file only (the disk has "
+                                 "one AMB and one TDB)")
     if args.out:
         check_output_folder(args.out, "--out", RUN_FILES)
-    policy = (POLICIES["baseline"](args.baseline_phase) if args.policy == "baseline"
-              else POLICIES[args.policy]())
-    sensors = Sensors(sample_rate_hz=args.sample_rate, noise_m=args.noise,
-                      offset_m=tuple(args.offset))
+    policy = _policy(args)
+    sensors = _sensors(args)
     scenario = _scenario(args)
     check_sample_count(scenario, sensors)
     slow = sample_rate_warning(scenario, sensors)
@@ -115,13 +169,106 @@ def _run(args: argparse.Namespace) -> int:
     if args.json:
         print(to_json(info))
     else:
-        for t, text in run.events:
-            print(f"{t:8.4f} s  {text}")
-        s = run.summary
-        print(f"recovered: {s['recovered']}; detection delay "
-              f"{1e3 * s['detection_delay_s']:.1f} ms; re-contacts after hand-back "
-              f"{s['recontacts_after_handback']}")
+        _print_run(run.events, run.summary)
     return 0 if run.result.status.ok else 3
+
+
+def _machine_and_run(args: argparse.Namespace):
+    """The machine file's machine and run, with ``--speed``, ``--t-end`` and ``--kick``."""
+    from ..files.machine_file import is_machine_file, load_machine_run
+    from .machine_simulate import machine_of_args
+
+    for option, attribute, why in MACHINE_REFUSED:
+        if getattr(args, attribute) is not None:
+            raise ParameterError(option, getattr(args, attribute),
+                                 f"left out with a machine file ({why})")
+    if not is_machine_file(args.machine):
+        _refuse_other_file(args.machine)
+    machine, run = load_machine_run(args.machine)
+    machine = machine_of_args(machine, args)
+    initial = run.initial
+    if args.kick is not None:
+        initial = initial.replace(rotor_velocity=tuple(args.kick))
+    return machine, run.replace(solver=run.solver.replace(t_end=args.t_end), initial=initial)
+
+
+def _refuse_other_file(path: str) -> None:
+    """Raise what is wrong with ``path``, which is no machine file."""
+    from ..errors import AmbContactError
+    from ..files.machine_file import load_machine
+    from ..files.scenario_file import load_scenario
+
+    try:
+        load_scenario(path)
+    except (AmbContactError, OSError):
+        load_machine(path)  # says what is wrong with a file it cannot read as a machine
+        raise
+    raise ParameterError("MACHINE.toml", path, "a machine file (ambcontact preset rigid-body > "
+                         "m.toml), not a scenario of the disk: supervise run starts the disk "
+                         "from a paper case (--case)")
+
+
+def _run_machine(args: argparse.Namespace) -> int:
+    """``supervise run MACHINE.toml``: the closed loop around a whole machine."""
+    from ..control.closed_loop import sample_rate_warning
+    from ..control.machine_loop import simulate_supervised_machine
+
+    if args.out:
+        check_output_folder(args.out, "--out", MACHINE_RUN_FILES)
+    policy, sensors = _policy(args), _sensors(args)
+    machine, machine_run = _machine_and_run(args)
+    slow = sample_rate_warning(machine_run, sensors)
+    if slow:
+        print(f"ambcontact: warning: {slow}", file=sys.stderr)
+    with progress_bar(args.quiet, desc="closed loop") as bar:
+        run = simulate_supervised_machine(machine, policy, sensors, watch=args.watch,
+                                          station=args.station, run=machine_run,
+                                          progress=fraction_ticker(bar))
+    info = {**run.summary, "events": [[t, text] for t, text in run.events]}
+    if args.out:
+        _write_machine_outputs(run, info, Path(args.out))
+    if args.json:
+        print(to_json(info))
+    else:
+        _print_run(run.events, run.summary,
+                   f"watching {run.summary['watch']}, acting at {run.summary['station']}")
+    return 0 if run.result.status.ok else 3
+
+
+def _write_machine_outputs(run, info: dict, out: Path) -> None:
+    """The files of :data:`MACHINE_RUN_FILES` in ``out``; their names into ``info``."""
+    from types import SimpleNamespace
+
+    from ..files.machine_results import to_dataset
+    from ..files.results import save_dataset
+    from ..report import figures as plotting
+    from ..report.control_figures import timeline_figure
+    from ..report.machine_figures import tdb_planes
+
+    out.mkdir(parents=True, exist_ok=True)
+    ds = to_dataset(run.result)
+    plotting.save(tdb_planes(ds), out / "tdb_planes.png")
+    # the timeline figure reads the watched plane's times and true contact force
+    view = SimpleNamespace(result=run.plane, timeline=run.timeline, events=run.events,
+                           summary=run.summary)
+    plotting.save(timeline_figure(view, f"closed loop at {run.plane.name}, policy "
+                                        f"{run.summary['policy']}: " + (
+                                            "recovered" if run.summary["recovered"]
+                                            else "not recovered")), out / "timeline.png")
+    save_dataset(ds, out / "results.nc", "the results file")
+    save_dataset(run.timeline, out / "timeline.nc", "the timeline")
+    info["files"] = list(MACHINE_RUN_FILES)
+    write_text(out / "summary.json", to_json(info), "the summary")
+
+
+def _print_run(events, s: dict, header: str | None = None) -> None:
+    if header:
+        print(header)
+    for t, text in events:
+        print(f"{t:8.4f} s  {text}")
+    print(f"recovered: {s['recovered']}; detection delay "
+          f"{1e3 * s['detection_delay_s']:.1f} ms; re-contacts after hand-back "
+          f"{s['recontacts_after_handback']}")
 
 
 def _evaluate(args: argparse.Namespace) -> int:

@@ -11,6 +11,7 @@ know.
 from .closed_loop import SupervisedRun, recovery_summary, simulate_supervised
 from .detector import ContactDetector, ContactState
 from .estimator import MachineModel
+from .machine_loop import SupervisedMachineRun, simulate_supervised_machine
 from .policies import (
     POLICIES,
     RecoveryPolicy,
@@ -22,6 +23,7 @@ from .sensors import Measurement, Sensors
 from .supervisor import Command, Mode, Supervisor
 
 __all__ = ["POLICIES", "Command", "ContactDetector", "ContactState", "MachineModel",
-           "Measurement", "Mode", "RecoveryPolicy", "Sensors", "SupervisedRun", "Supervisor",
-           "amb_phase_choosing", "open_loop_baseline", "recovery_summary",
-           "simulate_supervised", "tdb_phase_choosing"]
+           "Measurement", "Mode", "RecoveryPolicy", "Sensors", "SupervisedMachineRun",
+           "SupervisedRun", "Supervisor", "amb_phase_choosing", "open_loop_baseline",
+           "recovery_summary", "simulate_supervised", "simulate_supervised_machine",
+           "tdb_phase_choosing"]

@@ -161,10 +161,10 @@ def simulate_supervised(scenario: Scenario, policy: RecoveryPolicy, sensors: Sen
     supervisor = Supervisor(model, policy, detector)
     packed = pack(scenario)
     clock = time.perf_counter()
-    run, timeline = _loop(scenario, packed, sensors, supervisor, progress)
+    run, columns_of_run = _loop(scenario, packed, sensors, supervisor, progress)
     wall = time.perf_counter() - clock
     result = collect(scenario, packed, output_times(scenario), run, wall)
-    timeline_ds = _timeline(timeline, policy)
+    timeline_ds = timeline(columns_of_run, policy)
     return SupervisedRun(result, timeline_ds, tuple(supervisor.events),
                          recovery_summary(result, supervisor))
 
@@ -211,7 +211,11 @@ def _loop(scenario: Scenario, packed: Packed, sensors: Sensors, supervisor: Supe
     return run.finish(), columns
 
 
-def _timeline(columns: dict, policy: RecoveryPolicy) -> xr.Dataset:
+def timeline(columns: dict, policy: RecoveryPolicy, **attrs: str) -> xr.Dataset:
+    """Per supervisor sample: detector state, mode, commanded amplitude and phase, force estimate.
+
+    ``attrs`` are added to the dataset's attributes (a machine's run names its plane).
+    """
     keep = np.isfinite(columns["t"])
     unit = "N" if policy.actuator == "amb" else "m"
     return xr.Dataset(
@@ -229,7 +233,7 @@ def _timeline(columns: dict, policy: RecoveryPolicy) -> xr.Dataset:
                                       {"units": "N", "long_name": "supervisor's estimate"})},
         coords={"t": ("t", columns["t"][keep], {"units": "s"})},
         attrs={"policy": policy.name, "actuator": policy.actuator,
-               "frame": "phases from the rotor's key mark (angle Omega t)"})
+               "frame": "phases from the rotor's key mark (angle Omega t)", **attrs})
 
 
 def recovery_summary(result: Result, supervisor: Supervisor) -> dict:

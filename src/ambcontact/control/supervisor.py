@@ -124,7 +124,19 @@ class Supervisor:
     def _update_force_estimate(self) -> None:
         last = self.detector.revolutions[-1]
         _, base = self._action_phasor()
-        self.force_estimate = contact_force(self.model, last.displacement, base)
+        self.force_estimate = self._contact_force(last.displacement, base)
+
+    def _contact_force(self, w: complex, base: complex = 0j) -> float:
+        """Normal contact force (N) the model infers from the synchronous displacement ``w``."""
+        return contact_force(self.model, w, base)
+
+    def _estimated_phase_deg(self, t: float, w: complex, f: complex) -> float:
+        """The action's key-frame phase from a steady rub's ``W`` and ``F``; logs the estimate."""
+        u = unbalance(self.model, w, f)
+        amb, tdb = best_phases_deg(self.model, u)
+        self._log(t, f"unbalance estimate {abs(u):.0f} N at "
+                     f"{math.degrees(math.atan2(u.imag, u.real)):.1f} deg (key frame)")
+        return amb if self.policy.actuator == "amb" else tdb
 
     def _revolutions(self) -> int:
         return self.detector.revolution_count
@@ -140,12 +152,8 @@ class Supervisor:
         if self.policy.phase_rule == "fixed":
             self.phase_deg = self.policy.fixed_phase_deg
         else:
-            u = unbalance(self.model, w, f)
-            amb, tdb = best_phases_deg(self.model, u)
-            self.phase_deg = amb if self.policy.actuator == "amb" else tdb
-            self._log(t, f"unbalance estimate {abs(u):.0f} N at "
-                         f"{math.degrees(math.atan2(u.imag, u.real)):.1f} deg (key frame)")
-        self._force_at_start = contact_force(self.model, w)
+            self.phase_deg = self._estimated_phase_deg(t, w, f)
+        self._force_at_start = self._contact_force(w)
         if self.action_start is None:  # the first attempt's start: recovery time counts from it
             self.action_start = t
         self.mode = Mode.RAMP_UP

@@ -131,8 +131,9 @@ class MachineResult:
         return (self.t >= self.t_final - n * self.revolution) & (self.t <= self.t_final)
 
 
-def _advance(packed: PackedMachine, p: np.ndarray, now: RunState, t_end: float,
-             run: MachineRun, t_out: np.ndarray) -> integrator.Segment:
+def advance(packed: PackedMachine, p: np.ndarray, now: RunState, t_end: float,
+            run: MachineRun, t_out: np.ndarray) -> integrator.Segment:
+    """Integrate the machine with inputs ``p`` from where ``now`` stopped to ``t_end``."""
     solver = run.solver
     return integrator.integrate(now.t_final, t_end, now.y_final, now.step, now.in_contact,
                                 now.peak, packed.model(p), packed.frame,
@@ -155,10 +156,10 @@ def _integrate(packed: PackedMachine, run: MachineRun, t_out: np.ndarray,
                         solver.rtol, packed.atol, packed.max_step)
     p = packed.p.copy()
     return in_segments(start, t_out, solver.t_end, progress,
-                       lambda now, t, out: _advance(packed, p, now, t, run, out))
+                       lambda now, t, out: advance(packed, p, now, t, run, out))
 
 
-def _traces(machine: Machine, state: RunState, diag: np.ndarray
+def traces(machine: Machine, state: RunState, diag: np.ndarray
             ) -> tuple[tuple[TDBTrace, ...], dict, dict, dict]:
     """Split the diagnostics into each TDB's trace and each AMB's force and currents."""
     n_amb = len(machine.ambs)
@@ -217,18 +218,25 @@ def simulate_machine(machine: Machine, run: MachineRun | None = None, *,
     wall = time.perf_counter()
     state = _integrate(packed, run, t_out, progress)
     wall = time.perf_counter() - wall
-    y = state.y_out
     d0 = int(packed.ip[ML.IP_DIAG])
-    diag = integrator.scratch_samples(t_out, np.nan_to_num(y),
+    diag = integrator.scratch_samples(t_out, np.nan_to_num(state.y_out),
                                       packed.model(packed.p.copy()), machine.speed,
                                       packed.n_contacts, d0, packed.scratch.size - d0)
+    return result_of(machine, run, packed, state, diag, wall)
+
+
+def result_of(machine: Machine, run: MachineRun, packed: PackedMachine, state: RunState,
+              diag: np.ndarray, wall: float) -> MachineResult:
+    """The :class:`MachineResult` of a finished run with its diagnostics per sample."""
+    y = state.y_out
     diag[np.isnan(y[:, 0])] = np.nan
-    tdbs, forces, currents, coils = _traces(machine, state, diag)
+    tdbs, forces, currents, coils = traces(machine, state, diag)
     n_steps, n_rej, n_rhs = (int(v) for v in state.totals)
     return MachineResult(
         machine=machine, run=run, status=Status.from_code(int(state.status)),
-        t_final=float(state.t_final), t=t_out, states=y, layout=packed.layout, tdbs=tdbs,
-        amb_force=forces, amb_current=currents, coil_currents=coils,
+        t_final=float(state.t_final), t=output_times(machine, run), states=y,
+        layout=packed.layout, tdbs=tdbs, amb_force=forces, amb_current=currents,
+        coil_currents=coils,
         stats=SolverStats(steps=n_steps, rejected_steps=n_rej, rhs_evaluations=n_rhs,
                           events=int(state.ev_time.size), wall_time_s=wall),
         final_state=np.asarray(state.y_final).copy())
