@@ -544,7 +544,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except OSError as err:
         _error(f"{err.strerror or err}: {err.filename or ''}".rstrip(": "))
         return EXIT_BAD_INPUT
-    except (OverflowError, np.linalg.LinAlgError) as err:  # last line of defence
+    except (ArithmeticError, np.linalg.LinAlgError) as err:  # last line of defence
         _error(f"the computation failed ({err}): an input is far outside any physical range "
                "(check the magnitudes of the machine's masses, speeds, stiffnesses and "
                "unbalances)")
