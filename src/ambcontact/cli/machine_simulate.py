@@ -16,7 +16,6 @@ import math
 from pathlib import Path
 from typing import Any
 
-from ..engine.model import MAX_OUTPUT_SAMPLES
 from ..errors import ParameterError
 from ..files.json_safe import to_json
 from ..files.output_paths import OutputPathError, check_output_folder
@@ -91,30 +90,6 @@ def run_of_args(run: MachineRun, args: argparse.Namespace) -> MachineRun:
     return run.replace(solver=solver, initial=initial, amb_force=force, tdb_whirl=whirl)
 
 
-def check_run(machine: Machine, run: MachineRun) -> None:
-    """Refuse a run the machine cannot take, or too long to keep, before any work.
-
-    The checks of the disk's scenario: at most ``MAX_OUTPUT_SAMPLES`` output
-    samples, an AMB force ramp that ends within the run; then
-    :meth:`~ambcontact.machine.MachineRun.check_against`.
-    """
-    solver = run.solver
-    samples = solver.t_end * machine.speed / (2.0 * math.pi) * solver.samples_per_revolution
-    if samples > MAX_OUTPUT_SAMPLES:
-        raise ParameterError(
-            "solver.t_end", solver.t_end,
-            f"short enough for at most {MAX_OUTPUT_SAMPLES:.0e} output samples (this run "
-            f"would write {samples:.2e}; lower solver.samples_per_revolution or t_end)")
-    for name, inp, size in (("amb_force", run.amb_force, run.amb_force.amplitude),
-                            ("tdb_whirl", run.tdb_whirl, run.tdb_whirl.radius)):
-        if size > 0.0 and inp.ramp_start + inp.ramp_time > solver.t_end:
-            raise ParameterError(
-                f"{name}.ramp_time", inp.ramp_time,
-                f"short enough for the ramp to end within the run ({name}.ramp_start + "
-                f"{name}.ramp_time <= solver.t_end = {solver.t_end} s)")
-    run.check_against(machine)
-
-
 def machine_and_run(args: argparse.Namespace) -> tuple[Machine, MachineRun]:
     """The machine file of ``args.scenario`` and its run, with the options applied and checked."""
     from ..files.machine_file import load_machine_run
@@ -122,7 +97,7 @@ def machine_and_run(args: argparse.Namespace) -> tuple[Machine, MachineRun]:
     machine, run = load_machine_run(args.scenario)
     machine = machine_of_args(machine, args)
     run = run_of_args(run, args)
-    check_run(machine, run)
+    run.check_against(machine)
     return machine, run
 
 

@@ -309,6 +309,28 @@ class System(Validated):
 MAX_OUTPUT_SAMPLES = 5_000_000
 
 
+def check_run_length(solver: Solver, speed: float, inputs) -> None:
+    """Refuse a run too long to keep, or shorter than the ramps of its inputs.
+
+    At most :data:`MAX_OUTPUT_SAMPLES` output samples at ``speed`` (rad/s);
+    every input ``(name, input, size)`` in use (``size > 0``) must end its
+    ramp within ``solver.t_end``. Shared by the disk's scenario and a
+    machine's run.
+    """
+    samples = solver.t_end * speed / (2.0 * math.pi) * solver.samples_per_revolution
+    if samples > MAX_OUTPUT_SAMPLES:
+        raise ParameterError(
+            "solver.t_end", solver.t_end,
+            f"short enough for at most {MAX_OUTPUT_SAMPLES:.0e} output samples (this run "
+            f"would write {samples:.2e}; lower solver.samples_per_revolution or t_end)")
+    for name, inp, size in inputs:
+        if size > 0.0 and inp.ramp_start + inp.ramp_time > solver.t_end:
+            raise ParameterError(
+                f"{name}.ramp_time", inp.ramp_time,
+                f"short enough for the ramp to end within the run ({name}.ramp_start + "
+                f"{name}.ramp_time <= solver.t_end = {solver.t_end} s)")
+
+
 @dataclass(frozen=True)
 class Scenario(Validated):
     """One run: the system, its initial state, the control inputs and the solver settings."""
@@ -344,22 +366,9 @@ class Scenario(Validated):
     def _check_consistency(self) -> None:
         _check_types(self, system=System, initial=InitialState, amb_force=SynchronousAMBForce,
                      tdb_whirl=TDBWhirl, solver=Solver)
-        samples = (self.solver.t_end * self.system.rotor.speed / (2.0 * math.pi)
-                   * self.solver.samples_per_revolution)
-        if samples > MAX_OUTPUT_SAMPLES:
-            raise ParameterError(
-                "solver.t_end", self.solver.t_end,
-                f"short enough for at most {MAX_OUTPUT_SAMPLES:.0e} output samples (this run "
-                f"would write {samples:.2e}; lower solver.samples_per_revolution or t_end)")
-        t_end = self.solver.t_end
-        for name, size in (("amb_force", self.amb_force.amplitude),
-                           ("tdb_whirl", self.tdb_whirl.radius)):
-            inp = getattr(self, name)
-            if size > 0.0 and inp.ramp_start + inp.ramp_time > t_end:
-                raise ParameterError(
-                    f"{name}.ramp_time", inp.ramp_time,
-                    f"short enough for the ramp to end within the run ({name}.ramp_start + "
-                    f"{name}.ramp_time <= solver.t_end = {t_end} s)")
+        check_run_length(self.solver, self.system.rotor.speed,
+                         (("amb_force", self.amb_force, self.amb_force.amplitude),
+                          ("tdb_whirl", self.tdb_whirl, self.tdb_whirl.radius)))
         initial = self.initial
         if self.system.tdb.rigid:
             for name in ("tdb_offset", "tdb_velocity"):

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..engine.model import Solver
+from ..engine.model import Solver, check_run_length
 from ..engine.validation import Validated, finite, nonnegative, param, point
 from ..errors import ParameterError
 from .machine import Machine
@@ -103,7 +103,14 @@ class MachineRun(Validated):
                 raise ParameterError(f"run.{name}", getattr(self, name), f"a {kind.__name__}")
 
     def check_against(self, machine: Machine) -> None:
-        """Refuse a run that does not fit ``machine`` (a clear :class:`ParameterError`)."""
+        """Refuse a run that does not fit ``machine`` (a clear :class:`ParameterError`).
+
+        As the disk's scenario: at most ``MAX_OUTPUT_SAMPLES`` output samples,
+        ramps that end within the run; then inputs at stations the machine has.
+        """
+        check_run_length(self.solver, machine.speed,
+                         (("amb_force", self.amb_force, self.amb_force.amplitude),
+                          ("tdb_whirl", self.tdb_whirl, self.tdb_whirl.radius)))
         names = [a.name for a in machine.ambs]
         force = self.amb_force
         if force.amplitude > 0.0 and force.station not in names:

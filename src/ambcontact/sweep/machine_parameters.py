@@ -222,7 +222,7 @@ def with_machine_parameters(base: MachineCase, values: Mapping[str, Any]) -> Mac
     -------
     MachineCase
         The case, validated: the machine as a whole, its run against it
-        (:func:`~.machines.check_fits`) and its levitation
+        (:meth:`~ambcontact.machine.MachineRun.check_against`) and its levitation
         (:func:`~ambcontact.machine.check_levitation`).
 
     Raises

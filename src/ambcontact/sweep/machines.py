@@ -18,14 +18,12 @@ keeps the outcomes of every TDB plane (:mod:`.machine_outcomes`).
 
 from __future__ import annotations
 
-import math
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ..engine.model import MAX_OUTPUT_SAMPLES
 from ..errors import ParameterError
 from ..files.machine_file import (
     RUN_TABLES,
@@ -44,33 +42,6 @@ BASE_TABLES = ("machine", "rotor", *RUN_TABLES)
 WARM_UP_T_END = 1e-3
 
 
-def check_fits(machine: Machine, run: MachineRun) -> None:
-    """Refuse a run that ``machine`` cannot take, as ``simulate MACHINE.toml`` does.
-
-    At most :data:`~ambcontact.engine.model.MAX_OUTPUT_SAMPLES` output
-    samples, an AMB force ramp that ends within the run, and
-    :meth:`~ambcontact.machine.MachineRun.check_against`.
-
-    Raises
-    ------
-    ParameterError
-        Naming the key of the machine file at fault.
-    """
-    solver = run.solver
-    samples = solver.t_end * machine.speed / (2.0 * math.pi) * solver.samples_per_revolution
-    if samples > MAX_OUTPUT_SAMPLES:
-        raise ParameterError("solver.t_end", solver.t_end,
-                             f"short enough for at most {MAX_OUTPUT_SAMPLES:.0e} output samples "
-                             f"(this run would keep {samples:.2e})")
-    force = run.amb_force
-    if force.amplitude > 0.0 and force.ramp_start + force.ramp_time > solver.t_end:
-        raise ParameterError("amb_force.ramp_time", force.ramp_time,
-                             "short enough for the ramp to end within the run (amb_force."
-                             "ramp_start + amb_force.ramp_time <= solver.t_end = "
-                             f"{solver.t_end} s)")
-    run.check_against(machine)
-
-
 @dataclass(frozen=True, eq=False)
 class MachineCase:
     """A machine and its run: the base of a machine study, and each of its cases.
@@ -79,7 +50,7 @@ class MachineCase:
     ----------
     machine : Machine
     run : MachineRun
-        Checked against the machine (:func:`check_fits`).
+        Checked against the machine (:meth:`~ambcontact.machine.MachineRun.check_against`).
     """
 
     machine: Machine
@@ -90,7 +61,7 @@ class MachineCase:
             raise ParameterError("machine", type(self.machine).__name__, "a Machine")
         if not isinstance(self.run, MachineRun):
             raise ParameterError("run", type(self.run).__name__, "a MachineRun")
-        check_fits(self.machine, self.run)
+        self.run.check_against(self.machine)
 
     def to_dict(self) -> dict[str, Any]:
         """Every table of the machine file (the machine's, then the run's), as plain values."""
