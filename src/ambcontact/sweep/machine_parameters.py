@@ -54,7 +54,7 @@ from typing import Any
 from ..errors import ParameterError
 from ..machine import check_levitation
 from .machines import MachineCase, case_from_dict
-from .parameters import DERIVED
+from .parameters import DERIVED, finite_number
 
 #: Tables of a machine file that hold one set of keys.
 TABLES = ("machine", "rotor", "solver", "initial", "amb_force")
@@ -168,16 +168,6 @@ def _polar(pair: Sequence[float]) -> dict[str, float]:
     return {"magnitude": math.hypot(x, y), "angle": math.degrees(math.atan2(y, x))}
 
 
-def _number(name: str, value: Any) -> float:
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        raise ParameterError(name, value, "a number") from None
-    if not math.isfinite(number):
-        raise ParameterError(name, value, "a finite number")
-    return number
-
-
 def _plain(value: Any) -> Any:
     return value.item() if hasattr(value, "item") else value
 
@@ -191,7 +181,7 @@ def _set_derived(tables: dict[str, Any], values: Mapping[str, Any]) -> None:
         pair, part, _ = DERIVED[name]
         table, key = pair.split(".")
         parts = polar.setdefault(pair, _polar(tables[table][key]))
-        parts[part] = _number(name, value)
+        parts[part] = finite_number(name, value)
     for pair, parts in polar.items():
         table, key = pair.split(".")
         a = math.radians(parts["angle"])
@@ -240,7 +230,7 @@ def with_machine_parameters(base: MachineCase, values: Mapping[str, Any]) -> Mac
         if path.part is None:
             table[path.key] = _plain(value)
         else:
-            table[path.key][path.part] = _number(name, value)
+            table[path.key][path.part] = finite_number(name, value)
     _set_derived(tables, values)
     _widen_speed_range(tables, values)
     case = case_from_dict(tables)

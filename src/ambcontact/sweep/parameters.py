@@ -121,7 +121,7 @@ def with_parameters(base: Scenario, values: Mapping[str, Any]) -> Scenario:
             path, part, _ = DERIVED[name]
             section, key = path.split(".")
             parts = polar.setdefault(path, _polar_parts(getattr(getattr(base, section), key)))
-            parts[part] = _number(name, value)
+            parts[part] = finite_number(name, value)
             continue
         section, key = name.split(".", 1)
         changes.setdefault(section, {})[key] = _plain(value)
@@ -138,7 +138,8 @@ def with_parameters(base: Scenario, values: Mapping[str, Any]) -> Scenario:
     return base.replace(system=base.system.replace(**system) if system else base.system, **run)
 
 
-def _number(name: str, value: Any) -> float:
+def finite_number(name: str, value: Any) -> float:
+    """``value`` as a finite float, or a :class:`ParameterError` naming ``name``."""
     try:
         number = float(value)
     except (TypeError, ValueError):
