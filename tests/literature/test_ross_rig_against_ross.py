@@ -170,8 +170,12 @@ def test_the_unbalance_response_is_rosss(speed):
     state = synchronous_state(m, [(z, u * speed**2)], speed)
     ours = np.array([state[4 * k + j] for k in range(nodes) for j in (0, 1)])
     assert np.max(np.abs(ours - theirs)) < 1e-7 * np.max(np.abs(theirs))
+    # circular, to the rounding of one dense solve whose matrix (unscaled states: metres,
+    # metres per second, filter states) has a condition number near 6e16 at 100 rad/s: the
+    # last digits follow the machine's LAPACK path (measured 1.4e-8 on one CPU, under 1e-9
+    # on another)
     scale = np.max(np.abs(ours))
-    np.testing.assert_allclose(ours[1::2], -1j * ours[0::2], rtol=0, atol=1e-9 * scale)  # circular
+    np.testing.assert_allclose(ours[1::2], -1j * ours[0::2], rtol=0, atol=1e-7 * scale)
 
 
 def test_rosss_modal_analysis_of_the_shipped_gains_hides_their_missing_stiffness():
