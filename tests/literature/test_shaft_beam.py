@@ -82,7 +82,9 @@ def _first_order(m, g, k, speed, c=None):
     c = np.zeros((n, n)) if c is None else c
     a = np.block([[np.zeros((n, n)), np.eye(n)], [-k, -(c + speed * g)]])
     b = np.block([[np.eye(n), np.zeros((n, n))], [np.zeros((n, n)), m]])
-    values, vectors = sl.eig(a, b)
+    # the standard problem B^-1 A, which LAPACK balances (the pencil's QZ only permutes):
+    # unbalanced, a stiff shaft's slow rigid-body roots came out 1.7e-4 off on one CPU
+    values, vectors = np.linalg.eig(np.linalg.solve(b, a))
     return values, vectors[:n]
 
 
