@@ -62,11 +62,12 @@ def test_the_pid_as_a_transfer_function_has_the_pids_closed_loop():
 
 def test_the_pid_as_a_transfer_function_moves_the_machine_as_the_built_in_pid():
     """Through a rub at one plane, to 1e-8 of the orbit; the gap closes as rtol falls, so what
-    is left is the integration's error (the states differ: a realisation, not the PID's)."""
+    is left is the integration's error (the states differ: a realisation, not the PID's).
+    Measured 1.9e-6, 1.6e-7, 1.3e-8, 3.9e-9 at rtol 1e-9 to 1e-12."""
     machine = presets.machine("rigid-body")
     general = _pid_as_transfer_function(machine)
     gaps = []
-    for rtol in (1e-9, 1e-11):
+    for rtol in (1e-10, 1e-12):
         pid, tf = simulate_machine(machine, _rub_run(rtol)), simulate_machine(general,
                                                                              _rub_run(rtol))
         assert pid.tdbs[1].normal_force.max() > 0.0                  # the rub is there

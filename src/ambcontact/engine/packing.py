@@ -42,10 +42,11 @@ class Packed:
                 self.n_states)
 
     def tolerances(self, rtol: float) -> tuple[float, np.ndarray, float, float, bool]:
-        """``(rtol, atol, event_tol, dense_limit, refine_peaks)``: events located to a
+        """``(rtol, atol, event_tol, dense_limit, careful_events)``: events located to a
         penetration of ``1e-2 rtol c_r``; the disk's samples by the dense output up to
-        ``DENSE_LIMIT``; its episodes' peaks the largest force at a step end, as the
-        paper's golden results were made (a machine's are searched between them)."""
+        ``DENSE_LIMIT``; its events handled as the paper's golden results were made (its
+        episodes' peaks the largest force at a step end, plain Illinois location; a
+        machine's handling is the careful one, :func:`ambcontact.engine.integrator.integrate`)."""
         return (rtol, self.atol, 1e-2 * rtol * float(self.p[L.P_CLEARANCE]), DENSE_LIMIT,
                 False)
 

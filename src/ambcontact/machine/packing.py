@@ -71,9 +71,10 @@ class PackedMachine:
         return float(self.p[ML.P_SPEED]), self.rotating, self.layout.turned
 
     def tolerances(self, rtol: float) -> tuple[float, np.ndarray, float, float, bool]:
-        """``(rtol, atol, event_tol, dense_limit, refine_peaks)``: events to ``1e-2 rtol`` of
-        the smallest clearance; samples by the dense output up to :data:`DENSE_LIMIT`; each
-        episode's peak force searched for between the step ends."""
+        """``(rtol, atol, event_tol, dense_limit, careful_events)``: events to ``1e-2 rtol``
+        of the smallest clearance; samples by the dense output up to :data:`DENSE_LIMIT`; the
+        careful event handling (each episode's peak force searched for between the step
+        ends, crossing trials error-tested before location, the location safeguarded)."""
         return rtol, self.atol, 1e-2 * rtol * self.event_tolerance_scale, DENSE_LIMIT, True
 
 
