@@ -107,6 +107,17 @@ def _matrices(machine: Machine, station_maps: np.ndarray) -> np.ndarray:
                                            rotor.stiffness_matrix(), station_maps]))
 
 
+def matrix_kind(matrix: np.ndarray) -> int:
+    """``ML.KIND_ZERO``, ``KIND_DIAGONAL`` or ``KIND_DENSE``: which exact zeros ``matrix`` has.
+
+    >>> matrix_kind(np.zeros((2, 2))), matrix_kind(np.eye(2)), matrix_kind(np.ones((2, 2)))
+    (0, 1, 2)
+    """
+    if not np.any(matrix):
+        return ML.KIND_ZERO
+    return ML.KIND_DIAGONAL if not np.any(matrix - np.diag(np.diag(matrix))) else ML.KIND_DENSE
+
+
 def _pack_params(machine: Machine, run: MachineRun, layout: StateLayout,
                  rows: dict[tuple[str, int], int]) -> tuple[np.ndarray, np.ndarray]:
     n_amb, n_tdb, n_unb = len(machine.ambs), len(machine.tdbs), len(machine.unbalances)
@@ -460,11 +471,15 @@ def pack_machine(machine: Machine, run: MachineRun) -> PackedMachine:
     layout = state_layout(machine, free_spin=run.spin.free)
     station_maps, rows = _station_rows(machine)
     p, ip = _pack_params(machine, run, layout, rows)
+    matrices = _matrices(machine, station_maps)
+    n = layout.n_coordinates
+    for k, slot in enumerate((ML.IP_KIND_MINV, ML.IP_KIND_C, ML.IP_KIND_G, ML.IP_KIND_K)):
+        ip[slot] = matrix_kind(matrices[k * n:(k + 1) * n])
     frequencies = _closed_loop_frequencies(machine)        # one eigenvalue problem for both
     fastest = fastest_frequency(machine, frequencies)
     n_diag = len(machine.ambs) * ML.N_DA + len(machine.tdbs) * ML.N_DT
     return PackedMachine(
-        p=p, ip=ip, matrices=_matrices(machine, station_maps),
+        p=p, ip=ip, matrices=matrices,
         scratch=np.zeros(2 * layout.n_coordinates + n_diag), y0=_initial_state(machine, run,
                                                                                  layout),
         atol=run.solver.rtol * _scales(machine, layout, station_maps, fastest),

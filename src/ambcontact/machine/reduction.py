@@ -110,6 +110,10 @@ from .shaft import ShaftRotor
 #: A basis vector whose M-norm after projection on those before it falls below this
 #: fraction of its M-norm before is nearly dependent on them and is dropped.
 DEPENDENCE_TOLERANCE = 1e-8
+#: The largest entry of ``T^T M T - I``, and of ``T^T K T``'s off-diagonal over its largest
+#: entry, that a built basis may have: both are rounding (twice-applied Gram-Schmidt, then
+#: the Ritz rotation), under 1e-15 on the ``ross-rig`` preset with 2 to 40 modes.
+ROUNDING = 1e-10
 
 #: Planar rigid-body modes of a free-free shaft (translation and tilt in one plane).
 PLANAR_RIGID = 2
@@ -165,6 +169,26 @@ def _orthonormal(vectors: list[np.ndarray], mass: np.ndarray,
             basis.append(w / after)
             kept.append(k)
     return np.column_stack(basis), kept
+
+
+def _ritz(basis: np.ndarray, rigid: int, stiffness: np.ndarray) -> np.ndarray:
+    """``basis`` with its flexible columns (after the first ``rigid``) turned into the
+    eigenvectors of the reduced stiffness (Rayleigh-Ritz), in ascending order: the same
+    subspace, still M-orthonormal, and ``T^T K T`` diagonal. The kept modes' Ritz values lie
+    below the static corrections' pseudo-frequencies, so the columns keep their order.
+
+    >>> u = np.eye(3)
+    >>> t = _ritz(u, 1, np.diag([0.0, 2.0, 1.0]) + np.diag([0.0, 0.5], 1) + np.diag([0.0, 0.5], -1))
+    >>> d = t.T @ (np.diag([0.0, 2.0, 1.0]) + np.diag([0.0, 0.5], 1) + np.diag([0.0, 0.5], -1)) @ t
+    >>> bool(np.allclose(d, np.diag(np.diag(d)))), bool(np.allclose(t.T @ t, np.eye(3)))
+    (True, True)
+    """
+    flexible = basis[:, rigid:]
+    k = flexible.T @ stiffness @ flexible
+    _, rotation = np.linalg.eigh((k + k.T) / 2.0)
+    out = basis.copy()
+    out[:, rigid:] = flexible @ rotation
+    return out
 
 
 def _rigid_planar(rotor: ShaftRotor) -> np.ndarray:
@@ -320,10 +344,18 @@ class ReducedRotor(Validated):
         vectors = [*_rigid_planar(full).T, *kept.T, *static]
         basis, used = _orthonormal(vectors, mass, self.tolerance)
         rigid = sum(1 for k in used if k < PLANAR_RIGID)
+        basis = _ritz(basis, rigid, _planar(full, full.stiffness_matrix()))
         elastic = sum(1 for k in used if PLANAR_RIGID <= k < PLANAR_RIGID + count)
         object.__setattr__(self, "_planar_basis", basis)
         object.__setattr__(self, "_parts", (rigid, elastic, len(used) - rigid - elastic))
         self._memo.clear()
+        for name, departure in (("T^T M T - I", self._departure("mass_matrix", True)),
+                                ("T^T K T off its diagonal",
+                                 self._departure("stiffness_matrix", False))):
+            if departure > ROUNDING:
+                raise ParameterError("rotor", f"{name}: {departure:.1e}",
+                                     f"rounding only (at most {ROUNDING:g}); raise "
+                                     "rotor.tolerance to drop nearly dependent vectors")
 
     def _cached(self, key: Any, make: Callable[[], Any]) -> Any:
         """``make()``, computed once: the rotor is immutable, and its full shaft rebuilds its
@@ -413,13 +445,25 @@ class ReducedRotor(Validated):
             return (m + sign * m.T) / 2.0
         return self._cached(name, make).copy()
 
+    def _departure(self, name: str, identity: bool) -> float:
+        """How far ``T^T X T`` is from the identity, or off its diagonal over its largest."""
+        m = self._symmetric(name)
+        if identity:
+            return float(np.max(np.abs(m - np.eye(m.shape[0]))))
+        return float(np.max(np.abs(m - np.diag(np.diag(m)))) / np.max(np.abs(m)))
+
     def mass_matrix(self) -> np.ndarray:
-        """``T^T M T`` (the identity to rounding)."""
-        return self._symmetric("mass_matrix")
+        """The identity: ``T`` is M-orthonormal by construction, and ``T^T M T`` departs from
+        it by rounding only (checked to :data:`ROUNDING` at every build). Exact, it has no
+        off-diagonal entries for the machine kernel to multiply by
+        (``physics.machine_layout.IP_KIND_MINV``)."""
+        return np.eye(len(self.dofs))
 
     def stiffness_matrix(self) -> np.ndarray:
-        """``T^T K T``."""
-        return self._symmetric("stiffness_matrix")
+        """``T^T K T``, diagonal: the flexible columns of ``T`` are the reduced problem's own
+        modes (:func:`_ritz`), and its off-diagonal rounding is dropped (checked to
+        :data:`ROUNDING` at every build), so that the kernel multiplies the diagonal only."""
+        return np.diag(np.diag(self._symmetric("stiffness_matrix")))
 
     def damping_matrix(self) -> np.ndarray:
         """``T^T C T``."""

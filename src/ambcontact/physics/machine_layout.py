@@ -137,7 +137,16 @@ IP_SHOCK = 14  # where the generalised forces of unit x and y accelerations (2n 
 #                in p, -1: no shock
 IP_N_CTRL = 15  # general linear controllers (machine.controllers)
 IP_CTRL_START = 16  # where their records of ip begin
-N_IHEADER = 17
+IP_KIND_MINV = 17  # the shape of each rotor matrix (KIND_*): M^-1, C, G, K
+IP_KIND_C = 18
+IP_KIND_G = 19
+IP_KIND_K = 20
+N_IHEADER = 21
+
+# --- the shape of a rotor matrix: its products skip what is exactly zero ---
+KIND_ZERO = 0  # a rigid rotor's C and K
+KIND_DIAGONAL = 1  # a reduced rotor's M^-1 (the identity) and K (modal)
+KIND_DENSE = 2
 
 # --- the energy audit's integrals (scalar states from ip[IP_AUDIT]) ---
 AU_AMB = 0  # work of the AMB forces on the rotor (J)

@@ -54,6 +54,46 @@ def _station(mat, row, y, start, n):
 
 
 @njit(**_INLINE)
+def _row(mat, row, i, kind, v, start, n):
+    """Matrix row ``row`` (row ``i`` of a rotor matrix of shape ``kind``, ``ML.KIND_*``)
+    times ``v[start:start + n]``."""
+    if kind == ML.KIND_ZERO:
+        return 0.0
+    if kind == ML.KIND_DIAGONAL:
+        return mat[row, i] * v[start + i]
+    total = 0.0
+    for j in range(n):
+        total += mat[row, j] * v[start + j]
+    return total
+
+
+@njit(**_INLINE)
+def _rotor_rows(mat, ip, i, y, n):
+    """Row ``i`` of ``C q'``, ``G q'`` and ``K q``, skipping the matrices' exact zeros.
+
+    The dense ones share one loop: its independent sums overlap, where one
+    loop per product would wait on each sum's additions in turn.
+    """
+    kind_c, kind_g, kind_k = ip[ML.IP_KIND_C], ip[ML.IP_KIND_G], ip[ML.IP_KIND_K]
+    if kind_k == ML.KIND_DENSE:
+        damping = gyroscopic = stiffness = 0.0
+        for j in range(n):
+            damping += mat[n + i, j] * y[n + j]
+            gyroscopic += mat[2 * n + i, j] * y[n + j]
+            stiffness += mat[3 * n + i, j] * y[j]
+        return damping, gyroscopic, stiffness
+    stiffness = _row(mat, 3 * n + i, i, kind_k, y, 0, n)
+    if kind_c == ML.KIND_DENSE or kind_g == ML.KIND_DENSE:
+        damping = gyroscopic = 0.0
+        for j in range(n):
+            damping += mat[n + i, j] * y[n + j]
+            gyroscopic += mat[2 * n + i, j] * y[n + j]
+        return damping, gyroscopic, stiffness
+    return (_row(mat, n + i, i, kind_c, y, n, n), _row(mat, 2 * n + i, i, kind_g, y, n, n),
+            stiffness)
+
+
+@njit(**_INLINE)
 def _apply(mat, row, fx, fy, forces, n):
     """Add ``B^T (fx, fy)`` of the station at ``row`` to the generalised forces."""
     for j in range(n):
@@ -527,20 +567,14 @@ def evaluate_machine(t, c, s, y, p, ip, mat, scratch, dydt, gap):
         dydt[k_audit + ML.AU_DRIVE] -= torque * speed
     loss = 0.0
     for i in range(n):
-        acc = scratch[i]
-        damping = 0.0
-        for j in range(n):
-            damping += mat[n + i, j] * y[n + j]
-            acc -= speed * mat[2 * n + i, j] * y[n + j] + mat[3 * n + i, j] * y[j]
-        scratch[n + i] = acc - damping
+        damping, gyroscopic, stiffness = _rotor_rows(mat, ip, i, y, n)
+        scratch[n + i] = scratch[i] - speed * gyroscopic - stiffness - damping
         loss += y[n + i] * damping
     if k_audit >= 0:
         # the rotor's own (structural) damping, q'^T C q' (zero for a rigid rotor)
         dydt[k_audit + ML.AU_DAMPING] += loss
+    kind = ip[ML.IP_KIND_MINV]
     for i in range(n):
-        qdd = 0.0
-        for j in range(n):
-            qdd += mat[i, j] * scratch[n + j]
         dydt[i] = y[n + i]
-        dydt[n + i] = qdd
+        dydt[n + i] = _row(mat, i, i, kind, scratch, n, n)
 
