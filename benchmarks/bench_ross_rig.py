@@ -52,14 +52,19 @@ Timing: the engine's time is the median of ``--repeats`` calls of
 :func:`~ambcontact.machine.simulate_machine` after one warm-up (the whole call, and the
 integrator alone beside it); each solve_ivp run and the full-order run are timed once.
 
-Measured (2 shared cores, 0.5 s, 16 modes; ``results/bench_ross_rig.json``): the engine
-1.59 s a call (1.19 s integrating; 27648 steps, mean 18 us against the 299 us
-largest: the static corrections' 3.2e5 rad/s bound the explicit step), trajectory error
-3.4e-6 c_r; LSODA at equal accuracy (rtol 1e-9) 109 s in the fixed frame (802k
-evaluations, never stiff: no Jacobian) and 209 s in the rotating frame, so 68.6x
-against the faster, short of the 100x target; the full order on the engine 114 s
-(128904 steps, mean 3.9 us: the shaft's 1.4e6 rad/s mode), 72x the reduced machine,
-which it matches to 4.6e-5 c_r at the TDB planes.
+Measured (2 shared cores, 0.5 s, 16 modes; ``results/bench_ross_rig.json``, one run on
+2026-12-20): the engine 1.71 s a call in the fixed frame, 1.76 s rotating (27605
+steps, mean 18 us against the 299 us largest: the static corrections' 3.2e5 rad/s
+bound the explicit step), trajectory error 4.0e-6 c_r; LSODA at equal accuracy (rtol
+1e-9, error 6.5e-6) 288 s in the fixed frame (801k evaluations, never stiff: no
+Jacobian) and 345 s in the rotating frame, so **164x** against the faster (target
+100x); the full order on the engine 181 s (128453 steps, mean 3.9 us: the shaft's
+1.4e6 rad/s mode), 103x the reduced machine, which it matches to 4.6e-5 c_r at the TDB
+planes. The run of 2026-12-15 gave 68.6x (engine 1.59 s, LSODA 109 s); since then a
+reduced rotor's mass is the identity and its stiffness diagonal, and the kernel
+multiplies only their diagonals (``docs/design.md#reduction-for-contact``). The host's
+speed varied by 2x between those days and by 1.3x within this run, so only same-run
+ratios compare.
 
 Run ``python benchmarks/bench_ross_rig.py`` (``--quick`` for a 0.1 s smoke run).
 Results go to ``benchmarks/results/bench_ross_rig.json`` (``bench_ross_rig_quick.json``
@@ -169,7 +174,7 @@ def main(argv: list[str] | None = None) -> int:
                         help="elastic free-free modes kept (default 16)")
     parser.add_argument("--repeats", type=int, default=None,
                         help="engine timing repeats (default 15, 5 with --quick)")
-    parser.add_argument("--cap", type=float, default=240.0,
+    parser.add_argument("--cap", type=float, default=900.0,
                         help="wall-time cap of each solve_ivp method and its retries (s)")
     parser.add_argument("--no-full", action="store_true", help="skip the full-order run")
     parser.add_argument("--output", type=Path, default=None,
