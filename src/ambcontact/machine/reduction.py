@@ -177,9 +177,9 @@ def _ritz(basis: np.ndarray, rigid: int, stiffness: np.ndarray) -> np.ndarray:
     subspace, still M-orthonormal, and ``T^T K T`` diagonal. The kept modes' Ritz values lie
     below the static corrections' pseudo-frequencies, so the columns keep their order.
 
-    >>> u = np.eye(3)
-    >>> t = _ritz(u, 1, np.diag([0.0, 2.0, 1.0]) + np.diag([0.0, 0.5], 1) + np.diag([0.0, 0.5], -1))
-    >>> d = t.T @ (np.diag([0.0, 2.0, 1.0]) + np.diag([0.0, 0.5], 1) + np.diag([0.0, 0.5], -1)) @ t
+    >>> k = np.array([[0.0, 0.0, 0.0], [0.0, 2.0, 0.5], [0.0, 0.5, 1.0]])
+    >>> t = _ritz(np.eye(3), 1, k)
+    >>> d = t.T @ k @ t
     >>> bool(np.allclose(d, np.diag(np.diag(d)))), bool(np.allclose(t.T @ t, np.eye(3)))
     (True, True)
     """
