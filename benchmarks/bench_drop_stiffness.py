@@ -34,24 +34,9 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).parent))
 from ambcontact import presets
-from ambcontact.engine import integrator
 from ambcontact.machine import simulate_machine
-from ambcontact.machine.packing import pack_machine
-from ambcontact.physics import machine_layout as ML
-from bench_drop import drop_run
+from bench_drop import compiled_rhs, drop_run
 from bench_machine import solve_machine_reference
-
-
-def compiled_rhs(machine, run):
-    """The engine's own right-hand side in the fixed frame, the failure acting from 0."""
-    packed = pack_machine(machine, run)
-    p = packed.p.copy()
-    p[ML.P_SEGMENT_START] = 0.0
-    model = packed.model(p)
-
-    def rhs(t: float, y: np.ndarray) -> np.ndarray:
-        return integrator.evaluate_fixed(t, y, model, machine.speed, packed.n_contacts)[0]
-    return rhs
 
 
 def main(argv: list[str] | None = None) -> int:
