@@ -168,7 +168,8 @@ def _pack_params(machine: Machine, run: MachineRun, layout: StateLayout,
             p[po + ML.T_RACE_RADIUS:po + ML.TDB_SIZE] = (
                 tdb.race_radius, 1.0 / tdb.race_inertia, tdb.race_viscous_drag,
                 tdb.race_coulomb_drag, balls.stiffness_constant, tdb.balls,
-                tdb.bearing_clearance / 2.0, balls.cage_ratio)
+                tdb.bearing_clearance / 2.0, balls.cage_ratio,
+                math.cos(2.0 * math.pi / tdb.balls), math.sin(2.0 * math.pi / tdb.balls))
         rec = ip[ML.IP_TDB_START] + k * ML.IT_SIZE
         ip[rec:rec + ML.IT_SIZE] = (po, rows[("tdb", k)], layout.offset(f"{tdb.name}:ring"),
                                     _LAWS[tdb.contact_law], layout.offset(f"{tdb.name}:heat"),

@@ -109,7 +109,9 @@ T_BALL_K = 13  # ball: load-deflection constant of one ball, Q = K delta^1.5 (N/
 T_BALLS = 14  # ball: number of balls
 T_BALL_GAP = 15  # ball: half the diametral internal clearance
 T_CAGE_RATIO = 16  # ball: cage speed over race speed
-TDB_SIZE = 17
+T_BALL_COS = 17  # ball: cos(2 pi / Z), the turn from one ball to the next
+T_BALL_SIN = 18  # ball: sin(2 pi / Z)
+TDB_SIZE = 19
 
 # --- p, one unbalance record ---
 U_FORCE = 0  # m e Omega^2 (N)

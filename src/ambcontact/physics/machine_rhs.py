@@ -320,9 +320,9 @@ def _ball_set(dx, dy, cage, p, po):
     compliance), which the energy audit books as the cage's work."""
     k, gap = p[po + ML.T_BALL_K], p[po + ML.T_BALL_GAP]
     balls = int(p[po + ML.T_BALLS])
-    step = 2.0 * math.pi / balls
     c, s = math.cos(cage), math.sin(cage)
-    cs, ss = math.cos(step), math.sin(step)
+    # the turn between balls is packed, not recomputed: two fewer sines an evaluation
+    cs, ss = p[po + ML.T_BALL_COS], p[po + ML.T_BALL_SIN]
     fx = fy = dv = 0.0
     for _ in range(balls):
         d = dx * c + dy * s - gap
