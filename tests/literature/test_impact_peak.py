@@ -45,8 +45,8 @@ def _energy_balance_peak(machine, law: str, stiffness: float) -> float:
     return stiffness * depth**1.5
 
 
-# the peak within rtol of the energy balance for the linear law; measured 3.4e-7, 2.5e-9,
-# 1.1e-11 (linear) and 9.8e-7, 7.0e-8, 5.1e-9 (Hertz) at rtol 1e-6, 1e-8, 1e-10
+# the peak within rtol of the energy balance for the linear law; measured 3.6e-7, 1.2e-9,
+# 1.1e-11 (linear) and 1.2e-6, 6.9e-8, 5.1e-9 (Hertz) at rtol 1e-6, 1e-8, 1e-10
 @pytest.mark.parametrize("law, stiffness, tolerance", [
     ("linear", 1e9, {1e-6: 1e-6, 1e-8: 1e-8, 1e-10: 1e-10}),
     ("hertz", 1e11, {1e-6: 2e-4, 1e-8: 3e-6, 1e-10: 3e-8}),

@@ -720,18 +720,31 @@ def _force_at(x, t_a, y_a, f_a, t_b, y_b, f_b, k, model, frame, search, in_conta
 
 @njit(**_CORE)
 def _peak_force(t_a, y_a, f_a, t_b, y_b, f_b, t_c, k, model, frame, search, in_contact, rtol,
-                counters):
+                counters, known):
     """The largest normal force at plane ``k`` over ``(t_a, t_c]`` (Brent's minimisation of
     ``-F``, golden sections with parabolic steps), ``t_b`` the step end between.
 
-    Near its peak the force is quadratic in time, so locating the time to
-    ``sqrt(rtol)`` of the interval gives the force to about ``rtol``.
+    ``known = (F(t_a), F(t_b), F(t_c))``, the forces at the three step ends,
+    when ``t_b`` lies between (the search around a local maximum at ``t_b``):
+    Brent starts from them, with a parabolic step through all three, rather
+    than spend a trial on ``F(t_b)``. Near its peak the force is quadratic
+    in time, so locating the time to ``sqrt(rtol)`` of the interval gives
+    the force to about ``rtol``.
     """
     a, b = 0.0, t_c - t_a
-    x = w = v = _GOLD * (b - a) if t_b <= t_a else t_b - t_a
-    fx = fw = fv = -_force_at(x, t_a, y_a, f_a, t_b, y_b, f_b, k, model, frame, search,
-                              in_contact, counters)
     d = e = 0.0
+    if t_b > t_a:
+        x, fx = t_b - t_a, -known[1]
+        # the better end is the second-best point, the other the third
+        if known[2] >= known[0]:
+            w, fw, v, fv = b, -known[2], a, -known[0]
+        else:
+            w, fw, v, fv = a, -known[0], b, -known[2]
+        e = b - a  # lets the first step be the parabola's
+    else:
+        x = w = v = _GOLD * (b - a)
+        fx = fw = fv = -_force_at(x, t_a, y_a, f_a, t_b, y_b, f_b, k, model, frame, search,
+                                  in_contact, counters)
     # the time to sqrt(rtol) of the interval searched
     tol1 = math.sqrt(max(rtol, 1e-15)) * (t_c - t_a) + 1e-300
     for _ in range(60):
@@ -804,12 +817,13 @@ def _refine_peaks(t, t_new, y, f, gap_now, gap_new, in_contact, peak, event, to_
         if (marks[1] > 0.0 and now >= force_back[k] and now > new
                 and now > PEAK_SEARCH_SHARE * peak[k]):
             found = _peak_force(marks[0], y_back, f_back, t, y, f, t_new, k, model, frame,
-                                search, in_contact, rtol, counters)
+                                search, in_contact, rtol, counters,
+                                (force_back[k], now, new))
             peak[k] = max(peak[k], found)
         elif marks[1] <= 0.0 and event and gap_new[k] < 0.0:
             # a contact that ends with the step it began with (a loss ends this step)
             found = _peak_force(t, y, f, t, y, f, t_new, k, model, frame, search, in_contact,
-                                rtol, counters)
+                                rtol, counters, (0.0, 0.0, 0.0))
             peak[k] = max(peak[k], found)
     for j in range(n):
         y_back[j] = y[j]
