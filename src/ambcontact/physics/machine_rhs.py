@@ -321,7 +321,7 @@ def _ball_set(dx, dy, cage, p, po):
     k, gap = p[po + ML.T_BALL_K], p[po + ML.T_BALL_GAP]
     balls = int(p[po + ML.T_BALLS])
     c, s = math.cos(cage), math.sin(cage)
-    # the turn between balls is packed, not recomputed: two fewer sines an evaluation
+    # the turn between balls is packed, not recomputed: a sine and a cosine fewer a call
     cs, ss = p[po + ML.T_BALL_COS], p[po + ML.T_BALL_SIN]
     fx = fy = dv = 0.0
     for _ in range(balls):
