@@ -59,3 +59,11 @@ def test_checkpoint_of_another_history_is_refused():
         checkpoint(a)
     with pytest.raises(TypeError):
         simulate(a, start=0.1)
+
+
+def test_continued_dopri5_run_is_identical():
+    """A continued DOPRI5 run is the uninterrupted one too: its step control's memory (PI
+    control's last error) restarts at every breakpoint as at a call's start."""
+    scenario = presets.paper("fig5").with_solver(t_end=0.3, scheme="DOPRI5")
+    start = checkpoint(history_of(scenario))
+    _same(simulate(scenario), simulate(scenario, start=start))

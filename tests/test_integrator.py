@@ -240,3 +240,100 @@ def test_contact_free_orbit_is_sampled_by_interpolation():
     """
     run = simulate(presets.paper("fig3"))
     assert run.stats.rhs_evaluations < 20 * run.stats.steps
+
+
+# --- the DOPRI5 scheme --------------------------------------------------------------
+# References: the damped oscillator's closed form (order), the penetration function
+# (events) and the DOP853 scheme at a tight tolerance (samples, a drop).
+
+
+def _free_decay(rtol: float, scheme: str, samples_per_revolution: int = 64):
+    """A linear-AMB rotor released at rest 0.1 mm off centre for 0.05 s: the run and its
+    largest error over the samples against the closed form, over ``x0``."""
+    from ambcontact import InitialState, LinearAMB, Rotor, Scenario, Solver, System
+
+    wn, xi, x0 = 638.0, 0.086, 1e-4
+    wd = wn * np.sqrt(1 - xi**2)
+    case = Scenario(system=System(rotor=Rotor(unbalance_force=0.0), amb=LinearAMB()),
+                    initial=InitialState(rotor_position=(x0, 0.0)),
+                    solver=Solver(t_end=0.05, rtol=rtol, scheme=scheme,
+                                  samples_per_revolution=samples_per_revolution))
+    r = simulate(case)
+    assert r.status is Status.SUCCESS and not r.episodes
+    t = r.t
+    exact = x0 * np.exp(-xi * wn * t) * (np.cos(wd * t) + xi * wn / wd * np.sin(wd * t))
+    return r, np.max(np.abs(r.rotor_position - exact)) / x0
+
+
+def test_fifth_order_convergence_on_free_decay():
+    """DOPRI5's observed order on the free decay above: global error against steps is N^-5.
+
+    Reference: the damped oscillator's closed form, as for DOP853. Five
+    tolerances from 1e-7 to 1e-11 set the steps (the error control sets
+    them all: more than the 64 the largest step allows); the least-squares
+    slope of log(error) against log(N) is the order, 5 (measured 5.04 from
+    235 to 1,474 steps, errors 5.7e-6 to 5.5e-10 x0), asserted within 0.5,
+    and the error is proportional to rtol (measured 1.00), asserted within
+    0.1.
+    """
+    rtols = np.array([1e-7, 1e-8, 1e-9, 1e-10, 1e-11])
+    steps, errs = [], []
+    for rtol in rtols:
+        r, err = _free_decay(rtol, "DOPRI5")
+        steps.append(r.stats.steps)
+        errs.append(err)
+    assert np.all(np.diff(steps) > 0) and steps[0] > 64
+    order = -np.polyfit(np.log(steps), np.log(errs), 1)[0]
+    assert 4.5 < order < 5.5
+    proportionality = np.polyfit(np.log(rtols), np.log(errs), 1)[0]
+    assert 0.9 < proportionality < 1.1
+    assert errs[-1] > 1e3 * np.finfo(float).eps
+
+
+def test_dopri5_samples_by_its_free_interpolant():
+    """DOPRI5's samples come from its 4th-order dense output at no extra evaluation.
+
+    Fig 3 (no contact): 6 evaluations a step attempt (5 stages and the FSAL
+    evaluation; measured 6.00) for its 2,038 samples. The free decay above
+    at rtol 1e-9 sampled 4,096 times a revolution (32,595 samples, 55 a
+    step) costs the evaluations of 16 a revolution (measured 3,541 both)
+    and is as accurate against the closed form: 55.25 against 55.23 rtol.
+    """
+    run = simulate(presets.paper("fig3").with_solver(scheme="DOPRI5"))
+    assert run.stats.rhs_evaluations < 6.1 * (run.stats.steps + run.stats.rejected_steps) + 10
+    coarse, err_coarse = _free_decay(1e-9, "DOPRI5", samples_per_revolution=16)
+    dense, err_dense = _free_decay(1e-9, "DOPRI5", samples_per_revolution=4096)
+    assert dense.t.size > 20 * dense.stats.steps
+    assert dense.stats.rhs_evaluations == coarse.stats.rhs_evaluations
+    assert err_dense < 1.05 * err_coarse
+
+
+def test_dopri5_locates_contact_events_on_the_boundary():
+    """Fig 4's first 0.05 s with DOPRI5: at every onset and loss the penetration is zero to
+    1e-2 rtol c_r, as with DOP853 (reference: the penetration function itself)."""
+    case = presets.paper("fig4").with_solver(t_end=0.05, scheme="DOPRI5")
+    packed = pack(case)
+    assert packed.scheme == I.SCHEME_DOPRI5
+    r = simulate(case)
+    times = sorted({t for e in r.episodes for t in (e.start, e.end) if t is not None})
+    assert len(times) >= 5
+    p = packed.p.copy()
+    h = I.initial_step(0.0, packed.y0, packed.model(p), packed.frame[0], 1, 1e-8, packed.atol,
+                       packed.max_step)
+    out = I.integrate(0.0, times[-1], packed.y0, h, [False], [0.0], packed.model(p),
+                      packed.frame, packed.tolerances(1e-8), packed.max_step, 10**7,
+                      np.array(times), packed.breakpoints)
+    c_r = case.system.tdb.clearance
+    for t, y in zip(times, out.y_out, strict=True):
+        assert abs(penetration_of(t, y, p, packed.ip)) < 1e-2 * 1e-8 * c_r + 1e-15
+
+
+def test_dopri5_and_dop853_agree_on_the_fig4_rub():
+    """Fig 4's rub (0.2 s, rotating frame) by either scheme at rtol 1e-9: the same orbit to
+    1e-6 c_r at every sample (measured 3.4e-8 c_r), the same contact episodes (10)."""
+    case = presets.paper("fig4").with_solver(t_end=0.2, rtol=1e-9)
+    a = simulate(case)
+    b = simulate(case.with_solver(scheme="DOPRI5"))
+    c_r = case.system.tdb.clearance
+    assert np.max(np.abs(a.rotor_position - b.rotor_position)) < 1e-6 * c_r
+    assert len(a.episodes) == len(b.episodes)

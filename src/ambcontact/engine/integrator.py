@@ -1,11 +1,20 @@
-"""Compiled adaptive DOP853 integrator with contact events and breakpoints.
+"""Compiled adaptive Runge-Kutta integrator (DOP853 or DOPRI5) with contact events and breakpoints.
 
-The scheme is Dormand and Prince's explicit Runge-Kutta method of order 8
-with the 5th/3rd-order error estimate and the 7th-order dense output
-(Hairer, Norsett and Wanner, *Solving ODEs I*, II.10), with the
-coefficients of :mod:`scipy.integrate` (the same algorithm scipy's
-``DOP853`` runs, compiled here with numba and driven by the compiled
-right-hand side :func:`ambcontact.physics.rhs.rhs`).
+Two schemes of Dormand and Prince, with the coefficients of
+:mod:`scipy.integrate` (the algorithms scipy's ``DOP853`` and ``RK45`` run,
+compiled here with numba and driven by the compiled right-hand side
+:func:`ambcontact.physics.rhs.rhs`; Hairer, Norsett and Wanner, *Solving
+ODEs I*, II.4-5 and II.10):
+
+* ``SCHEME_DOP853``: order 8 with the 5th/3rd-order error estimate and the
+  7th-order dense output, 12 evaluations a step. The disk's scheme (its
+  golden results were made with it) and a held-speed machine's.
+* ``SCHEME_DOPRI5``: order 5 with the 4th-order error estimate and the
+  4th-order dense output (no extra evaluations), 6 evaluations a step. A
+  drop's: its impacts and the races' own stiff mode keep the steps short,
+  where the lower order needs fewer evaluations for the same accuracy,
+  and every trial step of an event location, a peak search or a sample
+  costs half (``docs/design.md#rolling-element-tdb``).
 
 Beyond a textbook integrator it
 
@@ -45,10 +54,12 @@ import numpy as np
 from numba import njit
 from numba.extending import overload
 from scipy.integrate._ivp import dop853_coefficients as _dop
+from scipy.integrate._ivp.rk import RK45 as _RK45
 
 from ..physics.models import begin_segment, evaluator
 from ..physics.rhs import spin_phasor
 
+# DOP853 (scheme 0)
 N_STAGES = _dop.N_STAGES  # 12
 A = np.ascontiguousarray(_dop.A[:N_STAGES, :N_STAGES])
 B = np.ascontiguousarray(_dop.B)
@@ -60,6 +71,20 @@ A_EXTRA = np.ascontiguousarray(_dop.A[N_STAGES + 1:])
 C_EXTRA = np.ascontiguousarray(_dop.C[N_STAGES + 1:])
 N_EXT = _dop.N_STAGES_EXTENDED  # 16
 N_DENSE = _dop.INTERPOLATOR_POWER  # 7
+# DOPRI5 (scheme 1): scipy's RK45 tableau; E45 is the error's weights on the 7 stages
+# (the last the FSAL evaluation), P45 the dense output's on the powers x .. x^4
+N_STAGES_45 = _RK45.n_stages  # 6
+A45 = np.ascontiguousarray(_RK45.A)
+B45 = np.ascontiguousarray(_RK45.B)
+C45 = np.ascontiguousarray(_RK45.C)
+E45 = np.ascontiguousarray(_RK45.E)
+P45 = np.ascontiguousarray(_RK45.P)
+N_DENSE_45 = P45.shape[1]  # 4
+
+SCHEME_DOP853 = 0
+SCHEME_DOPRI5 = 1
+#: The schemes by name, as ``solver.scheme`` spells them.
+SCHEMES = {"DOP853": SCHEME_DOP853, "DOPRI5": SCHEME_DOPRI5}
 
 _JIT = {"cache": True, "error_model": "numpy"}
 # The stepping core allocates nothing, so it is compiled without numba's
@@ -75,7 +100,18 @@ _CORE = {**_JIT, "_nrt": False}
 SAFETY = 0.9
 MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
+# -1 / (q + 1), q the order of the error estimate as scipy counts it: 7 for DOP853, 4 for DOPRI5
 ERROR_EXPONENT = -1.0 / 8.0
+# DOPRI5's step control is Hairer's "stabilised" PI control (Gustafsson's), as in his DOPRI5
+# code: h_new = h SAFETY err^-(1/5 - 0.75 beta) err_old^beta, err_old the last accepted
+# step's error (at least CONTROL_START), beta = 0.04 his default. Where the stiff contact
+# modes hold the steps at the stability bound, it keeps them from growing into the bound
+# and being rejected: on a 1 s drop of rigid-body-ball at rtol 1e-6, 4.1 k rejected steps
+# and 499 k evaluations against 10.0 k and 544 k with scipy's I control (beta = 0).
+PI_BETA_45 = 0.04
+ERROR_EXPONENT_45 = -(0.2 - 0.75 * PI_BETA_45)
+#: ``err_old`` at a restart (a call's start or a breakpoint), Hairer's.
+CONTROL_START = 1e-4
 MAX_GRAZING_REJECTIONS = 30
 # The dense output serves steps with |h lambda| up to this (Hairer's stiffness
 # estimate, _stiffness); longer ones are sampled by steps (_sample_by_steps).
@@ -212,34 +248,53 @@ def _stage(K, s, t, c0, s0, y, h, a, c, model, frame, ystage, kbuf, yfix, gap):
 
 
 @njit(inline="always", **_JIT)
-def _rk_step(t, y, f, h, model, frame, K, y_new, ystage, kbuf, yfix, gap, in_contact):
-    """One DOP853 step of size ``h``; fills ``K``, ``y_new`` and (at its end) ``gap``.
+def n_stages(scheme):
+    """Evaluations of one step of ``scheme`` (its stages, the last being its FSAL evaluation's
+    row of ``K``): 12 for DOP853, 6 for DOPRI5."""
+    return N_STAGES_45 if scheme == SCHEME_DOPRI5 else N_STAGES
 
-    Returns whether an intermediate stage saw the other side of a contact
-    boundary; ``gap`` holds the contacts at the end of the step (from its
-    FSAL evaluation).
-    """
+
+@njit(inline="always", **_JIT)
+def _rk_stages(t, y, f, h, model, frame, K, y_new, ystage, kbuf, yfix, gap, in_contact,
+               a_tab, b_tab, c_tab, n_st):
+    """One step of the explicit tableau ``(a_tab, b_tab, c_tab)`` of ``n_st`` stages."""
     n = y.size
     for j in range(n):
         K[0, j] = f[j]
     other_side = False
     c0, s0 = math.cos(frame[0] * t), math.sin(frame[0] * t)
-    for s in range(1, N_STAGES):
-        _stage(K, s, t, c0, s0, y, h, A[s], C[s], model, frame, ystage, kbuf, yfix, gap)
+    for s in range(1, n_st):
+        _stage(K, s, t, c0, s0, y, h, a_tab[s], c_tab[s], model, frame, ystage, kbuf, yfix,
+               gap)
         if _other_side(gap, in_contact):
             other_side = True
     for j in range(n):
         y_new[j] = y[j]
-    for k in range(N_STAGES):
-        if B[k] != 0.0:
-            bk = h * B[k]
+    for k in range(n_st):
+        if b_tab[k] != 0.0:
+            bk = h * b_tab[k]
             for j in range(n):
                 y_new[j] += bk * K[k, j]
     cs, ss = spin_phasor(c0, s0, frame[0] * h)
     _frame_evaluate(t + h, cs, ss, y_new, model, frame, kbuf, yfix, gap)
     for j in range(n):
-        K[N_STAGES, j] = kbuf[j]
+        K[n_st, j] = kbuf[j]
     return other_side
+
+
+@njit(inline="always", **_JIT)
+def _rk_step(t, y, f, h, model, frame, K, y_new, ystage, kbuf, yfix, gap, in_contact, scheme):
+    """One step of size ``h`` of ``scheme``; fills ``K``, ``y_new`` and (at its end) ``gap``.
+
+    Returns whether an intermediate stage saw the other side of a contact
+    boundary; ``gap`` holds the contacts at the end of the step (from its
+    FSAL evaluation, row ``n_stages(scheme)`` of ``K``).
+    """
+    if scheme == SCHEME_DOPRI5:
+        return _rk_stages(t, y, f, h, model, frame, K, y_new, ystage, kbuf, yfix, gap,
+                          in_contact, A45, B45, C45, N_STAGES_45)
+    return _rk_stages(t, y, f, h, model, frame, K, y_new, ystage, kbuf, yfix, gap, in_contact,
+                      A, B, C, N_STAGES)
 
 
 # The same step as a separate function, for the event search: the hot loop
@@ -248,17 +303,19 @@ _rk_step_call = njit(**_CORE)(_rk_step.py_func)
 
 
 @njit(inline="always", **_JIT)
-def _stiffness(K, y_new, ystage, h):
-    """Hairer's estimate of ``|h lambda|`` for the step just taken (DOP853's stiffness test).
+def _stiffness(K, y_new, ystage, h, n_st):
+    """Hairer's estimate of ``|h lambda|`` for the step just taken (DOP853's and DOPRI5's
+    stiffness test).
 
-    Stage 12 and the FSAL evaluation are both at ``t + h``; their
-    difference over the difference of their arguments is the largest
-    eigenvalue of the Jacobian along that direction.
+    The last stage (12th of DOP853, 6th of DOPRI5) and the FSAL evaluation
+    are both at ``t + h``; their difference over the difference of their
+    arguments is the largest eigenvalue of the Jacobian along that
+    direction.
     """
     num = 0.0
     den = 0.0
     for j in range(y_new.size):
-        num += (K[N_STAGES, j] - K[N_STAGES - 1, j]) ** 2
+        num += (K[n_st, j] - K[n_st - 1, j]) ** 2
         den += (y_new[j] - ystage[j]) ** 2
     if den == 0.0:
         return 0.0
@@ -266,12 +323,21 @@ def _stiffness(K, y_new, ystage, h):
 
 
 @njit(inline="always", **_JIT)
-def _error_norm(K, h, y, y_new, rtol, atol, e5, e3):
-    """DOP853's combined 5th/3rd-order error norm (scipy's formula).
+def _error_norm(K, h, y, y_new, rtol, atol, e5, e3, scheme):
+    """The step's error norm (scipy's formulas): DOP853's combined 5th/3rd-order one, or
+    DOPRI5's 4th-order one.
 
     ``e5`` and ``e3`` are scratch arrays of the state's length.
     """
     n = y.size
+    if scheme == SCHEME_DOPRI5:
+        err = 0.0
+        for j in range(n):
+            acc = 0.0
+            for k in range(N_STAGES_45 + 1):
+                acc += E45[k] * K[k, j]
+            err += (acc / (atol[j] + rtol * max(abs(y[j]), abs(y_new[j])))) ** 2
+        return abs(h) * math.sqrt(err / n)
     for j in range(n):
         e5[j] = 0.0
         e3[j] = 0.0
@@ -294,9 +360,18 @@ def _error_norm(K, h, y, y_new, rtol, atol, e5, e3):
 
 
 @njit(**_CORE)
-def _dense_coefficients(t, y, y_new, h, model, frame, K, F, ystage, kbuf, yfix, gap):
-    """The 7 coefficient rows of the dense output of the step just taken."""
+def _dense_coefficients(t, y, y_new, h, model, frame, K, F, ystage, kbuf, yfix, gap, scheme):
+    """The coefficient rows of the dense output of the step just taken: DOP853's 7 (its
+    three extra stages evaluated here), or DOPRI5's 4 (from the step's own stages)."""
     n = y.size
+    if scheme == SCHEME_DOPRI5:
+        for r in range(N_DENSE_45):
+            for j in range(n):
+                acc = 0.0
+                for k in range(N_STAGES_45 + 1):
+                    acc += P45[k, r] * K[k, j]
+                F[r, j] = h * acc
+        return
     c0, s0 = math.cos(frame[0] * t), math.sin(frame[0] * t)
     for s in range(N_STAGES + 1, N_EXT):
         i = s - N_STAGES - 1
@@ -315,9 +390,17 @@ def _dense_coefficients(t, y, y_new, h, model, frame, K, F, ystage, kbuf, yfix, 
 
 
 @njit(inline="always", **_JIT)
-def _dense_eval(F, y, x, out, row):
+def _dense_eval(F, y, x, out, row, scheme):
     """Evaluate the dense output at the fraction ``x`` of the step into ``out[row]``."""
     n = y.size
+    if scheme == SCHEME_DOPRI5:
+        # y + sum_r F[r] x^(r + 1), by Horner's rule
+        for j in range(n):
+            acc = 0.0
+            for r in range(N_DENSE_45 - 1, -1, -1):
+                acc = (acc + F[r, j]) * x
+            out[row, j] = acc + y[j]
+        return
     for j in range(n):
         acc = 0.0
         for i in range(N_DENSE):
@@ -331,7 +414,7 @@ def _dense_eval(F, y, x, out, row):
 
 @njit(**_CORE)
 def _sample_by_steps(t, t_new, y, f, model, frame, work, in_contact, t_out, i_out, y_out,
-                     counters):
+                     counters, scheme):
     """Samples in ``(t, t_new]`` by Runge-Kutta steps from ``t``; returns the next ``i_out``.
 
     Used for steps too long for the dense output (``|h lambda| >
@@ -340,37 +423,38 @@ def _sample_by_steps(t, t_new, y, f, model, frame, work, in_contact, t_out, i_ou
     interpolant amplifies that mode's small remnant up to 100-fold between
     step ends (measured 2e-6 c_r in the TDB position at rtol 1e-8, against
     1e-10 at the step ends). A step to each sample is as accurate as an
-    accepted step, for 12 evaluations a sample. ``F`` (the dense output's
+    accepted step, for 12 evaluations a sample (6 with DOPRI5). ``F`` (the dense output's
     rows, free here) holds the accepted step's end state and derivative,
     which ``K`` and ``y_new`` carry again on return.
     """
     K, keep, y_new, ystage, kbuf, yfix, gap = work[0], work[1], work[2], work[3], work[4], \
         work[5], work[6]
     n = y.size
+    n_st = n_stages(scheme)
     for j in range(n):
         keep[0, j] = y_new[j]
-        keep[1, j] = K[N_STAGES, j]
+        keep[1, j] = K[n_st, j]
     while i_out < t_out.size and t_out[i_out] <= t_new:
         if t_out[i_out] == t_new:
             for j in range(n):
                 y_out[i_out, j] = keep[0, j]
         else:
             _rk_step_call(t, y, f, t_out[i_out] - t, model, frame, K, y_new, ystage, kbuf, yfix,
-                          gap, in_contact)
-            counters[2] += N_STAGES
+                          gap, in_contact, scheme)
+            counters[2] += n_st
             for j in range(n):
                 y_out[i_out, j] = y_new[j]
         _to_fixed(t_out[i_out], y_out[i_out], frame)
         i_out += 1
     for j in range(n):
         y_new[j] = keep[0, j]
-        K[N_STAGES, j] = keep[1, j]
+        K[n_st, j] = keep[1, j]
     return i_out
 
 
 @njit(**_CORE)
 def _locate_event(t, y, f, h, model, frame, work, in_contact, q_start, q_end, event_tol,
-                  safeguarded, counters):
+                  safeguarded, counters, scheme):
     """Shorten the step to the first contact boundary crossed; returns the new ``h``.
 
     ``q`` is :func:`_crossing`, positive once a plane has crossed. On
@@ -405,9 +489,10 @@ def _locate_event(t, y, f, h, model, frame, work, in_contact, q_start, q_end, ev
             width = b - a
         if not (a < hm < b):
             hm = 0.5 * (a + b)
-        _rk_step_call(t, y, f, hm, model, frame, K, y_new, ystage, kbuf, yfix, gap, in_contact)
+        _rk_step_call(t, y, f, hm, model, frame, K, y_new, ystage, kbuf, yfix, gap, in_contact,
+                      scheme)
         if safeguarded:
-            counters[2] += N_STAGES
+            counters[2] += n_stages(scheme)
         qm = _crossing(gap, in_contact)
         if qm > 0.0:
             b, qb = hm, qm
@@ -419,9 +504,10 @@ def _locate_event(t, y, f, h, model, frame, work, in_contact, q_start, q_end, ev
             if side == -1:
                 qb *= 0.5
             side = -1
-    _rk_step_call(t, y, f, b, model, frame, K, y_new, ystage, kbuf, yfix, gap, in_contact)
+    _rk_step_call(t, y, f, b, model, frame, K, y_new, ystage, kbuf, yfix, gap, in_contact,
+                  scheme)
     if safeguarded:
-        counters[2] += N_STAGES
+        counters[2] += n_stages(scheme)
     return b
 
 
@@ -525,7 +611,7 @@ def _restart(t, y, f, model, frame, yfix, gap):
 
 @njit(inline="always", **_JIT)
 def _accept_step(t, t_stop, y, f, h, in_contact, q_start, min_step, model, frame, rtol, atol,
-                 event_tol, work, counters, careful):
+                 event_tol, work, counters, careful, scheme, control):
     """Try steps from ``(t, y)`` until one is accepted, or fail.
 
     A trial step that crosses a contact boundary is cut back to the
@@ -536,10 +622,13 @@ def _accept_step(t, t_stop, y, f, h, in_contact, q_start, min_step, model, frame
     ``(status, h, h_try, to_stop, event, h_lambda, h_next)``: the step
     taken (its end in ``work``'s ``y_new``, its contacts in ``gap_new``),
     whether it ends on ``t_stop`` or on an event, its stiffness estimate
-    and the proposal for the next step.
+    and the proposal for the next step. ``control[0]`` is DOPRI5's
+    ``err_old``, updated at acceptance (unused by DOP853).
     """
     K, y_new, ystage, kbuf, yfix, gap, gap_new = work[0], work[2], work[3], work[4], \
         work[5], work[6], work[7]
+    n_st = n_stages(scheme)
+    exponent = ERROR_EXPONENT_45 if scheme == SCHEME_DOPRI5 else ERROR_EXPONENT
     status = ST_SUCCESS
     grazing = 0
     h_lambda = 0.0
@@ -556,26 +645,26 @@ def _accept_step(t, t_stop, y, f, h, in_contact, q_start, min_step, model, frame
         h_try = min(h, t_stop - t)
         to_stop = h_try == t_stop - t
         other = _rk_step(t, y, f, h_try, model, frame, K, y_new, ystage, kbuf, yfix, gap,
-                         in_contact)
-        counters[2] += N_STAGES
+                         in_contact, scheme)
+        counters[2] += n_st
         q_end = _crossing(gap, in_contact)
         event = q_end > 0.0
         if event and careful:
             # a trial that fails its error test is shortened before any location: one
             # taken too long across a stiff contact can end anywhere (seen: q = 3e45), and
             # locating on it wastes up to 100 trials
-            err = _error_norm(K, h_try, y, y_new, rtol, atol, ystage, kbuf)
+            err = _error_norm(K, h_try, y, y_new, rtol, atol, ystage, kbuf, scheme)
             if not err <= 1.0:
                 counters[1] += 1
                 rejected = True
-                h = h_try * (max(MIN_FACTOR, SAFETY * err ** ERROR_EXPONENT)
+                h = h_try * (max(MIN_FACTOR, SAFETY * err ** exponent)
                              if np.isfinite(err) else 0.25)
                 continue
         if event:
             h_found = _locate_event(t, y, f, h_try, model, frame, work, in_contact, q_start,
-                                    q_end, event_tol, careful, counters)
+                                    q_end, event_tol, careful, counters, scheme)
             if not careful:
-                counters[2] += 2 * N_STAGES
+                counters[2] += 2 * n_st
             if h_found < min_step:
                 # a "crossing" where time cannot advance is rounding at a boundary the state
                 # sits on (a penetration of a few units of its last place), found from a
@@ -601,11 +690,13 @@ def _accept_step(t, t_stop, y, f, h, in_contact, q_start, min_step, model, frame
             continue
         for k in range(gap.size):
             gap_new[k] = gap[k]
-        h_lambda = _stiffness(K, y_new, ystage, h_try)
-        err = _error_norm(K, h_try, y, y_new, rtol, atol, ystage, kbuf)
+        h_lambda = _stiffness(K, y_new, ystage, h_try, n_st)
+        err = _error_norm(K, h_try, y, y_new, rtol, atol, ystage, kbuf, scheme)
         if err < 1.0:
-            factor = MAX_FACTOR if err == 0.0 else min(MAX_FACTOR,
-                                                       SAFETY * err ** ERROR_EXPONENT)
+            factor = MAX_FACTOR if err == 0.0 else min(MAX_FACTOR, SAFETY * err ** exponent)
+            if scheme == SCHEME_DOPRI5:
+                factor = min(MAX_FACTOR, factor * control[0] ** PI_BETA_45)
+                control[0] = max(err, CONTROL_START)
             if rejected:
                 factor = min(factor, 1.0)
             h_next = h_try * factor
@@ -615,13 +706,13 @@ def _accept_step(t, t_stop, y, f, h, in_contact, q_start, min_step, model, frame
             break
         counters[1] += 1
         rejected = True
-        h = h_try * max(MIN_FACTOR, SAFETY * err ** ERROR_EXPONENT)
+        h = h_try * max(MIN_FACTOR, SAFETY * err ** exponent)
     return status, h, h_try, to_stop, event, h_lambda, h_next
 
 
 @njit(inline="always", **_JIT)
 def _sample_step(t, t_new, h_try, h_lambda, dense_limit, y, f, model, frame, in_contact, out,
-                 i_out, work, counters):
+                 i_out, work, counters, scheme):
     """Fill the output samples inside the accepted step ``[t, t_new]``; returns the next ``i_out``.
 
     By the dense output where the step resolves the fastest active mode
@@ -636,12 +727,14 @@ def _sample_step(t, t_new, h_try, h_lambda, dense_limit, y, f, model, frame, in_
     if i_out < t_out.size and t_out[i_out] <= t_new:
         if h_lambda > dense_limit:
             i_out = _sample_by_steps(t, t_new, y, f, model, frame, work, in_contact, t_out,
-                                     i_out, y_out, counters)
+                                     i_out, y_out, counters, scheme)
         else:
-            _dense_coefficients(t, y, y_new, h_try, model, frame, K, F, ystage, kbuf, yfix, gap)
-            counters[2] += N_EXT - N_STAGES - 1
+            _dense_coefficients(t, y, y_new, h_try, model, frame, K, F, ystage, kbuf, yfix, gap,
+                                scheme)
+            if scheme == SCHEME_DOP853:
+                counters[2] += N_EXT - N_STAGES - 1
             while i_out < t_out.size and t_out[i_out] <= t_new:
-                _dense_eval(F, y, (t_out[i_out] - t) / h_try, y_out, i_out)
+                _dense_eval(F, y, (t_out[i_out] - t) / h_try, y_out, i_out, scheme)
                 _to_fixed(t_out[i_out], y_out[i_out], frame)
                 i_out += 1
     return i_out
@@ -700,27 +793,31 @@ PEAK_SEARCH_SHARE = 0.8
 
 
 @njit(**_CORE)
-def _force_after(t0, y0, f0, s, k, model, frame, search, in_contact, counters):
+def _force_after(t0, y0, f0, s, k, model, frame, search, in_contact, counters, scheme):
     """The normal force at plane ``k`` a Runge-Kutta step ``s`` after ``(t0, y0, f0)``."""
     K, y_new, ystage, kbuf, yfix, gap = search
-    _rk_step_call(t0, y0, f0, s, model, frame, K, y_new, ystage, kbuf, yfix, gap, in_contact)
-    counters[2] += N_STAGES
+    _rk_step_call(t0, y0, f0, s, model, frame, K, y_new, ystage, kbuf, yfix, gap, in_contact,
+                  scheme)
+    counters[2] += n_stages(scheme)
     return gap[in_contact.size + k]
 
 
 @njit(**_CORE)
-def _force_at(x, t_a, y_a, f_a, t_b, y_b, f_b, k, model, frame, search, in_contact, counters):
+def _force_at(x, t_a, y_a, f_a, t_b, y_b, f_b, k, model, frame, search, in_contact, counters,
+              scheme):
     """The force at ``t_a + x`` over two smooth steps, each from its own start: ``(t_a, y_a)``
     up to ``t_b``, ``(t_b, y_b)`` beyond, so that no trial step is longer than a taken one."""
     t = t_a + x
     if t <= t_b or t_b <= t_a:
-        return _force_after(t_a, y_a, f_a, x, k, model, frame, search, in_contact, counters)
-    return _force_after(t_b, y_b, f_b, t - t_b, k, model, frame, search, in_contact, counters)
+        return _force_after(t_a, y_a, f_a, x, k, model, frame, search, in_contact, counters,
+                            scheme)
+    return _force_after(t_b, y_b, f_b, t - t_b, k, model, frame, search, in_contact, counters,
+                        scheme)
 
 
 @njit(**_CORE)
 def _peak_force(t_a, y_a, f_a, t_b, y_b, f_b, t_c, k, model, frame, search, in_contact, rtol,
-                counters, known):
+                counters, known, scheme):
     """The largest normal force at plane ``k`` over ``(t_a, t_c]`` (Brent's minimisation of
     ``-F``, golden sections with parabolic steps), ``t_b`` the step end between.
 
@@ -744,7 +841,7 @@ def _peak_force(t_a, y_a, f_a, t_b, y_b, f_b, t_c, k, model, frame, search, in_c
     else:
         x = w = v = _GOLD * (b - a)
         fx = fw = fv = -_force_at(x, t_a, y_a, f_a, t_b, y_b, f_b, k, model, frame, search,
-                                  in_contact, counters)
+                                  in_contact, counters, scheme)
     # the time to sqrt(rtol) of the interval searched
     tol1 = math.sqrt(max(rtol, 1e-15)) * (t_c - t_a) + 1e-300
     for _ in range(60):
@@ -772,7 +869,7 @@ def _peak_force(t_a, y_a, f_a, t_b, y_b, f_b, t_c, k, model, frame, search, in_c
         u = x + (d if abs(d) >= tol1 else (tol1 if d > 0 else -tol1))
         u = min(max(u, a + 1e-300), b)
         fu = -_force_at(u, t_a, y_a, f_a, t_b, y_b, f_b, k, model, frame, search, in_contact,
-                        counters)
+                        counters, scheme)
         if fu <= fx:
             if u >= x:
                 a = x
@@ -793,7 +890,7 @@ def _peak_force(t_a, y_a, f_a, t_b, y_b, f_b, t_c, k, model, frame, search, in_c
 
 @njit(**_CORE)
 def _refine_peaks(t, t_new, y, f, gap_now, gap_new, in_contact, peak, event, to_stop, model,
-                  frame, rtol, history, search, counters):
+                  frame, rtol, history, search, counters, scheme):
     """Raise each plane's episode peak to the largest force between the step ends around it.
 
     The integrator sees the normal force at step ends only, which an
@@ -818,12 +915,12 @@ def _refine_peaks(t, t_new, y, f, gap_now, gap_new, in_contact, peak, event, to_
                 and now > PEAK_SEARCH_SHARE * peak[k]):
             found = _peak_force(marks[0], y_back, f_back, t, y, f, t_new, k, model, frame,
                                 search, in_contact, rtol, counters,
-                                (force_back[k], now, new))
+                                (force_back[k], now, new), scheme)
             peak[k] = max(peak[k], found)
         elif marks[1] <= 0.0 and event and gap_new[k] < 0.0:
             # a contact that ends with the step it began with (a loss ends this step)
             found = _peak_force(t, y, f, t, y, f, t_new, k, model, frame, search, in_contact,
-                                rtol, counters, (0.0, 0.0, 0.0))
+                                rtol, counters, (0.0, 0.0, 0.0), scheme)
             peak[k] = max(peak[k], found)
     for j in range(n):
         y_back[j] = y[j]
@@ -836,7 +933,7 @@ def _refine_peaks(t, t_new, y, f, gap_now, gap_new, in_contact, peak, event, to_
 
 @njit(**_CORE)
 def _march(t, t_end, y, f, h, contacts, model, frame, tolerances, max_step, max_steps, out,
-           events, breakpoints, cursor, work, counters, peaks):
+           events, breakpoints, cursor, work, counters, peaks, control):
     """The stepping loop: advance ``(t, y, f)`` in place until ``t_end`` or a stop.
 
     Compiled without numba's reference counting (nothing here allocates),
@@ -844,19 +941,21 @@ def _march(t, t_end, y, f, h, contacts, model, frame, tolerances, max_step, max_
     the integrator's frame (:func:`_to_frame`). ``contacts = (in_contact,
     peak, gap_now)`` are each plane's contact state, its episode's peak
     force and the contacts at ``t`` (updated in place); ``tolerances =
-    (rtol, atol, event_tol, dense_limit, careful_events)``; ``out = (t_out, y_out)`` the
+    (rtol, atol, event_tol, dense_limit, careful_events, scheme)``; ``out = (t_out, y_out)`` the
     output times and rows, ``events = (ev_time, ev_kind, ev_peak, ev_plane)`` the
     event arrays, ``cursor = [i_out, i_bp, n_events]`` the next output
     row, next breakpoint and number of events (updated in place), ``work``
     the scratch arrays ``(K, F, y_new, ystage, kbuf, yfix, gap, gap_new)``
     and ``counters`` accumulates ``[steps, rejected, rhs evaluations]``;
     ``peaks`` holds what :func:`_refine_peaks` keeps between steps, used when
-    ``careful_events``. Returns ``(status, t, h)``; ``ST_EVENTS_FULL`` asks the
-    caller for larger event arrays.
+    ``careful_events``; ``control`` the step control's memory (DOPRI5's
+    ``err_old``, reset at each breakpoint). Returns ``(status, t, h)``;
+    ``ST_EVENTS_FULL`` asks the caller for larger event arrays.
     """
     n = y.size
     in_contact, peak, gap_now = contacts
-    rtol, atol, event_tol, dense_limit, careful = tolerances
+    rtol, atol, event_tol, dense_limit, careful, scheme = tolerances
+    n_st = n_stages(scheme)
     K, y_new, yfix, gap, gap_new = work[0], work[2], work[5], work[6], work[7]
     i_out, i_bp, n_events = cursor[0], cursor[1], cursor[2]
     status = ST_SUCCESS
@@ -874,20 +973,20 @@ def _march(t, t_end, y, f, h, contacts, model, frame, tolerances, max_step, max_
         q_start = min(_crossing(gap_now, in_contact), 0.0)
         status, h, h_try, to_stop, event, h_lambda, h_next = _accept_step(
             t, t_stop, y, f, h, in_contact, q_start, min_step, model, frame, rtol, atol,
-            event_tol, work, counters, careful)
+            event_tol, work, counters, careful, scheme, control)
         if status != ST_SUCCESS:
             break
         counters[0] += 1
         t_new = t_stop if to_stop else t + h_try
         i_out = _sample_step(t, t_new, h_try, h_lambda, dense_limit, y, f, model, frame,
-                             in_contact, out, i_out, work, counters)
+                             in_contact, out, i_out, work, counters, scheme)
         if careful:
             _refine_peaks(t, t_new, y, f, gap_now, gap_new, in_contact, peak, event, to_stop,
-                          model, frame, rtol, peaks[0], peaks[1], counters)
+                          model, frame, rtol, peaks[0], peaks[1], counters, scheme)
         t = t_new
         for j in range(n):
             y[j] = y_new[j]
-            f[j] = K[N_STAGES, j]
+            f[j] = K[n_st, j]
         for k in range(gap_now.size):
             gap_now[k] = gap_new[k]
         n_events = _update_contacts(t, event, gap_now, in_contact, peak, events, n_events)
@@ -895,6 +994,8 @@ def _march(t, t_end, y, f, h, contacts, model, frame, tolerances, max_step, max_
             # a breakpoint: a new smooth segment switches the step inputs; restart f there
             i_bp = _restart_at_breakpoint(t, y, f, model, frame, breakpoints, i_bp, yfix, gap,
                                           counters)
+            # as at the start of a call: a run continued from a breakpoint is the same run
+            control[0] = CONTROL_START
             for k in range(gap_now.size):
                 gap_now[k] = gap[k]
         h = min(h_next, max_step)
@@ -979,8 +1080,8 @@ def integrate(t0, t_end, y0, h, in_contact, peak, model, frame, tolerances, max_
         (``docs/design.md#rotating-frame``), and how many leading states are
         ``(x, y)`` pairs the frame turns (the rest are scalars).
     tolerances : tuple
-        ``(rtol, atol, event_tol, dense_limit, careful_events)``: the relative
-        tolerance, the absolute tolerance of each state, the penetration (m)
+        ``(rtol, atol, event_tol, dense_limit, careful_events, scheme)``: the
+        relative tolerance, the absolute tolerance of each state, the penetration (m)
         to which an event is located, the largest stiffness ``|h lambda|``
         of a step whose samples come from the dense output
         (:data:`DENSE_LIMIT` for the disk), and whether the machine's event
@@ -988,8 +1089,9 @@ def integrate(t0, t_end, y0, h, in_contact, peak, model, frame, tolerances, max_
         between the step ends (:func:`_refine_peaks`; else the largest at a
         step end), a crossing trial error-tested before its event is
         located (:func:`_accept_step`) and the location safeguarded
-        (:func:`_locate_event`). The disk keeps the plain handling its
-        golden results were made with.
+        (:func:`_locate_event`), and the scheme (``SCHEME_DOP853`` or
+        ``SCHEME_DOPRI5``). The disk keeps, with DOP853, the plain handling
+        its golden results were made with.
     max_step : float
         Largest step allowed (s).
     max_steps : int
@@ -1042,6 +1144,7 @@ def _integrate(t0, t_end, y0, h, in_contact, peak, model, frame, tolerances, max
     while i_bp < breakpoints.size and breakpoints[i_bp] <= t0:
         i_bp += 1
     cursor = np.array([i_out, i_bp, 0], dtype=np.int64)
+    control = np.full(1, CONTROL_START)
     begin_segment(model, t0)
     _restart(t0, y, f, model, frame, work[5], contacts[2])
     counters[2] += 1
@@ -1050,7 +1153,7 @@ def _integrate(t0, t_end, y0, h, in_contact, peak, model, frame, tolerances, max
     while True:
         status, t, h = _march(t, t_end, y, f, h, contacts, model, frame, tolerances, max_step,
                               max_steps, (t_out, y_out), events, breakpoints, cursor, work,
-                              counters, peaks)
+                              counters, peaks, control)
         if status != ST_EVENTS_FULL:
             break
         events = (_grow(events[0]), _grow(events[1]), _grow(events[2]), _grow(events[3]))

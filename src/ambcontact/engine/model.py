@@ -277,6 +277,10 @@ class Solver(Validated):
     frame: str = param("rotating", one_of("rotating", "fixed"),
                        "integrator coordinates: rotating (state times e^{-i Omega t}, "
                        "synchronous motion is constant) or fixed; results are in the fixed frame")
+    scheme: str = param("auto", one_of("auto", "DOP853", "DOPRI5"),
+                        "Runge-Kutta scheme: DOP853 (order 8, 12 evaluations a step), DOPRI5 "
+                        "(order 5, 6), or auto: DOPRI5 for a machine whose spin is free (a "
+                        "drop) on damped TDB contacts, DOP853 otherwise")
 
     def _check_consistency(self) -> None:
         for name in ("samples_per_revolution", "max_steps"):

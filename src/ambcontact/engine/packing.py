@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..physics import layout as L
-from .integrator import DENSE_LIMIT
+from .integrator import DENSE_LIMIT, SCHEME_DOP853, SCHEMES
 from .model import NonlinearAMB, Scenario
 from .state_layout import Block, StateLayout
 
@@ -26,6 +26,7 @@ class Packed:
     breakpoints: np.ndarray
     max_step: float
     layout: StateLayout
+    scheme: int = SCHEME_DOP853
 
     @property
     def n_states(self) -> int:
@@ -41,14 +42,16 @@ class Packed:
         return (float(self.p[L.P_SPEED]), bool(self.ip[L.IP_FRAME] == L.FRAME_ROTATING),
                 self.n_states)
 
-    def tolerances(self, rtol: float) -> tuple[float, np.ndarray, float, float, bool]:
-        """``(rtol, atol, event_tol, dense_limit, careful_events)``: events located to a
-        penetration of ``1e-2 rtol c_r``; the disk's samples by the dense output up to
-        ``DENSE_LIMIT``; its events handled as the paper's golden results were made (its
-        episodes' peaks the largest force at a step end, plain Illinois location; a
-        machine's handling is the careful one, :func:`ambcontact.engine.integrator.integrate`)."""
+    def tolerances(self, rtol: float) -> tuple[float, np.ndarray, float, float, bool, int]:
+        """``(rtol, atol, event_tol, dense_limit, careful_events, scheme)``: events located to
+        a penetration of ``1e-2 rtol c_r``; the disk's samples by the dense output up to
+        ``DENSE_LIMIT``; with DOP853 its events handled as the paper's golden results were
+        made (its episodes' peaks the largest force at a step end, plain Illinois location),
+        with DOPRI5 (no golden results) the machine's careful handling
+        (:func:`ambcontact.engine.integrator.integrate`): located plainly, one of Fig 4's
+        events ended 4.3e-14 m from its boundary, past its tolerance of 4e-14 m."""
         return (rtol, self.atol, 1e-2 * rtol * float(self.p[L.P_CLEARANCE]), DENSE_LIMIT,
-                False)
+                self.scheme != SCHEME_DOP853, self.scheme)
 
 
 def disk_layout(scenario: Scenario) -> StateLayout:
@@ -221,4 +224,5 @@ def pack(scenario: Scenario) -> Packed:
     return Packed(p=p, ip=ip, y0=_initial_state(scenario, ip),
                   atol=_absolute_tolerances(scenario, scenario.solver.rtol),
                   breakpoints=_breakpoints(scenario),
-                  max_step=2.0 * math.pi / fastest / 8.0, layout=disk_layout(scenario))
+                  max_step=2.0 * math.pi / fastest / 8.0, layout=disk_layout(scenario),
+                  scheme=SCHEMES.get(scenario.solver.scheme, SCHEME_DOP853))

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..engine import integrator
 from ..errors import ParameterError
 from ..physics import layout as L
 from ..physics import machine_layout as ML
@@ -56,6 +57,7 @@ class PackedMachine:
     layout: StateLayout
     rotating: bool
     event_tolerance_scale: float
+    scheme: int = integrator.SCHEME_DOP853
 
     @property
     def n_contacts(self) -> int:
@@ -70,12 +72,14 @@ class PackedMachine:
         """``(Omega, rotating, n_turned)`` for the integrator (the scalars are not turned)."""
         return float(self.p[ML.P_SPEED]), self.rotating, self.layout.turned
 
-    def tolerances(self, rtol: float) -> tuple[float, np.ndarray, float, float, bool]:
-        """``(rtol, atol, event_tol, dense_limit, careful_events)``: events to ``1e-2 rtol``
-        of the smallest clearance; samples by the dense output up to :data:`DENSE_LIMIT`; the
-        careful event handling (each episode's peak force searched for between the step
-        ends, crossing trials error-tested before location, the location safeguarded)."""
-        return rtol, self.atol, 1e-2 * rtol * self.event_tolerance_scale, DENSE_LIMIT, True
+    def tolerances(self, rtol: float) -> tuple[float, np.ndarray, float, float, bool, int]:
+        """``(rtol, atol, event_tol, dense_limit, careful_events, scheme)``: events to ``1e-2
+        rtol`` of the smallest clearance; samples by the dense output up to
+        :data:`DENSE_LIMIT`; the careful event handling (each episode's peak force searched
+        for between the step ends, crossing trials error-tested before location, the location
+        safeguarded); the run's Runge-Kutta scheme (:func:`run_scheme`)."""
+        return (rtol, self.atol, 1e-2 * rtol * self.event_tolerance_scale, DENSE_LIMIT, True,
+                self.scheme)
 
 
 def _station_rows(machine: Machine) -> tuple[np.ndarray, dict[tuple[str, int], int]]:
@@ -489,4 +493,35 @@ def pack_machine(machine: Machine, run: MachineRun) -> PackedMachine:
         layout=layout,
         # a free spin has no synchronous fixed point to turn with (docs/design.md#rotor-drop)
         rotating=run.solver.frame == "rotating" and not run.spin.free,
-        event_tolerance_scale=min((t.clearance for t in machine.tdbs), default=1.0))
+        event_tolerance_scale=min((t.clearance for t in machine.tdbs), default=1.0),
+        scheme=run_scheme(machine, run))
+
+
+def run_scheme(machine: Machine, run: MachineRun) -> int:
+    """The integrator's scheme for ``run``: ``solver.scheme``, or for ``auto`` DOPRI5 when
+    the spin is free (a drop) and every TDB's contact is damped, else DOP853.
+
+    DOPRI5 takes fewer evaluations on a drop at every tolerance measured
+    (``docs/design.md#rolling-element-tdb``), but its stability region
+    leaves the imaginary axis at ``|h lambda|`` 0.9: an undamped contact's
+    mode at the largest step rings there (a rotor resting on undamped TDBs:
+    its force off by 1.4e-5 at rtol 1e-9, against 1.2e-10 with DOP853,
+    whose region holds the axis past 3).
+
+    Examples
+    --------
+    >>> from ambcontact.machine import MachineRun, Spin
+    >>> from ambcontact.presets import machine
+    >>> drop = MachineRun(spin=Spin(free=True))
+    >>> run_scheme(machine("rigid-body-ball"), drop) == integrator.SCHEME_DOPRI5
+    True
+    >>> run_scheme(machine("rigid-body"), drop) == integrator.SCHEME_DOP853  # undamped TDBs
+    True
+    >>> run_scheme(machine("rigid-body-ball"), MachineRun()) == integrator.SCHEME_DOP853
+    True
+    """
+    name = run.solver.scheme
+    if name == "auto":
+        damped = bool(machine.tdbs) and all(t.contact_damping > 0.0 for t in machine.tdbs)
+        name = "DOPRI5" if run.spin.free and damped else "DOP853"
+    return integrator.SCHEMES[name]
