@@ -18,7 +18,10 @@ median of three warm runs.
 Usage::
 
     python benchmarks/bench_flexible_drop.py [--t-end 1.0] [--rtol 1e-8] [--modes 2 4 8]
-        [--out FILE.json]
+        [--scheme auto|DOP853|DOPRI5] [--out FILE.json]
+
+``--scheme`` is ``solver.scheme`` (``auto``, the default, takes DOPRI5 for
+this drop on damped contacts).
 """
 
 from __future__ import annotations
@@ -63,10 +66,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--rtol", type=float, default=1e-8)
     parser.add_argument("--modes", type=int, nargs="+", default=[2, 4, 8])
     parser.add_argument("--window", type=float, default=0.02)
+    parser.add_argument("--scheme", choices=("auto", "DOP853", "DOPRI5"), default="auto")
     parser.add_argument("--out", help="write the results as JSON")
     args = parser.parse_args(argv)
     case = presets.machine("flexible-ball")
-    run = drop_run(args.t_end, args.rtol)
+    base = drop_run(args.t_end, args.rtol)
+    run = base.replace(solver=base.solver.replace(scheme=args.scheme))
     full, full_time = timed(case, run)
     s = full.stats
     results = {"full": {"states": full.states.shape[1], "wall_time_s": full_time,
@@ -91,7 +96,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.out:
         Path(args.out).write_text(json.dumps({
             "case": "flexible-ball drop at t = 0, free spin, gravity (0, -9.81)",
-            "t_end_s": args.t_end, "rtol": args.rtol, "accuracy_window_s": args.window,
+            "t_end_s": args.t_end, "rtol": args.rtol, "scheme": args.scheme,
+            "accuracy_window_s": args.window,
             "results": results}, indent=1) + "\n")
     return 0
 

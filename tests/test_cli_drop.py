@@ -21,6 +21,7 @@ def test_drop_writes_its_files_and_a_summary_per_plane(tmp_path, capsys):
     assert sorted(p.name for p in out.iterdir()) == sorted(OUT_FILES)
     drop = info["drop"]
     assert info["integration_frame"] == "fixed" and drop["free_spin"]
+    assert info["integration_scheme"] == "DOP853"     # rigid-body's TDB contacts are undamped
     assert drop["failure"] == {"stations": "all", "mode": "power", "time_s": 0.02,
                                "decay_time_s": 0.0}
     assert drop["gravity_m_s2"] == [0.0, -9.81]
@@ -79,3 +80,14 @@ def test_the_supervisor_chooses_the_restart_when_the_power_is_back(capsys):
     assert chosen["available_at_s"] == 0.1 and chosen["restart_at_s"] == pytest.approx(0.1)
     assert drop["relevitation"]["success"] is True
     assert main(["drop", "--restart-when-safe", "0.1", "--restart-at", "0.2", "-q"]) == 2
+
+
+@pytest.mark.parametrize(("options", "scheme"),
+                         [([], "DOPRI5"), (["--scheme", "DOP853"], "DOP853")])
+def test_drop_on_damped_tdbs_takes_dopri5_unless_told(options, scheme, capsys):
+    """``auto`` takes DOPRI5 for a drop on damped contacts
+    (docs/design.md#scheme-and-error-control); ``--scheme`` overrides it, and the summary
+    says which ran."""
+    argv = ["drop", "--preset", "rigid-body-ball", "--t-end", "0.03", "--json", "-q", *options]
+    assert main(argv) == 0
+    assert json.loads(capsys.readouterr().out)["integration_scheme"] == scheme

@@ -81,6 +81,9 @@ def _add_simulate(sub) -> None:
     p.add_argument("--frame", choices=("rotating", "fixed"),
                    help="coordinates the integrator works in (default rotating: synchronous "
                         "motion is constant there; results are in the fixed frame either way)")
+    p.add_argument("--scheme", choices=("auto", "DOP853", "DOPRI5"),
+                   help="Runge-Kutta scheme (default auto: DOPRI5 for a free-spin machine on "
+                        "damped TDB contacts, DOP853 otherwise)")
     p.add_argument("--out", metavar="FILE.nc",
                    help="write the results as NetCDF (a machine file: a folder DIR, which "
                         "gets results.nc, summary.json and tdb_planes.png)")
@@ -438,7 +441,8 @@ def scenario_from_args(args: argparse.Namespace) -> Scenario:
     if args.kick is not None:
         initial = initial.replace(rotor_velocity=tuple(args.kick))
     solver = sc.solver.replace(**given(t_end=args.t_end, rtol=args.rtol,
-                                        max_steps=args.max_steps, frame=args.frame))
+                                        max_steps=args.max_steps, frame=args.frame,
+                                        scheme=args.scheme))
     return sc.replace(system=sysm, amb_force=force, tdb_whirl=whirl, initial=initial,
                       solver=solver)
 

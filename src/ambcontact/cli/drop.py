@@ -78,6 +78,9 @@ def add_drop(sub) -> None:
     p.add_argument("--t-end", type=float, metavar="S",
                    help=f"end time (default: the file's [solver] t_end, else {DEFAULT_T_END} s)")
     p.add_argument("--rtol", type=float, help="relative tolerance (default 1e-8)")
+    p.add_argument("--scheme", choices=("auto", "DOP853", "DOPRI5"),
+                   help="Runge-Kutta scheme (default auto: DOPRI5 on damped TDB contacts, "
+                        "DOP853 on undamped ones)")
     p.add_argument("--out", metavar="DIR", help="write " + ", ".join(OUT_FILES) + " in DIR")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
@@ -112,7 +115,7 @@ def drop_run(run: MachineRun, args: argparse.Namespace, t_end: float | None) -> 
     if args.shock is not None:
         shock = shock.replace(peak_acceleration=tuple(args.shock))
     spin = run.spin.replace(free=not args.held_spin, **given(drag=args.drag))
-    solver = run.solver.replace(**given(t_end=t_end, rtol=args.rtol))
+    solver = run.solver.replace(**given(t_end=t_end, rtol=args.rtol, scheme=args.scheme))
     if failure.time >= solver.t_end:
         raise ParameterError("--fail-at", failure.time,
                              f"before the end of the run, t_end = {solver.t_end} s")
@@ -126,7 +129,8 @@ def print_drop(info: dict[str, Any], out: str | None) -> None:
     print(f"drop of {info['machine']}: AMBs {failure['stations']} fail at "
           f"{failure['time_s']:g} s (decay {failure['decay_time_s']:g} s), gravity "
           f"({drop['gravity_m_s2'][0]:g}, {drop['gravity_m_s2'][1]:g}) m/s^2 in the fixed frame; "
-          f"integrated in the {info['integration_frame']} frame")
+          f"integrated in the {info['integration_frame']} frame by "
+          f"{info['integration_scheme']}")
     print(f"status: {info['status_message']}")
     spin = "free" if drop["free_spin"] else "held"
     end = "n/a" if speed["end"] is None else f"{speed['end']:.1f}"

@@ -133,7 +133,8 @@ def machine_of_args(machine: Machine, args: argparse.Namespace) -> Machine:
 def run_of_args(run: MachineRun, args: argparse.Namespace) -> MachineRun:
     """The machine file's ``run`` with the options given on the command line."""
     solver = run.solver.replace(**given(t_end=args.t_end, rtol=args.rtol,
-                                        max_steps=args.max_steps, frame=args.frame))
+                                        max_steps=args.max_steps, frame=args.frame,
+                                        scheme=args.scheme))
     initial = run.initial
     if args.kick is not None:
         initial = initial.replace(rotor_velocity=tuple(args.kick))

@@ -134,5 +134,7 @@ def summary(result: Result, n_revs: int = 10) -> dict:
         "rhs_evaluations": result.stats.rhs_evaluations,
         "wall_time_s": result.stats.wall_time_s,
         "integration_frame": result.scenario.solver.frame,
+        # the disk's auto is DOP853
+        "integration_scheme": "DOPRI5" if result.scenario.solver.scheme == "DOPRI5" else "DOP853",
         "conventions": CONVENTIONS,
     }

@@ -86,6 +86,15 @@ SCHEME_DOPRI5 = 1
 #: The schemes by name, as ``solver.scheme`` spells them.
 SCHEMES = {"DOP853": SCHEME_DOP853, "DOPRI5": SCHEME_DOPRI5}
 
+
+def scheme_name(scheme: int) -> str:
+    """The name of a scheme code (``solver.scheme``'s spelling).
+
+    >>> scheme_name(SCHEME_DOPRI5)
+    'DOPRI5'
+    """
+    return next(name for name, code in SCHEMES.items() if code == scheme)
+
 _JIT = {"cache": True, "error_model": "numpy"}
 # The stepping core allocates nothing, so it is compiled without numba's
 # reference counting: with it, every array passed between the inlined

@@ -193,7 +193,7 @@ def run_summary(result: MachineResult, n_revs: int = 10) -> dict[str, Any]:
         ``status``, ``status_message``, ``t_final_s``, ``in_contact_at_end``
         (at any plane), ``contact_episodes`` (of every plane), ``steps``,
         ``rejected_steps``, ``rhs_evaluations``, ``wall_time_s``,
-        ``integration_frame``, ``conventions``, ``machine``,
+        ``integration_frame``, ``integration_scheme``, ``conventions``, ``machine``,
         ``speed_rad_s`` and ``tdbs`` (:func:`plane_summary` of each plane);
         ``drop`` (:func:`~.drop_summary.drop_summary`) for a run with a
         failure, gravity or a free spin.
@@ -220,6 +220,7 @@ def run_summary(result: MachineResult, n_revs: int = 10) -> dict[str, Any]:
         "rhs_evaluations": result.stats.rhs_evaluations,
         "wall_time_s": result.stats.wall_time_s,
         "integration_frame": result.integration_frame,
+        "integration_scheme": result.integration_scheme,
         "conventions": CONVENTIONS,
         "machine": result.machine.name,
         "speed_rad_s": result.machine.speed,
@@ -356,6 +357,7 @@ def _attributes(result: MachineResult) -> dict[str, Any]:
         "machine_name": result.machine.name,
         "speed": float(result.machine.speed),
         "integration_frame": result.integration_frame,
+        "integration_scheme": result.integration_scheme,
         "status": result.status.name,
         "status_message": result.status.value,
         "t_final": float(result.t_final),

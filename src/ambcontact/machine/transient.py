@@ -36,7 +36,7 @@ from ..physics import machine_layout as ML
 from .layout import StateLayout
 from .machine import Machine
 from .modes import check_levitation
-from .packing import PackedMachine, pack_machine
+from .packing import PackedMachine, pack_machine, run_scheme
 from .run import MachineRun
 
 
@@ -126,6 +126,12 @@ class MachineResult:
     def integration_frame(self) -> str:
         """The frame the integrator worked in: a free spin's is always ``"fixed"``."""
         return "fixed" if self.free_spin else self.run.solver.frame
+
+    @property
+    def integration_scheme(self) -> str:
+        """The Runge-Kutta scheme the integrator used: ``solver.scheme``, ``auto`` resolved
+        (:func:`~.packing.run_scheme`)."""
+        return integrator.scheme_name(run_scheme(self.machine, self.run))
 
     @property
     def speed(self) -> np.ndarray:
