@@ -49,11 +49,13 @@ def test_status_codes_are_the_integrators():
     assert set(codes.values()) == set(Status)
 
 
-def test_contact_events_are_located_on_the_boundary():
-    """At every onset and loss time the penetration is zero to 1e-2 rtol c_r (plus rounding)."""
-    case = presets.paper("fig4")
-    case = case.replace(solver=case.solver.replace(t_end=0.05))
+@pytest.mark.parametrize("scheme", ["DOP853", "DOPRI5"])
+def test_contact_events_are_located_on_the_boundary(scheme):
+    """At every onset and loss time the penetration is zero to 1e-2 rtol c_r (plus rounding),
+    by either scheme (DOPRI5's with the careful location, engine/packing.py)."""
+    case = presets.paper("fig4").with_solver(t_end=0.05, scheme=scheme)
     packed = pack(case)
+    assert packed.scheme == I.SCHEMES[scheme]
     r = simulate(case)
     times = sorted({t for e in r.episodes for t in (e.start, e.end) if t is not None})
     assert len(times) >= 5
@@ -306,26 +308,6 @@ def test_dopri5_samples_by_its_free_interpolant():
     assert dense.t.size > 20 * dense.stats.steps
     assert dense.stats.rhs_evaluations == coarse.stats.rhs_evaluations
     assert err_dense < 1.05 * err_coarse
-
-
-def test_dopri5_locates_contact_events_on_the_boundary():
-    """Fig 4's first 0.05 s with DOPRI5: at every onset and loss the penetration is zero to
-    1e-2 rtol c_r, as with DOP853 (reference: the penetration function itself)."""
-    case = presets.paper("fig4").with_solver(t_end=0.05, scheme="DOPRI5")
-    packed = pack(case)
-    assert packed.scheme == I.SCHEME_DOPRI5
-    r = simulate(case)
-    times = sorted({t for e in r.episodes for t in (e.start, e.end) if t is not None})
-    assert len(times) >= 5
-    p = packed.p.copy()
-    h = I.initial_step(0.0, packed.y0, packed.model(p), packed.frame[0], 1, 1e-8, packed.atol,
-                       packed.max_step)
-    out = I.integrate(0.0, times[-1], packed.y0, h, [False], [0.0], packed.model(p),
-                      packed.frame, packed.tolerances(1e-8), packed.max_step, 10**7,
-                      np.array(times), packed.breakpoints)
-    c_r = case.system.tdb.clearance
-    for t, y in zip(times, out.y_out, strict=True):
-        assert abs(penetration_of(t, y, p, packed.ip)) < 1e-2 * 1e-8 * c_r + 1e-15
 
 
 def test_dopri5_and_dop853_agree_on_the_fig4_rub():
