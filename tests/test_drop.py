@@ -261,3 +261,33 @@ def test_a_drop_does_not_freeze_at_a_boundary_it_sits_on(values):
     assert result.status.ok and result.t_final == 0.05
     episodes = [e for trace in result.tdbs for e in trace.episodes]
     assert episodes and all(e.end is None or e.end > e.start for e in episodes)
+
+
+def test_a_dopri5_drop_samples_by_its_free_interpolant(monkeypatch):
+    """DOPRI5 in the fixed frame takes every sample from its dense output (machine/packing.py).
+
+    Reference: the same drop sampled by a Runge-Kutta step to each sample
+    (the trajectory is the same: samples do not feed back). 0.1 s of the
+    ``rigid-body-ball`` drop at rtol 1e-6: the rotor's states within 1
+    rtol of their natural size (measured 0.17), the races' velocities
+    within 1000 (measured 89; their natural size is the clearance times the
+    machine's fastest frequency, 1000 rad/s, while they ring at 3e4-1e5
+    rad/s), for fewer evaluations (measured 38.3 k against 44.4 k).
+    """
+    from ambcontact.machine import packing
+
+    case = presets.machine("rigid-body-ball")
+    run = MachineRun(solver=Solver(t_end=0.1, rtol=1e-6), failure=AMBFailure(stations="all"),
+                     gravity=Gravity(acceleration=(0.0, -9.81)), spin=Spin(free=True))
+    dense = simulate_machine(case, run)
+    monkeypatch.setattr(packing, "DENSE_LIMIT_45_FIXED", -1.0)
+    stepped = simulate_machine(case, run)
+    assert (dense.stats.steps, dense.stats.events) == (stepped.stats.steps, stepped.stats.events)
+    assert dense.stats.rhs_evaluations < 0.95 * stepped.stats.rhs_evaluations
+    packed = packing.pack_machine(case, run)
+    off = np.abs(dense.states - stepped.states) / (packed.atol / 1e-6) / 1e-6
+    layout = packed.layout
+    rotor = slice(0, 2 * layout.n_coordinates)
+    assert np.max(off[:, rotor]) < 1.0
+    rings = [layout.offset(f"{t.name}:ring") + k for t in case.tdbs for k in (2, 3)]
+    assert np.max(off[:, rings]) < 1000.0

@@ -38,6 +38,12 @@ from .run import MachineRun
 #: as with no dense output at all (4.6e-9, 6.3e-10, 3.4e-11, 5.6e-13 at rtol 1e-9 to
 #: 1e-12), for 1.3 % more evaluations on the shipped machine's 0.5 s run.
 DENSE_LIMIT = 0.1
+#: DOPRI5 in the fixed frame (a drop) samples every step by its free dense output: over
+#: 0.1 s of the rigid-body-ball drop at rtol 1e-6 its samples were within 0.17 rtol of
+#: stepped ones in the rotor's states and 89 in the races' velocities (of their natural
+#: sizes), closer than DOP853's at DENSE_LIMIT, for 14 % fewer evaluations
+#: (tests/test_drop.py). The rotating frame keeps DENSE_LIMIT: unmeasured with DOPRI5.
+DENSE_LIMIT_45_FIXED = math.inf
 
 _LAWS = {"linear": L.LAW_LINEAR, "hertz": L.LAW_HERTZ, "hunt-crossley": L.LAW_HUNT_CROSSLEY}
 
@@ -75,11 +81,19 @@ class PackedMachine:
     def tolerances(self, rtol: float) -> tuple[float, np.ndarray, float, float, bool, int]:
         """``(rtol, atol, event_tol, dense_limit, careful_events, scheme)``: events to ``1e-2
         rtol`` of the smallest clearance; samples by the dense output up to
-        :data:`DENSE_LIMIT`; the careful event handling (each episode's peak force searched
+        :attr:`dense_limit`; the careful event handling (each episode's peak force searched
         for between the step ends, crossing trials error-tested before location, the location
         safeguarded); the run's Runge-Kutta scheme (:func:`run_scheme`)."""
-        return (rtol, self.atol, 1e-2 * rtol * self.event_tolerance_scale, DENSE_LIMIT, True,
-                self.scheme)
+        return (rtol, self.atol, 1e-2 * rtol * self.event_tolerance_scale, self.dense_limit,
+                True, self.scheme)
+
+    @property
+    def dense_limit(self) -> float:
+        """The largest ``|h lambda|`` of a step sampled by its dense output: :data:`DENSE_LIMIT`,
+        or none for DOPRI5 in the fixed frame (:data:`DENSE_LIMIT_45_FIXED`)."""
+        if self.scheme == integrator.SCHEME_DOPRI5 and not self.rotating:
+            return DENSE_LIMIT_45_FIXED
+        return DENSE_LIMIT
 
 
 def _station_rows(machine: Machine) -> tuple[np.ndarray, dict[tuple[str, int], int]]:
