@@ -69,8 +69,9 @@ from bench_machine import Accuracy, solve_machine_reference
 RTOL = 1e-8
 
 
-def drop_run(t_end: float, rtol: float) -> MachineRun:
-    return MachineRun(solver=Solver(t_end=t_end, rtol=rtol, frame="fixed", max_steps=10**8),
+def drop_run(t_end: float, rtol: float, scheme: str = "auto") -> MachineRun:
+    return MachineRun(solver=Solver(t_end=t_end, rtol=rtol, frame="fixed", max_steps=10**8,
+                                    scheme=scheme),
                       failure=AMBFailure(stations="all", time=0.0),
                       gravity=Gravity(acceleration=(0.0, -9.81)), spin=Spin(free=True))
 

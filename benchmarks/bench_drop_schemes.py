@@ -38,20 +38,13 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).parent))
 from ambcontact import presets
-from ambcontact.engine.model import Solver
-from ambcontact.machine import AMBFailure, Gravity, MachineRun, Spin, simulate_machine
+from ambcontact.machine import simulate_machine
 from ambcontact.machine.packing import pack_machine
+from bench_drop import drop_run
 from bench_machine import Accuracy
 
 SCHEMES = ("DOP853", "DOPRI5")
 N_PEAKS = 12
-
-
-def drop_run(t_end: float, rtol: float, scheme: str) -> MachineRun:
-    return MachineRun(solver=Solver(t_end=t_end, rtol=rtol, frame="fixed", max_steps=10**8,
-                                    scheme=scheme),
-                      failure=AMBFailure(stations="all", time=0.0),
-                      gravity=Gravity(acceleration=(0.0, -9.81)), spin=Spin(free=True))
 
 
 def first_peaks(result) -> list[np.ndarray]:

@@ -70,8 +70,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", help="write the results as JSON")
     args = parser.parse_args(argv)
     case = presets.machine("flexible-ball")
-    base = drop_run(args.t_end, args.rtol)
-    run = base.replace(solver=base.solver.replace(scheme=args.scheme))
+    run = drop_run(args.t_end, args.rtol, args.scheme)
     full, full_time = timed(case, run)
     s = full.stats
     results = {"full": {"states": full.states.shape[1], "wall_time_s": full_time,

@@ -15,7 +15,7 @@ import numpy as np
 from .. import presets
 from .._version import __version__
 from ..engine.analysis import summary
-from ..engine.model import Scenario
+from ..engine.model import SCHEME_NAMES, Scenario
 from ..engine.simulate import simulate
 from ..errors import AmbContactError, ParameterError, one_line
 from ..files.json_safe import to_json
@@ -81,7 +81,7 @@ def _add_simulate(sub) -> None:
     p.add_argument("--frame", choices=("rotating", "fixed"),
                    help="coordinates the integrator works in (default rotating: synchronous "
                         "motion is constant there; results are in the fixed frame either way)")
-    p.add_argument("--scheme", choices=("auto", "DOP853", "DOPRI5"),
+    p.add_argument("--scheme", choices=SCHEME_NAMES,
                    help="Runge-Kutta scheme (default auto: DOPRI5 for a free-spin machine on "
                         "damped TDB contacts, DOP853 otherwise)")
     p.add_argument("--out", metavar="FILE.nc",

@@ -15,6 +15,7 @@ import math
 from pathlib import Path
 from typing import Any
 
+from ..engine.model import SCHEME_NAMES
 from ..errors import ParameterError
 from ..files.json_safe import to_json
 from ..files.output_paths import check_output_folder
@@ -78,7 +79,7 @@ def add_drop(sub) -> None:
     p.add_argument("--t-end", type=float, metavar="S",
                    help=f"end time (default: the file's [solver] t_end, else {DEFAULT_T_END} s)")
     p.add_argument("--rtol", type=float, help="relative tolerance (default 1e-8)")
-    p.add_argument("--scheme", choices=("auto", "DOP853", "DOPRI5"),
+    p.add_argument("--scheme", choices=SCHEME_NAMES,
                    help="Runge-Kutta scheme (default auto: DOPRI5 on damped TDB contacts, "
                         "DOP853 on undamped ones)")
     p.add_argument("--out", metavar="DIR", help="write " + ", ".join(OUT_FILES) + " in DIR")

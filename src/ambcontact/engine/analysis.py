@@ -11,6 +11,8 @@ import math
 
 import numpy as np
 
+from .integrator import scheme_name
+from .packing import disk_scheme
 from .result import Result
 
 CONVENTIONS = {
@@ -134,7 +136,6 @@ def summary(result: Result, n_revs: int = 10) -> dict:
         "rhs_evaluations": result.stats.rhs_evaluations,
         "wall_time_s": result.stats.wall_time_s,
         "integration_frame": result.scenario.solver.frame,
-        # the disk's auto is DOP853
-        "integration_scheme": "DOPRI5" if result.scenario.solver.scheme == "DOPRI5" else "DOP853",
+        "integration_scheme": scheme_name(disk_scheme(result.scenario)),
         "conventions": CONVENTIONS,
     }

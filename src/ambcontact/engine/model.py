@@ -265,6 +265,10 @@ class InitialState(Validated):
                                               "TDB ring velocity relative to its base", "m/s")
 
 
+#: ``solver.scheme``'s values: ``auto`` and the integrator's schemes (``integrator.SCHEMES``).
+SCHEME_NAMES = ("auto", "DOP853", "DOPRI5")
+
+
 @dataclass(frozen=True)
 class Solver(Validated):
     """Run length, output sampling and error control."""
@@ -277,7 +281,7 @@ class Solver(Validated):
     frame: str = param("rotating", one_of("rotating", "fixed"),
                        "integrator coordinates: rotating (state times e^{-i Omega t}, "
                        "synchronous motion is constant) or fixed; results are in the fixed frame")
-    scheme: str = param("auto", one_of("auto", "DOP853", "DOPRI5"),
+    scheme: str = param("auto", one_of(*SCHEME_NAMES),
                         "Runge-Kutta scheme: DOP853 (order 8, 12 evaluations a step), DOPRI5 "
                         "(order 5, 6), or auto: DOPRI5 for a machine whose spin is free (a "
                         "drop) on damped TDB contacts, DOP853 otherwise")

@@ -225,4 +225,16 @@ def pack(scenario: Scenario) -> Packed:
                   atol=_absolute_tolerances(scenario, scenario.solver.rtol),
                   breakpoints=_breakpoints(scenario),
                   max_step=2.0 * math.pi / fastest / 8.0, layout=disk_layout(scenario),
-                  scheme=SCHEMES.get(scenario.solver.scheme, SCHEME_DOP853))
+                  scheme=disk_scheme(scenario))
+
+
+def disk_scheme(scenario: Scenario) -> int:
+    """The integrator's scheme for the disk: ``solver.scheme``, DOP853 for ``auto`` (the
+    scheme its golden results were made with).
+
+    >>> from ambcontact.engine.integrator import SCHEME_DOP853
+    >>> disk_scheme(Scenario()) == SCHEME_DOP853
+    True
+    """
+    name = scenario.solver.scheme
+    return SCHEME_DOP853 if name == "auto" else SCHEMES[name]
