@@ -182,8 +182,8 @@ def _frame_evaluate(t, c, s, y, model, frame, dydt, yfix, gap):
     e^{-i Omega t} f(t, y) - i Omega Y``: the state is turned to the fixed
     frame (into the scratch array ``yfix``), the model is evaluated there
     as written (the nonlinear AMB is not rotationally symmetric), and its
-    derivative is turned back. In the fixed frame the rotations are by
-    exactly zero (``c, s = 1, 0``), which leaves every number unchanged.
+    derivative is turned back. In the fixed frame the model is evaluated on
+    ``y`` itself, with no copy and no turn.
 
     Compiled code only: one compiled copy per kind of model (its
     evaluator inlined), which every stage calls.
@@ -195,10 +195,11 @@ def _frame_body(evaluate_model):
     """The body of :func:`_frame_evaluate` around one model's evaluator."""
 
     def body(t, c, s, y, model, frame, dydt, yfix, gap):
-        w = frame[0]
-        cf, sf = c, s
         if not frame[1]:
-            w, cf, sf = 0.0, 1.0, 0.0
+            # the fixed frame turns nothing: the model reads the state itself
+            evaluate_model(model, t, c, s, y, dydt, gap)
+            return
+        w, cf, sf = frame[0], c, s
         for j in range(y.size):
             yfix[j] = y[j]
         _rotate_pairs(yfix, cf, sf, frame[2])
@@ -485,6 +486,9 @@ def _locate_event(t, y, f, h, model, frame, work, in_contact, q_start, q_end, ev
     b, qb = h, q_end
     side = 0
     width = h
+    # whether the work arrays hold the step to b (the trial step's error test overwrote
+    # part of them)
+    at_b = False
     for trial in range(1, 101):
         if qb <= event_tol or (b - a) <= 4e-16 * max(abs(t), abs(h)):
             break
@@ -503,7 +507,8 @@ def _locate_event(t, y, f, h, model, frame, work, in_contact, q_start, q_end, ev
         if safeguarded:
             counters[2] += n_stages(scheme)
         qm = _crossing(gap, in_contact)
-        if qm > 0.0:
+        at_b = qm > 0.0
+        if at_b:
             b, qb = hm, qm
             if side == 1:
                 qa *= 0.5
@@ -513,10 +518,13 @@ def _locate_event(t, y, f, h, model, frame, work, in_contact, q_start, q_end, ev
             if side == -1:
                 qb *= 0.5
             side = -1
-    _rk_step_call(t, y, f, b, model, frame, K, y_new, ystage, kbuf, yfix, gap, in_contact,
-                  scheme)
-    if safeguarded:
-        counters[2] += n_stages(scheme)
+    if not (safeguarded and at_b):
+        # the step to b again, unless the last trial was that step (the disk keeps its
+        # results' count of two steps a location, and so takes it again)
+        _rk_step_call(t, y, f, b, model, frame, K, y_new, ystage, kbuf, yfix, gap,
+                      in_contact, scheme)
+        if safeguarded:
+            counters[2] += n_stages(scheme)
     return b
 
 
