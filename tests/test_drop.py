@@ -291,3 +291,32 @@ def test_a_dopri5_drop_samples_by_its_free_interpolant(monkeypatch):
     assert np.max(off[:, rotor]) < 1.0
     rings = [layout.offset(f"{t.name}:ring") + k for t in case.tdbs for k in (2, 3)]
     assert np.max(off[:, rings]) < 1000.0
+
+
+def test_a_dopri5_drop_searches_its_peaks_on_its_free_interpolant(monkeypatch):
+    """DOPRI5 sampled by its dense output searches each episode's peak on it too
+    (engine/integrator.py, ``_refine_peaks``): a trial is one evaluation of the interpolated
+    state, and the peak found is evaluated by a Runge-Kutta step from its step's start.
+
+    Reference: the same drop with the peaks searched by a Runge-Kutta step a trial (a finite
+    ``DENSE_LIMIT_45_FIXED`` that no step reaches: the samples stay on the dense output, so
+    the trajectory is the same bit for bit, the peaks not feeding back). 0.1 s of the
+    ``rigid-body-ball`` drop at rtol 1e-6: every peak within rtol (measured 2.1e-7), for
+    fewer evaluations (measured 34.9 k against 37.6 k).
+    """
+    from ambcontact.machine import packing
+
+    case = presets.machine("rigid-body-ball")
+    run = MachineRun(solver=Solver(t_end=0.1, rtol=1e-6), failure=AMBFailure(stations="all"),
+                     gravity=Gravity(acceleration=(0.0, -9.81)), spin=Spin(free=True))
+    dense = simulate_machine(case, run)
+    monkeypatch.setattr(packing, "DENSE_LIMIT_45_FIXED", 1e300)
+    stepped = simulate_machine(case, run)
+    assert np.array_equal(dense.states, stepped.states)
+    assert dense.stats.rhs_evaluations < 0.95 * stepped.stats.rhs_evaluations
+
+    def peaks(result):
+        return np.array([e.peak_force for trace in result.tdbs for e in trace.episodes])
+
+    assert peaks(dense).size == peaks(stepped).size > 20
+    assert np.max(np.abs(peaks(dense) / peaks(stepped) - 1.0)) < 1e-6

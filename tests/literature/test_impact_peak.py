@@ -25,12 +25,12 @@ from ambcontact.machine import AMBFailure, Gravity, MachineRun, simulate_machine
 G = 9.81
 
 
-def _first_impact(law: str, stiffness: float, rtol: float):
+def _first_impact(law: str, stiffness: float, rtol: float, scheme: str = "auto"):
     base = presets.machine("rigid-body")
     machine = base.replace(unbalances=(), tdbs=tuple(
         t.replace(ring_mass=0.0, friction_coefficient=0.0, contact_damping=0.0,
                   contact_law=law, contact_stiffness=stiffness) for t in base.tdbs))
-    run = MachineRun(solver=Solver(t_end=0.01, rtol=rtol, frame="fixed"),
+    run = MachineRun(solver=Solver(t_end=0.01, rtol=rtol, frame="fixed", scheme=scheme),
                      failure=AMBFailure(stations="all"), gravity=Gravity(acceleration=(0.0, -G)))
     return machine, simulate_machine(machine, run)
 
@@ -45,16 +45,21 @@ def _energy_balance_peak(machine, law: str, stiffness: float) -> float:
     return stiffness * depth**1.5
 
 
-# the peak within rtol of the energy balance for the linear law; measured 3.6e-7, 1.2e-9,
-# 1.1e-11 (linear) and 1.2e-6, 6.9e-8, 5.1e-9 (Hertz) at rtol 1e-6, 1e-8, 1e-10
-@pytest.mark.parametrize("law, stiffness, tolerance", [
-    ("linear", 1e9, {1e-6: 1e-6, 1e-8: 1e-8, 1e-10: 1e-10}),
-    ("hertz", 1e11, {1e-6: 2e-4, 1e-8: 3e-6, 1e-10: 3e-8}),
+# DOP853 (auto: the contacts are undamped): the peak within rtol of the energy balance for
+# the linear law; measured 3.6e-7, 1.2e-9, 1.1e-11 (linear) and 1.2e-6, 6.9e-8, 5.1e-9
+# (Hertz) at rtol 1e-6, 1e-8, 1e-10. DOPRI5, whose peaks are searched on its dense output
+# and evaluated by a step: 1.9e-6, 5.0e-8, 6.3e-10 and 4.2e-5, 2.6e-7, 1.0e-9, the same
+# (to two digits) as its search by steps alone gave: the trajectory sets the error
+@pytest.mark.parametrize("law, stiffness, scheme, tolerance", [
+    ("linear", 1e9, "auto", {1e-6: 1e-6, 1e-8: 1e-8, 1e-10: 1e-10}),
+    ("hertz", 1e11, "auto", {1e-6: 2e-4, 1e-8: 3e-6, 1e-10: 3e-8}),
+    ("linear", 1e9, "DOPRI5", {1e-6: 4e-6, 1e-8: 1e-7, 1e-10: 2e-9}),
+    ("hertz", 1e11, "DOPRI5", {1e-6: 1e-4, 1e-8: 6e-7, 1e-10: 3e-9}),
 ])
-def test_the_first_impacts_peak_is_the_energy_balances(law, stiffness, tolerance):
+def test_the_first_impacts_peak_is_the_energy_balances(law, stiffness, scheme, tolerance):
     errors = []
     for rtol, allowed in tolerance.items():
-        machine, result = _first_impact(law, stiffness, rtol)
+        machine, result = _first_impact(law, stiffness, rtol, scheme)
         expected = _energy_balance_peak(machine, law, stiffness)
         for trace in result.tdbs:
             peak = trace.episodes[0].peak_force

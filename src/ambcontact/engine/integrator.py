@@ -812,7 +812,8 @@ PEAK_SEARCH_SHARE = 0.8
 @njit(**_CORE)
 def _force_after(t0, y0, f0, s, k, model, frame, search, in_contact, counters, scheme):
     """The normal force at plane ``k`` a Runge-Kutta step ``s`` after ``(t0, y0, f0)``."""
-    K, y_new, ystage, kbuf, yfix, gap = search
+    K, y_new, ystage, kbuf, yfix, gap = search[0], search[1], search[2], search[3], \
+        search[4], search[5]
     _rk_step_call(t0, y0, f0, s, model, frame, K, y_new, ystage, kbuf, yfix, gap, in_contact,
                   scheme)
     counters[2] += n_stages(scheme)
@@ -820,10 +821,34 @@ def _force_after(t0, y0, f0, s, k, model, frame, search, in_contact, counters, s
 
 
 @njit(**_CORE)
-def _force_at(x, t_a, y_a, f_a, t_b, y_b, f_b, k, model, frame, search, in_contact, counters,
-              scheme):
+def _dense_force(x, t_a, y_a, t_b, y_b, t_c, k, model, frame, search, in_contact, counters,
+                 scheme):
+    """The normal force at plane ``k`` at ``t_a + x`` from the dense output of the step
+    around it (``search[6]`` for ``(t_a, t_b]``, ``search[7]`` for ``(t_b, t_c]``) and one
+    evaluation."""
+    kbuf, yfix, gap, dense_a, dense_b, state = search[3], search[4], search[5], search[6], \
+        search[7], search[8]
+    t = t_a + x
+    if t_b > t_a and t <= t_b:
+        _dense_eval(dense_a, y_a, x / (t_b - t_a), state, 0, scheme)
+    else:
+        _dense_eval(dense_b, y_b, (t - t_b) / (t_c - t_b), state, 0, scheme)
+    angle = frame[0] * t
+    _frame_evaluate(t, math.cos(angle), math.sin(angle), state[0], model, frame, kbuf, yfix,
+                    gap)
+    counters[2] += 1
+    return gap[in_contact.size + k]
+
+
+@njit(**_CORE)
+def _force_at(x, t_a, y_a, f_a, t_b, y_b, f_b, t_c, k, model, frame, search, in_contact,
+              counters, scheme, dense):
     """The force at ``t_a + x`` over two smooth steps, each from its own start: ``(t_a, y_a)``
-    up to ``t_b``, ``(t_b, y_b)`` beyond, so that no trial step is longer than a taken one."""
+    up to ``t_b``, ``(t_b, y_b)`` beyond, so that no trial step is longer than a taken one.
+    ``dense``: from the steps' dense output instead (:func:`_dense_force`)."""
+    if dense:
+        return _dense_force(x, t_a, y_a, t_b, y_b, t_c, k, model, frame, search, in_contact,
+                            counters, scheme)
     t = t_a + x
     if t <= t_b or t_b <= t_a:
         return _force_after(t_a, y_a, f_a, x, k, model, frame, search, in_contact, counters,
@@ -834,7 +859,7 @@ def _force_at(x, t_a, y_a, f_a, t_b, y_b, f_b, k, model, frame, search, in_conta
 
 @njit(**_CORE)
 def _peak_force(t_a, y_a, f_a, t_b, y_b, f_b, t_c, k, model, frame, search, in_contact, rtol,
-                counters, known, scheme):
+                counters, known, scheme, dense):
     """The largest normal force at plane ``k`` over ``(t_a, t_c]`` (Brent's minimisation of
     ``-F``, golden sections with parabolic steps), ``t_b`` the step end between.
 
@@ -857,8 +882,8 @@ def _peak_force(t_a, y_a, f_a, t_b, y_b, f_b, t_c, k, model, frame, search, in_c
         e = b - a  # lets the first step be the parabola's
     else:
         x = w = v = _GOLD * (b - a)
-        fx = fw = fv = -_force_at(x, t_a, y_a, f_a, t_b, y_b, f_b, k, model, frame, search,
-                                  in_contact, counters, scheme)
+        fx = fw = fv = -_force_at(x, t_a, y_a, f_a, t_b, y_b, f_b, t_c, k, model, frame,
+                                  search, in_contact, counters, scheme, dense)
     # the time to sqrt(rtol) of the interval searched
     tol1 = math.sqrt(max(rtol, 1e-15)) * (t_c - t_a) + 1e-300
     for _ in range(60):
@@ -885,8 +910,8 @@ def _peak_force(t_a, y_a, f_a, t_b, y_b, f_b, t_c, k, model, frame, search, in_c
             d = _GOLD * e
         u = x + (d if abs(d) >= tol1 else (tol1 if d > 0 else -tol1))
         u = min(max(u, a + 1e-300), b)
-        fu = -_force_at(u, t_a, y_a, f_a, t_b, y_b, f_b, k, model, frame, search, in_contact,
-                        counters, scheme)
+        fu = -_force_at(u, t_a, y_a, f_a, t_b, y_b, f_b, t_c, k, model, frame, search,
+                        in_contact, counters, scheme, dense)
         if fu <= fx:
             if u >= x:
                 a = x
@@ -902,12 +927,26 @@ def _peak_force(t_a, y_a, f_a, t_b, y_b, f_b, t_c, k, model, frame, search, in_c
                 v, fv, w, fw = w, fw, u, fu
             elif fu <= fv or v == x or v == w:
                 v, fv = u, fu
-    return -fx
+    return -fx, x
+
+
+@njit(**_CORE)
+def _dense_peaks(t, t_new, y, y_new, K, model, frame, history, search, two_steps, scheme):
+    """The dense output of the step just taken into ``search[7]``, and of the one before
+    (its stages kept in ``history[4]``) into ``search[6]`` if ``two_steps``."""
+    y_back, k_back, marks = history[0], history[4], history[3]
+    kbuf, yfix, gap = search[3], search[4], search[5]
+    # (the ystage argument, unused by DOPRI5, is y_new, which it leaves as it is)
+    _dense_coefficients(t, y, y_new, t_new - t, model, frame, K, search[7], y_new, kbuf, yfix,
+                        gap, scheme)
+    if two_steps:
+        _dense_coefficients(marks[0], y_back, y, t - marks[0], model, frame, k_back, search[6],
+                            y_new, kbuf, yfix, gap, scheme)
 
 
 @njit(**_CORE)
 def _refine_peaks(t, t_new, y, f, gap_now, gap_new, in_contact, peak, event, to_stop, model,
-                  frame, rtol, history, search, counters, scheme):
+                  frame, rtol, history, search, counters, scheme, step, dense):
     """Raise each plane's episode peak to the largest force between the step ends around it.
 
     The integrator sees the normal force at step ends only, which an
@@ -916,28 +955,47 @@ def _refine_peaks(t, t_new, y, f, gap_now, gap_new, in_contact, peak, event, to_
     :data:`PEAK_SEARCH_SHARE` of the episode's peak so far, the peak lies
     within the two steps around it; where a contact begins and
     ends within the step just taken, within that one. Both are searched
-    (:func:`_peak_force`) from the steps' own start states. Then the step
-    just taken becomes the previous one: ``history = (y_back, f_back,
-    force_back, marks)``, ``marks = [t_back, smooth]``, smooth when the
-    step ended at neither an event nor a breakpoint.
+    (:func:`_peak_force`): from the steps' own start states by Runge-Kutta
+    steps, or, if ``dense``, on their dense output (DOPRI5's, whose
+    samples come from it too), one evaluation a trial. Then the step just
+    taken becomes the previous one: ``history = (y_back, f_back,
+    force_back, marks, k_back)``, ``marks = [t_back, smooth]``, smooth when
+    the step ended at neither an event nor a breakpoint, ``k_back`` its
+    stages if ``dense``. ``step = (K, y_new)`` is the step just taken.
     """
-    y_back, f_back, force_back, marks = history
+    y_back, f_back, force_back, marks, k_back = history
+    K, y_new = step
     n_c = in_contact.size
     n = y.size
+    prepared = False
     for k in range(n_c):
         if not in_contact[k]:
             continue
         now, new = gap_now[n_c + k], gap_new[n_c + k]
         if (marks[1] > 0.0 and now >= force_back[k] and now > new
                 and now > PEAK_SEARCH_SHARE * peak[k]):
-            found = _peak_force(marks[0], y_back, f_back, t, y, f, t_new, k, model, frame,
-                                search, in_contact, rtol, counters,
-                                (force_back[k], now, new), scheme)
+            if dense and not prepared:
+                _dense_peaks(t, t_new, y, y_new, K, model, frame, history, search, True,
+                             scheme)
+                prepared = True
+            found, x = _peak_force(marks[0], y_back, f_back, t, y, f, t_new, k, model, frame,
+                                   search, in_contact, rtol, counters,
+                                   (force_back[k], now, new), scheme, dense)
+            if dense:
+                found = _force_at(x, marks[0], y_back, f_back, t, y, f, t_new, k, model, frame,
+                                  search, in_contact, counters, scheme, False)
             peak[k] = max(peak[k], found)
         elif marks[1] <= 0.0 and event and gap_new[k] < 0.0:
             # a contact that ends with the step it began with (a loss ends this step)
-            found = _peak_force(t, y, f, t, y, f, t_new, k, model, frame, search, in_contact,
-                                rtol, counters, (0.0, 0.0, 0.0), scheme)
+            if dense and not prepared:
+                _dense_peaks(t, t_new, y, y_new, K, model, frame, history, search, False,
+                             scheme)
+                prepared = True
+            found, x = _peak_force(t, y, f, t, y, f, t_new, k, model, frame, search,
+                                   in_contact, rtol, counters, (0.0, 0.0, 0.0), scheme, dense)
+            if dense:
+                found = _force_at(x, t, y, f, t, y, f, t_new, k, model, frame, search,
+                                  in_contact, counters, scheme, False)
             peak[k] = max(peak[k], found)
     for j in range(n):
         y_back[j] = y[j]
@@ -946,6 +1004,14 @@ def _refine_peaks(t, t_new, y, f, gap_now, gap_new, in_contact, peak, event, to_
         force_back[k] = gap_now[n_c + k]
     marks[0] = t
     marks[1] = 0.0 if (event or to_stop) else 1.0
+    if dense and marks[1] > 0.0:
+        # the next search may reach back into this step (only planes in contact search)
+        for k in range(n_c):
+            if in_contact[k]:
+                for r in range(n_stages(scheme) + 1):
+                    for j in range(n):
+                        k_back[r, j] = K[r, j]
+                break
 
 
 @njit(**_CORE)
@@ -973,6 +1039,8 @@ def _march(t, t_end, y, f, h, contacts, model, frame, tolerances, max_step, max_
     in_contact, peak, gap_now = contacts
     rtol, atol, event_tol, dense_limit, careful, scheme = tolerances
     n_st = n_stages(scheme)
+    # DOPRI5 sampled by its dense output everywhere: the peaks are searched on it too
+    dense_peaks = scheme == SCHEME_DOPRI5 and not dense_limit < np.inf
     K, y_new, yfix, gap, gap_new = work[0], work[2], work[5], work[6], work[7]
     i_out, i_bp, n_events = cursor[0], cursor[1], cursor[2]
     status = ST_SUCCESS
@@ -999,7 +1067,8 @@ def _march(t, t_end, y, f, h, contacts, model, frame, tolerances, max_step, max_
                              in_contact, out, i_out, work, counters, scheme)
         if careful:
             _refine_peaks(t, t_new, y, f, gap_now, gap_new, in_contact, peak, event, to_stop,
-                          model, frame, rtol, peaks[0], peaks[1], counters, scheme)
+                          model, frame, rtol, peaks[0], peaks[1], counters, scheme,
+                          (K, y_new), dense_peaks)
         t = t_new
         for j in range(n):
             y[j] = y_new[j]
@@ -1150,9 +1219,11 @@ def _integrate(t0, t_end, y0, h, in_contact, peak, model, frame, tolerances, max
               np.empty(64, dtype=np.int64))
     counters = np.zeros(3, dtype=np.int64)
     # the peak search's previous step and its own Runge-Kutta scratch (_refine_peaks)
-    peaks = ((np.empty(n), np.empty(n), np.zeros(n_c), np.zeros(2)),
+    peaks = ((np.empty(n), np.empty(n), np.zeros(n_c), np.zeros(2),
+              np.empty((N_STAGES_45 + 1, n))),
              (np.empty((N_STAGES + 1, n)), np.empty(n), np.empty(n), np.empty(n), np.empty(n),
-              np.empty(2 * n_c)))
+              np.empty(2 * n_c), np.empty((N_DENSE_45, n)), np.empty((N_DENSE_45, n)),
+              np.empty((1, n))))
     i_out = 0
     while i_out < t_out.size and t_out[i_out] <= t0:
         y_out[i_out, :] = y
