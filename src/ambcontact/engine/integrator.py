@@ -967,6 +967,8 @@ def _refine_peaks(t, t_new, y, f, gap_now, gap_new, in_contact, peak, event, to_
     K, y_new = step
     n_c = in_contact.size
     n = y.size
+    # the dense outputs are made once a call: the two kinds of search below need
+    # marks[1] > 0 and <= 0, so one call makes only one kind
     prepared = False
     for k in range(n_c):
         if not in_contact[k]:
@@ -1218,7 +1220,9 @@ def _integrate(t0, t_end, y0, h, in_contact, peak, model, frame, tolerances, max
     events = (np.empty(64), np.empty(64, dtype=np.int64), np.empty(64),
               np.empty(64, dtype=np.int64))
     counters = np.zeros(3, dtype=np.int64)
-    # the peak search's previous step and its own Runge-Kutta scratch (_refine_peaks)
+    # the peak search's previous step (with DOPRI5's stages) and its own scratch: a
+    # Runge-Kutta step's, the two steps' dense outputs and the interpolated state
+    # (_refine_peaks)
     peaks = ((np.empty(n), np.empty(n), np.zeros(n_c), np.zeros(2),
               np.empty((N_STAGES_45 + 1, n))),
              (np.empty((N_STAGES + 1, n)), np.empty(n), np.empty(n), np.empty(n), np.empty(n),
