@@ -369,18 +369,25 @@ def _error_norm(K, h, y, y_new, rtol, atol, e5, e3, scheme):
     return abs(h) * err5 / np.sqrt((err5 + 0.01 * err3) * n)
 
 
+@njit(inline="always", **_JIT)
+def _dense_coefficients_45(K, F, h):
+    """DOPRI5's 4 coefficient rows of the dense output of a step of size ``h`` with stages
+    ``K`` (no evaluation)."""
+    for r in range(N_DENSE_45):
+        for j in range(K.shape[1]):
+            acc = 0.0
+            for k in range(N_STAGES_45 + 1):
+                acc += P45[k, r] * K[k, j]
+            F[r, j] = h * acc
+
+
 @njit(**_CORE)
 def _dense_coefficients(t, y, y_new, h, model, frame, K, F, ystage, kbuf, yfix, gap, scheme):
     """The coefficient rows of the dense output of the step just taken: DOP853's 7 (its
     three extra stages evaluated here), or DOPRI5's 4 (from the step's own stages)."""
     n = y.size
     if scheme == SCHEME_DOPRI5:
-        for r in range(N_DENSE_45):
-            for j in range(n):
-                acc = 0.0
-                for k in range(N_STAGES_45 + 1):
-                    acc += P45[k, r] * K[k, j]
-                F[r, j] = h * acc
+        _dense_coefficients_45(K, F, h)
         return
     c0, s0 = math.cos(frame[0] * t), math.sin(frame[0] * t)
     for s in range(N_STAGES + 1, N_EXT):
@@ -931,22 +938,22 @@ def _peak_force(t_a, y_a, f_a, t_b, y_b, f_b, t_c, k, model, frame, search, in_c
 
 
 @njit(**_CORE)
-def _dense_peaks(t, t_new, y, y_new, K, model, frame, history, search, two_steps, scheme):
-    """The dense output of the step just taken into ``search[7]``, and of the one before
-    (its stages kept in ``history[4]``) into ``search[6]`` if ``two_steps``."""
-    y_back, k_back, marks = history[0], history[4], history[3]
-    kbuf, yfix, gap = search[3], search[4], search[5]
-    # (the ystage argument, unused by DOPRI5, is y_new, which it leaves as it is)
-    _dense_coefficients(t, y, y_new, t_new - t, model, frame, K, search[7], y_new, kbuf, yfix,
-                        gap, scheme)
-    if two_steps:
-        _dense_coefficients(marks[0], y_back, y, t - marks[0], model, frame, k_back, search[6],
-                            y_new, kbuf, yfix, gap, scheme)
+def _searched_peak(t_a, y_a, f_a, t_b, y_b, f_b, t_c, k, known, model, frame, search,
+                   in_contact, rtol, counters, scheme, dense):
+    """The peak force at plane ``k`` over ``(t_a, t_c]`` by :func:`_peak_force`; searched on
+    the dense output, the time found is evaluated by a Runge-Kutta step (the interpolant's
+    own maximum reads high: the search maximises its error too)."""
+    found, x = _peak_force(t_a, y_a, f_a, t_b, y_b, f_b, t_c, k, model, frame, search,
+                           in_contact, rtol, counters, known, scheme, dense)
+    if dense:
+        found = _force_at(x, t_a, y_a, f_a, t_b, y_b, f_b, t_c, k, model, frame, search,
+                          in_contact, counters, scheme, False)
+    return found
 
 
 @njit(**_CORE)
 def _refine_peaks(t, t_new, y, f, gap_now, gap_new, in_contact, peak, event, to_stop, model,
-                  frame, rtol, history, search, counters, scheme, step, dense):
+                  frame, rtol, history, search, counters, scheme, K, dense):
     """Raise each plane's episode peak to the largest force between the step ends around it.
 
     The integrator sees the normal force at step ends only, which an
@@ -961,10 +968,9 @@ def _refine_peaks(t, t_new, y, f, gap_now, gap_new, in_contact, peak, event, to_
     taken becomes the previous one: ``history = (y_back, f_back,
     force_back, marks, k_back)``, ``marks = [t_back, smooth]``, smooth when
     the step ended at neither an event nor a breakpoint, ``k_back`` its
-    stages if ``dense``. ``step = (K, y_new)`` is the step just taken.
+    stages if ``dense``. ``K`` holds the stages of the step just taken.
     """
     y_back, f_back, force_back, marks, k_back = history
-    K, y_new = step
     n_c = in_contact.size
     n = y.size
     # the dense outputs are made once a call: the two kinds of search below need
@@ -977,27 +983,21 @@ def _refine_peaks(t, t_new, y, f, gap_now, gap_new, in_contact, peak, event, to_
         if (marks[1] > 0.0 and now >= force_back[k] and now > new
                 and now > PEAK_SEARCH_SHARE * peak[k]):
             if dense and not prepared:
-                _dense_peaks(t, t_new, y, y_new, K, model, frame, history, search, True,
-                             scheme)
+                # the dense outputs of the step before and of the step just taken
+                _dense_coefficients_45(k_back, search[6], t - marks[0])
+                _dense_coefficients_45(K, search[7], t_new - t)
                 prepared = True
-            found, x = _peak_force(marks[0], y_back, f_back, t, y, f, t_new, k, model, frame,
-                                   search, in_contact, rtol, counters,
-                                   (force_back[k], now, new), scheme, dense)
-            if dense:
-                found = _force_at(x, marks[0], y_back, f_back, t, y, f, t_new, k, model, frame,
-                                  search, in_contact, counters, scheme, False)
+            found = _searched_peak(marks[0], y_back, f_back, t, y, f, t_new, k,
+                                   (force_back[k], now, new), model, frame, search, in_contact,
+                                   rtol, counters, scheme, dense)
             peak[k] = max(peak[k], found)
         elif marks[1] <= 0.0 and event and gap_new[k] < 0.0:
             # a contact that ends with the step it began with (a loss ends this step)
             if dense and not prepared:
-                _dense_peaks(t, t_new, y, y_new, K, model, frame, history, search, False,
-                             scheme)
+                _dense_coefficients_45(K, search[7], t_new - t)
                 prepared = True
-            found, x = _peak_force(t, y, f, t, y, f, t_new, k, model, frame, search,
-                                   in_contact, rtol, counters, (0.0, 0.0, 0.0), scheme, dense)
-            if dense:
-                found = _force_at(x, t, y, f, t, y, f, t_new, k, model, frame, search,
-                                  in_contact, counters, scheme, False)
+            found = _searched_peak(t, y, f, t, y, f, t_new, k, (0.0, 0.0, 0.0), model, frame,
+                                   search, in_contact, rtol, counters, scheme, dense)
             peak[k] = max(peak[k], found)
     for j in range(n):
         y_back[j] = y[j]
@@ -1070,7 +1070,7 @@ def _march(t, t_end, y, f, h, contacts, model, frame, tolerances, max_step, max_
         if careful:
             _refine_peaks(t, t_new, y, f, gap_now, gap_new, in_contact, peak, event, to_stop,
                           model, frame, rtol, peaks[0], peaks[1], counters, scheme,
-                          (K, y_new), dense_peaks)
+                          K, dense_peaks)
         t = t_new
         for j in range(n):
             y[j] = y_new[j]
