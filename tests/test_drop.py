@@ -272,7 +272,8 @@ def test_a_dopri5_drop_samples_by_its_free_interpolant(monkeypatch):
     rtol of their natural size (measured 0.17), the races' velocities
     within 1000 (measured 89; their natural size is the clearance times the
     machine's fastest frequency, 1000 rad/s, while they ring at 3e4-1e5
-    rad/s), for fewer evaluations (measured 38.3 k against 44.4 k).
+    rad/s), for fewer evaluations (measured 38.3 k against 44.4 k; 32.9 k against 41.7 k
+    since the events are located on the interpolant first).
     """
     from ambcontact.machine import packing
 
@@ -293,6 +294,52 @@ def test_a_dopri5_drop_samples_by_its_free_interpolant(monkeypatch):
     assert np.max(off[:, rings]) < 1000.0
 
 
+def test_a_dopri5_drop_locates_its_events_on_its_free_interpolant(monkeypatch):
+    """DOPRI5 in the fixed frame locates each contact event on its trial step's interpolant
+    first (engine/integrator.py, ``_dense_crossing``), then by Runge-Kutta steps to the
+    same tolerance.
+
+    References: the penetration itself, at each event's time, within the event tolerance
+    (``1e-2 rtol c_r``; measured 0.996 of it at worst); and the same drop located by
+    Runge-Kutta trials alone (``DENSE_EVENTS_45_FIXED`` off). 0.1 s of the
+    ``rigid-body-ball`` drop at rtol 1e-6: the same 114 events at the same planes, the
+    first ten at the same times to 1e-9 s (measured 8.6e-11 s; a bouncing drop's later
+    impacts part by more), for fewer evaluations (measured 32.9 k against 34.9 k).
+    """
+    from ambcontact.machine import packing
+
+    case = presets.machine("rigid-body-ball")
+    rtol = 1e-6
+    run = MachineRun(solver=Solver(t_end=0.1, rtol=rtol), failure=AMBFailure(stations="all"),
+                     gravity=Gravity(acceleration=G), spin=Spin(free=True))
+    dense = simulate_machine(case, run)
+    packed = pack_machine(case, run)
+    assert packed.dense_events
+
+    def events(result):
+        return sorted((t, k) for k, trace in enumerate(result.tdbs) for e in trace.episodes
+                      for t in (e.start, e.end) if t is not None and t > 0.0)
+
+    located = events(dense)
+    times = np.array([t for t, _ in located])
+    h = I.initial_step(0.0, packed.y0, packed.model(), 0.0, 2, rtol, packed.atol,
+                       packed.max_step)
+    out = I.integrate(0.0, times[-1], packed.y0, h, [False, False], [0.0, 0.0],
+                      packed.model(packed.p.copy()), packed.frame, packed.tolerances(rtol),
+                      packed.max_step, 10**7, times, packed.breakpoints)
+    assert np.array_equal(out.ev_time, times)
+    gaps = [abs(I.evaluate_fixed(t, y, packed.model(), 0.0, 2)[1][k])
+            for (t, k), y in zip(located, out.y_out, strict=True)]
+    assert max(gaps) <= 1e-2 * rtol * case.tdbs[0].clearance + 1e-15
+
+    monkeypatch.setattr(packing, "DENSE_EVENTS_45_FIXED", False)
+    stepped = simulate_machine(case, run)
+    by_steps = events(stepped)
+    assert [k for _, k in located] == [k for _, k in by_steps] and len(located) > 100
+    assert np.max(np.abs(times[:10] - [t for t, _ in by_steps[:10]])) < 1e-9
+    assert dense.stats.rhs_evaluations < 0.97 * stepped.stats.rhs_evaluations
+
+
 def test_a_dopri5_drop_searches_its_peaks_on_its_free_interpolant(monkeypatch):
     """DOPRI5 sampled by its dense output searches each episode's peak on it too
     (engine/integrator.py, ``_refine_peaks``): a trial is one evaluation of the interpolated
@@ -301,8 +348,8 @@ def test_a_dopri5_drop_searches_its_peaks_on_its_free_interpolant(monkeypatch):
     Reference: the same drop with the peaks searched by a Runge-Kutta step a trial (a finite
     ``DENSE_LIMIT_45_FIXED`` that no step reaches: the samples stay on the dense output, so
     the trajectory is the same bit for bit, the peaks not feeding back). 0.1 s of the
-    ``rigid-body-ball`` drop at rtol 1e-6: every peak within rtol (measured 2.1e-7), for
-    fewer evaluations (measured 34.9 k against 37.6 k).
+    ``rigid-body-ball`` drop at rtol 1e-6: every peak within rtol (measured 9.8e-8), for
+    fewer evaluations (measured 32.9 k against 35.6 k).
     """
     from ambcontact.machine import packing
 

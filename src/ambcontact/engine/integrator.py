@@ -469,9 +469,75 @@ def _sample_by_steps(t, t_new, y, f, model, frame, work, in_contact, t_out, i_ou
     return i_out
 
 
+@njit(inline="always", **_JIT)
+def _next_trial(a, qa, b, qb, trial, width, event_tol, safeguarded):
+    """The Illinois iteration's next trial in the bracket ``(a, b)``, and the width the
+    safeguard checks the bracket's progress against (:func:`_locate_event`)."""
+    if safeguarded and -qa <= 0.5 * event_tol:
+        hm = a + (0.5 * event_tol - qa) * (b - a) / (qb - qa)
+    else:
+        hm = (a * qb - b * qa) / (qb - qa)
+    if safeguarded and trial % 3 == 0:
+        if b - a > 0.5 * width:
+            hm = 0.5 * (a + b)
+        width = b - a
+    if not (a < hm < b):
+        hm = 0.5 * (a + b)
+    return hm, width
+
+
+@njit(inline="always", **_JIT)
+def _narrowed(hm, qm, a, qa, b, qb, side):
+    """The bracket after the trial ``(hm, qm)``: ``(a, qa, b, qb, side)``, the end kept twice
+    in a row having its ``q`` halved (Illinois')."""
+    if qm > 0.0:
+        if side == 1:
+            qa *= 0.5
+        return a, qa, hm, qm, 1
+    if side == -1:
+        qb *= 0.5
+    return hm, qm, b, qb, -1
+
+
+@njit(**_CORE)
+def _dense_crossing(t, y, h, q_start, q_end, event_tol, model, frame, work, in_contact,
+                    counters):
+    """The first crossing on DOPRI5's interpolant of the trial step to ``h`` (its stages in
+    ``work``): ``(x, slope)``, ``x`` just past the crossing (within ``event_tol`` on the
+    interpolant) and ``slope`` the secant of ``q`` over the last bracket.
+
+    :func:`_locate_event`'s safeguarded iteration, each trial the interpolated
+    state and one evaluation instead of a Runge-Kutta step.
+    """
+    K, F, kbuf, yfix, gap = work[0], work[1], work[4], work[5], work[6]
+    _dense_coefficients_45(K, F, h)
+    a, qa, b, qb = 0.0, q_start, h, q_end
+    # the bracket's own q (Illinois halves the values it iterates on)
+    q_a, q_b = qa, qb
+    side = 0
+    width = h
+    for trial in range(1, 101):
+        if qb <= event_tol or (b - a) <= 4e-16 * max(abs(t), abs(h)):
+            break
+        hm, width = _next_trial(a, qa, b, qb, trial, width, event_tol, True)
+        # the interpolated state in F's spare row
+        _dense_eval(F, y, hm / h, F, N_DENSE_45, SCHEME_DOPRI5)
+        angle = frame[0] * (t + hm)
+        _frame_evaluate(t + hm, math.cos(angle), math.sin(angle), F[N_DENSE_45], model, frame,
+                        kbuf, yfix, gap)
+        counters[2] += 1
+        qm = _crossing(gap, in_contact)
+        if qm > 0.0:
+            q_b = qm
+        else:
+            q_a = qm
+        a, qa, b, qb, side = _narrowed(hm, qm, a, qa, b, qb, side)
+    return b, (q_b - q_a) / (b - a)
+
+
 @njit(**_CORE)
 def _locate_event(t, y, f, h, model, frame, work, in_contact, q_start, q_end, event_tol,
-                  safeguarded, counters, scheme):
+                  safeguarded, counters, scheme, dense):
     """Shorten the step to the first contact boundary crossed; returns the new ``h``.
 
     ``q`` is :func:`_crossing`, positive once a plane has crossed. On
@@ -487,6 +553,14 @@ def _locate_event(t, y, f, h, model, frame, work, in_contact, q_start, q_end, ev
     (:func:`_accept_step`) took the trials per event from 10.6 to 5.4.
     Safeguarded, it counts the evaluations of its trials in ``counters``
     (the disk's count, two steps a location, stays as its results have it).
+
+    ``dense`` (DOPRI5, safeguarded) locates the crossing on the trial step's
+    interpolant first (:func:`_dense_crossing`); the first two Runge-Kutta
+    trials are then its time and a Newton step on its slope, aimed at half
+    the tolerance past the boundary, before the iteration goes on from
+    the bracket they leave. Every step taken is still a Runge-Kutta step
+    from ``t``, to the same tolerance: on the drop above, 1.7 such trials
+    and 5.2 evaluations on the interpolant per event.
     """
     K, y_new, ystage, kbuf, yfix, gap = work[0], work[2], work[3], work[4], work[5], work[6]
     a, qa = 0.0, q_start
@@ -496,35 +570,29 @@ def _locate_event(t, y, f, h, model, frame, work, in_contact, q_start, q_end, ev
     # whether the work arrays hold the step to b (the trial step's error test overwrote
     # part of them)
     at_b = False
+    guess, slope, newton = -1.0, 0.0, 0
+    if dense:
+        guess, slope = _dense_crossing(t, y, h, q_start, q_end, event_tol, model, frame, work,
+                                       in_contact, counters)
+        newton = 2 if slope > 0.0 else 0
     for trial in range(1, 101):
         if qb <= event_tol or (b - a) <= 4e-16 * max(abs(t), abs(h)):
             break
-        if safeguarded and -qa <= 0.5 * event_tol:
-            hm = a + (0.5 * event_tol - qa) * (b - a) / (qb - qa)
-        else:
-            hm = (a * qb - b * qa) / (qb - qa)
-        if safeguarded and trial % 3 == 0:
-            if b - a > 0.5 * width:
-                hm = 0.5 * (a + b)
+        hm, width = _next_trial(a, qa, b, qb, trial, width, event_tol, safeguarded)
+        if guess > 0.0:
+            hm = guess if a < guess < b else 0.5 * (a + b)
             width = b - a
-        if not (a < hm < b):
-            hm = 0.5 * (a + b)
         _rk_step_call(t, y, f, hm, model, frame, K, y_new, ystage, kbuf, yfix, gap, in_contact,
                       scheme)
         if safeguarded:
             counters[2] += n_stages(scheme)
         qm = _crossing(gap, in_contact)
+        guess = -1.0
+        if newton > 0:
+            newton -= 1
+            guess = hm - (qm - 0.5 * event_tol) / slope
         at_b = qm > 0.0
-        if at_b:
-            b, qb = hm, qm
-            if side == 1:
-                qa *= 0.5
-            side = 1
-        else:
-            a, qa = hm, qm
-            if side == -1:
-                qb *= 0.5
-            side = -1
+        a, qa, b, qb, side = _narrowed(hm, qm, a, qa, b, qb, side)
     if not (safeguarded and at_b):
         # the step to b again, unless the last trial was that step (the disk keeps its
         # results' count of two steps a location, and so takes it again)
@@ -635,7 +703,7 @@ def _restart(t, y, f, model, frame, yfix, gap):
 
 @njit(inline="always", **_JIT)
 def _accept_step(t, t_stop, y, f, h, in_contact, q_start, min_step, model, frame, rtol, atol,
-                 event_tol, work, counters, careful, scheme, control):
+                 event_tol, work, counters, careful, scheme, control, dense):
     """Try steps from ``(t, y)`` until one is accepted, or fail.
 
     A trial step that crosses a contact boundary is cut back to the
@@ -686,7 +754,7 @@ def _accept_step(t, t_stop, y, f, h, in_contact, q_start, min_step, model, frame
                 continue
         if event:
             h_found = _locate_event(t, y, f, h_try, model, frame, work, in_contact, q_start,
-                                    q_end, event_tol, careful, counters, scheme)
+                                    q_end, event_tol, careful, counters, scheme, dense)
             if not careful:
                 counters[2] += 2 * n_st
             if h_found < min_step:
@@ -1026,7 +1094,8 @@ def _march(t, t_end, y, f, h, contacts, model, frame, tolerances, max_step, max_
     the integrator's frame (:func:`_to_frame`). ``contacts = (in_contact,
     peak, gap_now)`` are each plane's contact state, its episode's peak
     force and the contacts at ``t`` (updated in place); ``tolerances =
-    (rtol, atol, event_tol, dense_limit, careful_events, scheme)``; ``out = (t_out, y_out)`` the
+    (rtol, atol, event_tol, dense_limit, careful_events, scheme, dense_events)``; ``out =
+    (t_out, y_out)`` the
     output times and rows, ``events = (ev_time, ev_kind, ev_peak, ev_plane)`` the
     event arrays, ``cursor = [i_out, i_bp, n_events]`` the next output
     row, next breakpoint and number of events (updated in place), ``work``
@@ -1039,10 +1108,12 @@ def _march(t, t_end, y, f, h, contacts, model, frame, tolerances, max_step, max_
     """
     n = y.size
     in_contact, peak, gap_now = contacts
-    rtol, atol, event_tol, dense_limit, careful, scheme = tolerances
+    rtol, atol, event_tol, dense_limit, careful, scheme, dense_events = tolerances
     n_st = n_stages(scheme)
     # DOPRI5 sampled by its dense output everywhere: the peaks are searched on it too
     dense_peaks = scheme == SCHEME_DOPRI5 and not dense_limit < np.inf
+    # and, if asked, the events located on it first
+    dense_location = dense_events and careful and scheme == SCHEME_DOPRI5
     K, y_new, yfix, gap, gap_new = work[0], work[2], work[5], work[6], work[7]
     i_out, i_bp, n_events = cursor[0], cursor[1], cursor[2]
     status = ST_SUCCESS
@@ -1060,7 +1131,7 @@ def _march(t, t_end, y, f, h, contacts, model, frame, tolerances, max_step, max_
         q_start = min(_crossing(gap_now, in_contact), 0.0)
         status, h, h_try, to_stop, event, h_lambda, h_next = _accept_step(
             t, t_stop, y, f, h, in_contact, q_start, min_step, model, frame, rtol, atol,
-            event_tol, work, counters, careful, scheme, control)
+            event_tol, work, counters, careful, scheme, control, dense_location)
         if status != ST_SUCCESS:
             break
         counters[0] += 1
@@ -1168,7 +1239,7 @@ def integrate(t0, t_end, y0, h, in_contact, peak, model, frame, tolerances, max_
         (``docs/design.md#rotating-frame``), and how many leading states are
         ``(x, y)`` pairs the frame turns (the rest are scalars).
     tolerances : tuple
-        ``(rtol, atol, event_tol, dense_limit, careful_events, scheme)``: the
+        ``(rtol, atol, event_tol, dense_limit, careful_events, scheme, dense_events)``: the
         relative tolerance, the absolute tolerance of each state, the penetration (m)
         to which an event is located, the largest stiffness ``|h lambda|``
         of a step whose samples come from the dense output
@@ -1177,9 +1248,11 @@ def integrate(t0, t_end, y0, h, in_contact, peak, model, frame, tolerances, max_
         between the step ends (:func:`_refine_peaks`; else the largest at a
         step end), a crossing trial error-tested before its event is
         located (:func:`_accept_step`) and the location safeguarded
-        (:func:`_locate_event`), and the scheme (``SCHEME_DOP853`` or
-        ``SCHEME_DOPRI5``). The disk keeps, with DOP853, the plain handling
-        its golden results were made with.
+        (:func:`_locate_event`), the scheme (``SCHEME_DOP853`` or
+        ``SCHEME_DOPRI5``), and whether a careful DOPRI5 run locates each event
+        on its trial step's interpolant first (:func:`_dense_crossing`). The
+        disk keeps, with DOP853, the plain handling its golden results were
+        made with.
     max_step : float
         Largest step allowed (s).
     max_steps : int

@@ -42,16 +42,19 @@ class Packed:
         return (float(self.p[L.P_SPEED]), bool(self.ip[L.IP_FRAME] == L.FRAME_ROTATING),
                 self.n_states)
 
-    def tolerances(self, rtol: float) -> tuple[float, np.ndarray, float, float, bool, int]:
-        """``(rtol, atol, event_tol, dense_limit, careful_events, scheme)``: events located to
+    def tolerances(self, rtol: float
+                   ) -> tuple[float, np.ndarray, float, float, bool, int, bool]:
+        """``(rtol, atol, event_tol, dense_limit, careful_events, scheme, dense_events)``:
+        events located to
         a penetration of ``1e-2 rtol c_r``; the disk's samples by the dense output up to
         ``DENSE_LIMIT``; with DOP853 its events handled as the paper's golden results were
         made (its episodes' peaks the largest force at a step end, plain Illinois location),
         with DOPRI5 (no golden results) the machine's careful handling
         (:func:`ambcontact.engine.integrator.integrate`): located plainly, one of Fig 4's
-        events ended 4.3e-14 m from its boundary, past its tolerance of 4e-14 m."""
+        events ended 4.3e-14 m from its boundary, past its tolerance of 4e-14 m. No event is
+        located on the dense output first (unmeasured on the disk)."""
         return (rtol, self.atol, 1e-2 * rtol * float(self.p[L.P_CLEARANCE]), DENSE_LIMIT,
-                self.scheme != SCHEME_DOP853, self.scheme)
+                self.scheme != SCHEME_DOP853, self.scheme, False)
 
 
 def disk_layout(scenario: Scenario) -> StateLayout:

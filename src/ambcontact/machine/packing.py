@@ -44,6 +44,11 @@ DENSE_LIMIT = 0.1
 #: sizes), closer than DOP853's at DENSE_LIMIT, for 14 % fewer evaluations
 #: (tests/test_drop.py). The rotating frame keeps DENSE_LIMIT: unmeasured with DOPRI5.
 DENSE_LIMIT_45_FIXED = math.inf
+#: DOPRI5 in the fixed frame locates each contact event on its trial step's interpolant
+#: first, then by Runge-Kutta steps to the same tolerance: on the 1 s rigid-body-ball drop
+#: at rtol 1e-5, 1.7 steps and 5.2 evaluations on the interpolant per event against 5.4
+#: steps (tests/test_drop.py).
+DENSE_EVENTS_45_FIXED = True
 
 _LAWS = {"linear": L.LAW_LINEAR, "hertz": L.LAW_HERTZ, "hunt-crossley": L.LAW_HUNT_CROSSLEY}
 
@@ -78,14 +83,23 @@ class PackedMachine:
         """``(Omega, rotating, n_turned)`` for the integrator (the scalars are not turned)."""
         return float(self.p[ML.P_SPEED]), self.rotating, self.layout.turned
 
-    def tolerances(self, rtol: float) -> tuple[float, np.ndarray, float, float, bool, int]:
-        """``(rtol, atol, event_tol, dense_limit, careful_events, scheme)``: events to ``1e-2
-        rtol`` of the smallest clearance; samples by the dense output up to
+    def tolerances(self, rtol: float
+                   ) -> tuple[float, np.ndarray, float, float, bool, int, bool]:
+        """``(rtol, atol, event_tol, dense_limit, careful_events, scheme, dense_events)``:
+        events to ``1e-2 rtol`` of the smallest clearance; samples by the dense output up to
         :attr:`dense_limit`; the careful event handling (each episode's peak force searched
         for between the step ends, crossing trials error-tested before location, the location
-        safeguarded); the run's Runge-Kutta scheme (:func:`run_scheme`)."""
+        safeguarded); the run's Runge-Kutta scheme (:func:`run_scheme`); events located on
+        the interpolant first (:attr:`dense_events`)."""
         return (rtol, self.atol, 1e-2 * rtol * self.event_tolerance_scale, self.dense_limit,
-                True, self.scheme)
+                True, self.scheme, self.dense_events)
+
+    @property
+    def dense_events(self) -> bool:
+        """Whether each event is located on the trial step's interpolant first: DOPRI5 in the
+        fixed frame (:data:`DENSE_EVENTS_45_FIXED`)."""
+        return (DENSE_EVENTS_45_FIXED and self.scheme == integrator.SCHEME_DOPRI5
+                and not self.rotating)
 
     @property
     def dense_limit(self) -> float:
