@@ -158,7 +158,8 @@ def _pack_params(machine: Machine, run: MachineRun, layout: StateLayout,
     records = (ML.N_HEADER + n_amb * ML.AMB_SIZE + n_tdb * ML.TDB_SIZE + n_unb * ML.UNB_SIZE
                + sum((c.n_states + c.n_inputs) ** 2 for c in ctrls))
     extra = (n if run.gravity.active else 0) + (2 * n if run.shock.active else 0)
-    p = np.zeros(records + extra)
+    directions = sum(2 * t.balls for t in machine.tdbs if t.kind == "ball")
+    p = np.zeros(records + extra + directions)
     ip = np.full(ML.N_IHEADER + n_amb * ML.IA_SIZE + n_tdb * ML.IT_SIZE + n_unb * ML.IU_SIZE
                  + sum(ML.IC_SIZE + c.n_inputs for c in ctrls), -1, dtype=np.int64)
     speed = machine.speed
@@ -188,6 +189,7 @@ def _pack_params(machine: Machine, run: MachineRun, layout: StateLayout,
                                     L.AMB_NONLINEAR if nonlinear else L.AMB_LINEAR,
                                     1 if machine.controller_of(amb.name)[0] >= 0 else -1)
         po += ML.AMB_SIZE
+    at = records + extra  # the ball sets' directions, after gravity and the shock
     for k, tdb in enumerate(machine.tdbs):
         p[po:po + ML.T_RACE_RADIUS] = (tdb.clearance,
                                        0.0 if tdb.rigid else 1.0 / tdb.ring_mass,
@@ -200,12 +202,18 @@ def _pack_params(machine: Machine, run: MachineRun, layout: StateLayout,
             p[po + ML.T_RACE_RADIUS:po + ML.TDB_SIZE] = (
                 tdb.race_radius, 1.0 / tdb.race_inertia, tdb.race_viscous_drag,
                 tdb.race_coulomb_drag, balls.stiffness_constant, tdb.balls,
-                tdb.bearing_clearance / 2.0, balls.cage_ratio,
-                math.cos(2.0 * math.pi / tdb.balls), math.sin(2.0 * math.pi / tdb.balls))
+                tdb.bearing_clearance / 2.0, balls.cage_ratio)
         rec = ip[ML.IP_TDB_START] + k * ML.IT_SIZE
-        ip[rec:rec + ML.IT_SIZE] = (po, rows[("tdb", k)], layout.offset(f"{tdb.name}:ring"),
-                                    _LAWS[tdb.contact_law], layout.offset(f"{tdb.name}:heat"),
-                                    layout.offset(f"{tdb.name}:race"))
+        ip[rec:rec + ML.IT_SIZE - 1] = (po, rows[("tdb", k)],
+                                        layout.offset(f"{tdb.name}:ring"),
+                                        _LAWS[tdb.contact_law],
+                                        layout.offset(f"{tdb.name}:heat"),
+                                        layout.offset(f"{tdb.name}:race"))
+        if tdb.kind == "ball":
+            angles = 2.0 * math.pi * np.arange(tdb.balls) / tdb.balls
+            p[at:at + 2 * tdb.balls] = np.column_stack((np.cos(angles), np.sin(angles))).ravel()
+            ip[rec + ML.IT_BALLS] = at
+            at += 2 * tdb.balls
         po += ML.TDB_SIZE
     for k, unb in enumerate(machine.unbalances):
         phase = math.radians(unb.phase_deg)

@@ -109,9 +109,7 @@ T_BALL_K = 13  # ball: load-deflection constant of one ball, Q = K delta^1.5 (N/
 T_BALLS = 14  # ball: number of balls
 T_BALL_GAP = 15  # ball: half the diametral internal clearance
 T_CAGE_RATIO = 16  # ball: cage speed over race speed
-T_BALL_COS = 17  # ball: cos(2 pi / Z), the turn from one ball to the next
-T_BALL_SIN = 18  # ball: sin(2 pi / Z)
-TDB_SIZE = 19
+TDB_SIZE = 17
 
 # --- p, one unbalance record ---
 U_FORCE = 0  # m e Omega^2 (N)
@@ -185,7 +183,8 @@ IT_RING = 2  # state offset of the ring, -1: rigid
 IT_LAW = 3  # contact law, layout.LAW_*
 IT_HEAT = 4  # state offset of the energy its friction has dissipated (a scalar)
 IT_RACE = 5  # ball: state offset of (race speed, cage angle), -1: a bushing
-IT_SIZE = 6
+IT_BALLS = 6  # ball: where in p the balls' directions in the cage start (cos, sin of 2 pi j / Z)
+IT_SIZE = 7
 
 # --- ip, one unbalance record ---
 IU_P = 0

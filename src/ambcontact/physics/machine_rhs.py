@@ -312,27 +312,33 @@ def _base(t, c, s, speed, p, ip, k):
 
 
 @njit(**_INLINE)
-def _ball_set(dx, dy, cage, p, po):
+def _ball_set(dx, dy, cage, p, po, at):
     """The ball set's force on the inner race displaced by ``(dx, dy)`` from its housing:
     ``-sum_j K max(d . e_j - P_d / 2, 0)^1.5 e_j`` over the balls at ``cage + 2 pi j / Z``
     (:mod:`ambcontact.machine.ball_bearing`), and ``dV/d(cage)`` of the set's strain
     energy ``V = sum_j K d_j^2.5 / 2.5``: turning the cage changes it (the varying
-    compliance), which the energy audit books as the cage's work."""
+    compliance), which the energy audit books as the cage's work.
+
+    The sums are taken in the cage's frame, over the balls' packed directions there
+    (``cos, sin`` of ``2 pi j / Z`` from ``p[at]``): no ball's direction waits on the
+    last one's, as a turn from ball to ball would.
+    """
     k, gap = p[po + ML.T_BALL_K], p[po + ML.T_BALL_GAP]
     balls = int(p[po + ML.T_BALLS])
     c, s = math.cos(cage), math.sin(cage)
-    # the turn between balls is packed, not recomputed: a sine and a cosine fewer a call
-    cs, ss = p[po + ML.T_BALL_COS], p[po + ML.T_BALL_SIN]
-    fx = fy = dv = 0.0
-    for _ in range(balls):
-        d = dx * c + dy * s - gap
+    # the displacement in the cage's frame
+    u = dx * c + dy * s
+    v = dy * c - dx * s
+    fu = fv = dv = 0.0
+    for j in range(balls):
+        cj, sj = p[at + 2 * j], p[at + 2 * j + 1]
+        d = u * cj + v * sj - gap
         if d > 0.0:
             q = k * d * math.sqrt(d)
-            fx -= q * c
-            fy -= q * s
-            dv += q * (dy * c - dx * s)
-        c, s = c * cs - s * ss, s * cs + c * ss
-    return fx, fy, dv
+            fu -= q * cj
+            fv -= q * sj
+            dv += q * (v * cj - u * sj)
+    return fu * c - fv * s, fv * c + fu * s, dv
 
 
 @njit(**_INLINE)
@@ -400,7 +406,8 @@ def _tdbs(t, c, s, speed, shock, y, p, ip, mat, forces, diag, dydt, gap, n):
         if k_ring >= 0:
             cb = p[po + ML.T_MOUNT_C]
             if k_race >= 0:
-                sx, sy, dv = _ball_set(xb - bx, yb - by, y[k_race + 1], p, po)
+                sx, sy, dv = _ball_set(xb - bx, yb - by, y[k_race + 1], p, po,
+                                       ip[rec + ML.IT_BALLS])
                 if k_audit >= 0:
                     dydt[k_audit + ML.AU_CAGE] += dv * p[po + ML.T_CAGE_RATIO] * race_speed
             else:
