@@ -56,12 +56,15 @@ def _rub_force(src: Path) -> float:
 def test_an_edited_kernel_is_recompiled(tmp_path):
     """Double the friction force in a copy of the package: the next run must see it.
 
-    Reference: the same case before the edit, in the same copy (with its
-    cache filled by that run). Doubling mu moves the Fig 1 rub by about 4 %.
+    Reference: the same case before the edit, in the same copy. The copy
+    takes the package's cache along (its files' times kept), so that run
+    loads what the earlier tests compiled rather than compile it again (or
+    fills the cache itself, run alone): either way the copy holds the
+    kernels compiled before the edit. Doubling mu moves the Fig 1 rub by
+    about 4 %.
     """
     copy = tmp_path / "src"
-    shutil.copytree(PACKAGE, copy / "ambcontact",
-                    ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copytree(PACKAGE, copy / "ambcontact")
     before = _rub_force(copy)
     law = copy / "ambcontact" / "physics" / "friction.py"
     text = law.read_text()
