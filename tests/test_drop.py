@@ -272,7 +272,7 @@ def test_a_dopri5_drop_samples_by_its_free_interpolant(monkeypatch):
     rtol of their natural size (measured 0.17), the races' velocities
     within 1000 (measured 89; their natural size is the clearance times the
     machine's fastest frequency, 1000 rad/s, while they ring at 3e4-1e5
-    rad/s), for fewer evaluations (measured 38.3 k against 44.4 k; 32.9 k against 41.7 k
+    rad/s), for fewer evaluations (measured 38.3 k against 44.4 k; 32.8 k against 41.6 k
     since the events are located on the interpolant first).
     """
     from ambcontact.machine import packing
@@ -300,11 +300,11 @@ def test_a_dopri5_drop_locates_its_events_on_its_free_interpolant(monkeypatch):
     same tolerance.
 
     References: the penetration itself, at each event's time, within the event tolerance
-    (``1e-2 rtol c_r``; measured 0.996 of it at worst); and the same drop located by
+    (``1e-2 rtol c_r``; measured 0.90 of it at worst); and the same drop located by
     Runge-Kutta trials alone (``DENSE_EVENTS_45_FIXED`` off). 0.1 s of the
     ``rigid-body-ball`` drop at rtol 1e-6: the same 114 events at the same planes, the
     first ten at the same times to 1e-9 s (measured 8.6e-11 s; a bouncing drop's later
-    impacts part by more), for fewer evaluations (measured 32.9 k against 34.9 k).
+    impacts part by more), for fewer evaluations (measured 32.8 k against 34.9 k).
     """
     from ambcontact.machine import packing
 
@@ -348,8 +348,8 @@ def test_a_dopri5_drop_searches_its_peaks_on_its_free_interpolant(monkeypatch):
     Reference: the same drop with the peaks searched by a Runge-Kutta step a trial (a finite
     ``DENSE_LIMIT_45_FIXED`` that no step reaches: the samples stay on the dense output, so
     the trajectory is the same bit for bit, the peaks not feeding back). 0.1 s of the
-    ``rigid-body-ball`` drop at rtol 1e-6: every peak within rtol (measured 9.8e-8), for
-    fewer evaluations (measured 32.9 k against 35.6 k).
+    ``rigid-body-ball`` drop at rtol 1e-6: every peak within rtol (measured 3.3e-7), for
+    fewer evaluations (measured 32.8 k against 35.5 k).
     """
     from ambcontact.machine import packing
 
