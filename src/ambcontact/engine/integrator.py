@@ -429,6 +429,17 @@ def _dense_eval(F, y, x, out, row, scheme):
         out[row, j] = acc + y[j]
 
 
+@njit(inline="always", **_JIT)
+def _evaluate_interpolated(F, y, x, t, out, row, model, frame, kbuf, yfix, gap, scheme):
+    """The dense output ``F`` of the step from ``y`` at its fraction ``x`` (time ``t``) into
+    ``out[row]``, and the model evaluated there (the derivative into ``kbuf``, the contacts
+    into ``gap``)."""
+    _dense_eval(F, y, x, out, row, scheme)
+    angle = frame[0] * t
+    _frame_evaluate(t, math.cos(angle), math.sin(angle), out[row], model, frame, kbuf, yfix,
+                    gap)
+
+
 @njit(**_CORE)
 def _sample_by_steps(t, t_new, y, f, model, frame, work, in_contact, t_out, i_out, y_out,
                      counters, scheme):
@@ -521,10 +532,8 @@ def _dense_crossing(t, y, h, q_start, q_end, event_tol, model, frame, work, in_c
             break
         hm, width = _next_trial(a, qa, b, qb, trial, width, event_tol, True)
         # the interpolated state in F's spare row
-        _dense_eval(F, y, hm / h, F, N_DENSE_45, SCHEME_DOPRI5)
-        angle = frame[0] * (t + hm)
-        _frame_evaluate(t + hm, math.cos(angle), math.sin(angle), F[N_DENSE_45], model, frame,
-                        kbuf, yfix, gap)
+        _evaluate_interpolated(F, y, hm / h, t + hm, F, N_DENSE_45, model, frame, kbuf, yfix,
+                               gap, SCHEME_DOPRI5)
         counters[2] += 1
         qm = _crossing(gap, in_contact)
         if qm > 0.0:
@@ -905,12 +914,11 @@ def _dense_force(x, t_a, y_a, t_b, y_b, t_c, k, model, frame, search, in_contact
         search[7], search[8]
     t = t_a + x
     if t_b > t_a and t <= t_b:
-        _dense_eval(dense_a, y_a, x / (t_b - t_a), state, 0, scheme)
+        _evaluate_interpolated(dense_a, y_a, x / (t_b - t_a), t, state, 0, model, frame, kbuf,
+                               yfix, gap, scheme)
     else:
-        _dense_eval(dense_b, y_b, (t - t_b) / (t_c - t_b), state, 0, scheme)
-    angle = frame[0] * t
-    _frame_evaluate(t, math.cos(angle), math.sin(angle), state[0], model, frame, kbuf, yfix,
-                    gap)
+        _evaluate_interpolated(dense_b, y_b, (t - t_b) / (t_c - t_b), t, state, 0, model,
+                               frame, kbuf, yfix, gap, scheme)
     counters[2] += 1
     return gap[in_contact.size + k]
 

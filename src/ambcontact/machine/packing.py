@@ -46,8 +46,8 @@ DENSE_LIMIT = 0.1
 DENSE_LIMIT_45_FIXED = math.inf
 #: DOPRI5 in the fixed frame locates each contact event on its trial step's interpolant
 #: first, then by Runge-Kutta steps to the same tolerance: on the 1 s rigid-body-ball drop
-#: at rtol 1e-5, 1.7 steps and 5.2 evaluations on the interpolant per event against 5.4
-#: steps (tests/test_drop.py).
+#: at rtol 1e-4 to 1e-6, 1.7 steps and 5.2 evaluations on the interpolant per event against
+#: 5.4 steps (tests/test_drop.py).
 DENSE_EVENTS_45_FIXED = True
 
 _LAWS = {"linear": L.LAW_LINEAR, "hertz": L.LAW_HERTZ, "hunt-crossley": L.LAW_HUNT_CROSSLEY}
@@ -197,23 +197,20 @@ def _pack_params(machine: Machine, run: MachineRun, layout: StateLayout,
                                        tdb.contact_stiffness, tdb.contact_damping,
                                        tdb.friction_coefficient, tdb.slip_regularisation,
                                        tdb.journal_radius)
+        balls_at = -1
         if tdb.kind == "ball":
             balls = tdb.ball_set()
             p[po + ML.T_RACE_RADIUS:po + ML.TDB_SIZE] = (
                 tdb.race_radius, 1.0 / tdb.race_inertia, tdb.race_viscous_drag,
                 tdb.race_coulomb_drag, balls.stiffness_constant, tdb.balls,
                 tdb.bearing_clearance / 2.0, balls.cage_ratio)
-        rec = ip[ML.IP_TDB_START] + k * ML.IT_SIZE
-        ip[rec:rec + ML.IT_SIZE - 1] = (po, rows[("tdb", k)],
-                                        layout.offset(f"{tdb.name}:ring"),
-                                        _LAWS[tdb.contact_law],
-                                        layout.offset(f"{tdb.name}:heat"),
-                                        layout.offset(f"{tdb.name}:race"))
-        if tdb.kind == "ball":
             angles = 2.0 * math.pi * np.arange(tdb.balls) / tdb.balls
             p[at:at + 2 * tdb.balls] = np.column_stack((np.cos(angles), np.sin(angles))).ravel()
-            ip[rec + ML.IT_BALLS] = at
-            at += 2 * tdb.balls
+            balls_at, at = at, at + 2 * tdb.balls
+        rec = ip[ML.IP_TDB_START] + k * ML.IT_SIZE
+        ip[rec:rec + ML.IT_SIZE] = (po, rows[("tdb", k)], layout.offset(f"{tdb.name}:ring"),
+                                    _LAWS[tdb.contact_law], layout.offset(f"{tdb.name}:heat"),
+                                    layout.offset(f"{tdb.name}:race"), balls_at)
         po += ML.TDB_SIZE
     for k, unb in enumerate(machine.unbalances):
         phase = math.radians(unb.phase_deg)
