@@ -51,12 +51,13 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
+from numba import njit, typeof, types
+from numba.core.registry import cpu_target
 from numba.extending import overload
 from scipy.integrate._ivp import dop853_coefficients as _dop
 from scipy.integrate._ivp.rk import RK45 as _RK45
 
-from ..physics.models import begin_segment, evaluator
+from ..physics.models import begin_segment, evaluate_disk, evaluate_whole_machine, is_disk
 from ..physics.rhs import spin_phasor
 
 # DOP853 (scheme 0)
@@ -103,7 +104,8 @@ _JIT = {"cache": True, "error_model": "numpy"}
 # (not inlined by numba): inlining it at each of the 28 call sites took
 # 51 s of the first compilation against 13 s now, for a run time within
 # 2 % (interleaved runs of Figs 1 and 4). The step functions are separate
-# calls too, for the same reason.
+# calls too, for the same reason. Which compiled copy of _frame_evaluate a
+# run calls depends on what loaded first: see load_evaluation.
 _CORE = {**_JIT, "_nrt": False}
 
 SAFETY = 0.9
@@ -186,36 +188,57 @@ def _frame_evaluate(t, c, s, y, model, frame, dydt, yfix, gap):
     ``y`` itself, with no copy and no turn.
 
     Compiled code only: one compiled copy per kind of model (its
-    evaluator inlined), which every stage calls.
+    evaluator inlined), which every stage calls; :func:`load_evaluation`
+    loads it first in a process.
     """
     raise NotImplementedError("_frame_evaluate runs in compiled code only")
 
 
-def _frame_body(evaluate_model):
-    """The body of :func:`_frame_evaluate` around one model's evaluator."""
+@njit(inline="always", **_JIT)
+def _turned_to_fixed(y, yfix, c, s, frame):
+    """``yfix``: the state ``y`` of the rotating frame in the fixed frame."""
+    for j in range(y.size):
+        yfix[j] = y[j]
+    _rotate_pairs(yfix, c, s, frame[2])
 
-    def body(t, c, s, y, model, frame, dydt, yfix, gap):
-        if not frame[1]:
-            # the fixed frame turns nothing: the model reads the state itself
-            evaluate_model(model, t, c, s, y, dydt, gap)
-            return
-        w, cf, sf = frame[0], c, s
-        for j in range(y.size):
-            yfix[j] = y[j]
-        _rotate_pairs(yfix, cf, sf, frame[2])
-        evaluate_model(model, t, c, s, yfix, dydt, gap)
-        # scalar states (from frame[2] on) have the same derivative in every frame
-        for j in range(0, frame[2], 2):
-            dx, dy = dydt[j], dydt[j + 1]
-            dydt[j] = cf * dx + sf * dy + w * y[j + 1]
-            dydt[j + 1] = cf * dy - sf * dx - w * y[j]
 
-    return body
+@njit(inline="always", **_JIT)
+def _turned_back(dydt, y, c, s, frame):
+    """The fixed frame's derivative ``dydt`` turned into the rotating frame's, in place."""
+    # scalar states (from frame[2] on) have the same derivative in every frame
+    w = frame[0]
+    for j in range(0, frame[2], 2):
+        dx, dy = dydt[j], dydt[j + 1]
+        dydt[j] = c * dx + s * dy + w * y[j + 1]
+        dydt[j + 1] = c * dy - s * dx - w * y[j]
+
+
+# The bodies of _frame_evaluate, one per kind of model. They are plain module-level
+# functions, not closures: numba keys a closure's cache by its captured values, which
+# differ from process to process, so a closure would be compiled again in every process
+# that loads it (load_evaluation does).
+def _frame_evaluate_disk(t, c, s, y, model, frame, dydt, yfix, gap):
+    if not frame[1]:
+        # the fixed frame turns nothing: the model reads the state itself
+        evaluate_disk(model, t, c, s, y, dydt, gap)
+        return
+    _turned_to_fixed(y, yfix, c, s, frame)
+    evaluate_disk(model, t, c, s, yfix, dydt, gap)
+    _turned_back(dydt, y, c, s, frame)
+
+
+def _frame_evaluate_machine(t, c, s, y, model, frame, dydt, yfix, gap):
+    if not frame[1]:
+        evaluate_whole_machine(model, t, c, s, y, dydt, gap)
+        return
+    _turned_to_fixed(y, yfix, c, s, frame)
+    evaluate_whole_machine(model, t, c, s, yfix, dydt, gap)
+    _turned_back(dydt, y, c, s, frame)
 
 
 @overload(_frame_evaluate, jit_options=_CORE)
 def _frame_evaluate_for(t, c, s, y, model, frame, dydt, yfix, gap):
-    return _frame_body(evaluator(model))
+    return _frame_evaluate_disk if is_disk(model) else _frame_evaluate_machine
 
 
 @njit(inline="always", **_JIT)
@@ -627,12 +650,62 @@ def _grow(arr):
     return out
 
 
-@njit(**_JIT)
+#: The models (by numba type) whose evaluation this process has loaded (:func:`load_evaluation`).
+_LOADED_EVALUATIONS: set = set()
+
+
+def load_evaluation(model, y, n_contacts) -> None:
+    """Load the compiled :func:`_frame_evaluate` of ``model``'s kind, once a process, before
+    any kernel that calls it.
+
+    Why: numba links a copy of every compiled function a kernel calls into
+    that kernel's own machine code (as a weak symbol), optimised a second
+    time with the kernel, and at run time every call goes to the first
+    copy loaded. Compiled afresh, that first copy is
+    :func:`_frame_evaluate`'s own; loaded from numba's on-disk cache, it was
+    the copy inside whichever kernel ran first, and the twice-optimised
+    evaluation ran a 1 s drop of ``rigid-body-ball`` 1.3x slower
+    (``docs/design.md#rolling-element-tdb``). Typing a call of it here, for
+    ``model``, a state like ``y`` and ``n_contacts`` contact planes (as the
+    integration calls it), compiles or loads its own copy first; nothing is
+    evaluated. The results are the same to the bit either way.
+
+    Examples
+    --------
+    >>> from ambcontact import presets
+    >>> from ambcontact.machine import MachineRun
+    >>> from ambcontact.machine.packing import pack_machine
+    >>> packed = pack_machine(presets.machine("rigid-body"), MachineRun())
+    >>> load_evaluation(packed.model(), packed.y0, packed.n_contacts)
+    >>> typeof(packed.model()) in _LOADED_EVALUATIONS
+    True
+    """
+    key = typeof(model)
+    if key in _LOADED_EVALUATIONS:
+        return
+    # typing a call resolves the overload: numba compiles its copy, or loads it from the cache
+    state = typeof(np.asarray(y, dtype=float))
+    gap = typeof(np.empty(2 * n_contacts))
+    context = cpu_target.typing_context
+    context.refresh()  # installs the overloads registered since numba last typed
+    context.resolve_value_type(_frame_evaluate).get_call_type(
+        context, (types.float64,) * 3 + (state, key, typeof((0.0, False, 0)), state, state, gap),
+        {})
+    _LOADED_EVALUATIONS.add(key)
+
+
 def evaluate_fixed(t, y, model, omega, n_contacts):
     """``(dy/dt, gap)`` of the model in the fixed frame at ``t`` (for set-up and checks).
 
     ``gap`` holds the penetration of each contact plane, then its normal force.
     """
+    load_evaluation(model, y, n_contacts)
+    return _evaluate_fixed(t, y, model, omega, n_contacts)
+
+
+@njit(**_JIT)
+def _evaluate_fixed(t, y, model, omega, n_contacts):
+    """The compiled body of :func:`evaluate_fixed`."""
     dydt = np.empty(y.size)
     gap = np.empty(2 * n_contacts)
     angle = omega * t
@@ -643,7 +716,6 @@ def evaluate_fixed(t, y, model, omega, n_contacts):
     return dydt, gap
 
 
-@njit(**_JIT)
 def scratch_samples(t, y, model, omega, n_contacts, start, count):
     """A model's own diagnostics at each sample: ``scratch[start:start + count]`` after evaluating.
 
@@ -654,6 +726,13 @@ def scratch_samples(t, y, model, omega, n_contacts, start, count):
     everywhere except exactly at a step input). ``model``'s parameters are
     written: pass a copy.
     """
+    load_evaluation(model, y[0], n_contacts)
+    return _scratch_samples(t, y, model, omega, n_contacts, start, count)
+
+
+@njit(**_JIT)
+def _scratch_samples(t, y, model, omega, n_contacts, start, count):
+    """The compiled body of :func:`scratch_samples`."""
     out = np.zeros((t.size, count))
     dydt = np.empty(y.shape[1])
     yfix = np.empty(y.shape[1])
@@ -669,11 +748,17 @@ def scratch_samples(t, y, model, omega, n_contacts, start, count):
     return out
 
 
-@njit(**_JIT)
 def initial_step(t, y, model, omega, n_contacts, rtol, atol, max_step):
     """A starting step size (Hairer's algorithm, as in scipy's ``select_initial_step``)."""
+    load_evaluation(model, y, n_contacts)
+    return _initial_step(t, y, model, omega, n_contacts, rtol, atol, max_step)
+
+
+@njit(**_JIT)
+def _initial_step(t, y, model, omega, n_contacts, rtol, atol, max_step):
+    """The compiled body of :func:`initial_step`."""
     n = y.size
-    f0 = evaluate_fixed(t, y, model, omega, n_contacts)[0]
+    f0 = _evaluate_fixed(t, y, model, omega, n_contacts)[0]
     d0 = 0.0
     d1 = 0.0
     for j in range(n):
@@ -685,7 +770,7 @@ def initial_step(t, y, model, omega, n_contacts, rtol, atol, max_step):
     h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
     h0 = min(h0, max_step)
     y1 = y + h0 * f0
-    f1 = evaluate_fixed(t + h0, y1, model, omega, n_contacts)[0]
+    f1 = _evaluate_fixed(t + h0, y1, model, omega, n_contacts)[0]
     d2 = 0.0
     for j in range(n):
         scale = atol[j] + rtol * abs(y[j])
@@ -1280,6 +1365,7 @@ def integrate(t0, t_end, y0, h, in_contact, peak, model, frame, tolerances, max_
         # the frame turns (x, y) pairs: an odd count would reach past the state
         raise ValueError(f"frame turns {n_turned} states: an even number, at most "
                          f"{np.size(y0)}")
+    load_evaluation(model, y0, np.size(in_contact))
     return Segment(*_integrate(t0, t_end, y0, h, np.asarray(in_contact, dtype=np.bool_),
                                np.asarray(peak, dtype=float), model,
                                (float(omega), bool(rotating), int(n_turned)), tolerances,
