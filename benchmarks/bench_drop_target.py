@@ -17,11 +17,12 @@ same run times the same drops by DOP853 (``--baseline``), alternating
 with them, as the baseline: the ratio is the host-independent figure, the
 absolute time is this host's.
 
-Timings on a shared host move by 10 % or more from minute to minute, and
-separately compiled copies of identical code have run up to 1.2x apart in
-one process (``docs/design.md#rolling-element-tdb``); compare runs of this
-benchmark by their ratios and evaluation counts (exact) rather than their
-seconds.
+Timings on a shared host move by 10 % or more from minute to minute;
+compare runs of this benchmark by their ratios and evaluation counts
+(exact) rather than their seconds. Before ``integrator.load_evaluation``, a
+process that loaded the kernels from numba's cache ran a copy of the model
+optimised twice, and about 1.3x slower, than a process that compiled them
+(``docs/design.md#integrator``); results from before then carry that.
 
 Usage::
 
