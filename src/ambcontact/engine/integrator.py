@@ -650,7 +650,8 @@ def _grow(arr):
     return out
 
 
-#: The models (by numba type) whose evaluation this process has loaded (:func:`load_evaluation`).
+#: The models (by their arrays' kinds) whose evaluation this process has loaded
+#: (:func:`load_evaluation`).
 _LOADED_EVALUATIONS: set = set()
 
 
@@ -677,10 +678,13 @@ def load_evaluation(model, y, n_contacts) -> None:
     >>> from ambcontact.machine.packing import pack_machine
     >>> packed = pack_machine(presets.machine("rigid-body"), MachineRun())
     >>> load_evaluation(packed.model(), packed.y0, packed.n_contacts)
-    >>> typeof(packed.model()) in _LOADED_EVALUATIONS
+    >>> len(_LOADED_EVALUATIONS) >= 1
     True
     """
-    key = typeof(model)
+    # numba's type of the model says which copy; this cheaper key stands for it (typeof takes
+    # tens of microseconds, and every call of the entry points comes here)
+    key = tuple((a.dtype.str, a.ndim, a.flags.c_contiguous, a.flags.f_contiguous,
+                 a.flags.writeable, a.flags.aligned) for a in model)
     if key in _LOADED_EVALUATIONS:
         return
     # typing a call resolves the overload: numba compiles its copy, or loads it from the cache
@@ -689,8 +693,8 @@ def load_evaluation(model, y, n_contacts) -> None:
     context = cpu_target.typing_context
     context.refresh()  # installs the overloads registered since numba last typed
     context.resolve_value_type(_frame_evaluate).get_call_type(
-        context, (types.float64,) * 3 + (state, key, typeof((0.0, False, 0)), state, state, gap),
-        {})
+        context, (types.float64,) * 3 + (state, typeof(model), typeof((0.0, False, 0)), state,
+                                         state, gap), {})
     _LOADED_EVALUATIONS.add(key)
 
 
