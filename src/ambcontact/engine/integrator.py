@@ -666,7 +666,7 @@ def load_evaluation(model, y, n_contacts) -> None:
     :func:`_frame_evaluate`'s own; loaded from numba's on-disk cache, it was
     the copy inside whichever kernel ran first, and the twice-optimised
     evaluation ran a 1 s drop of ``rigid-body-ball`` 1.3x slower
-    (``docs/design.md#rolling-element-tdb``). Typing a call of it here, for
+    (``docs/design.md#integrator``). Typing a call of it here, for
     ``model``, a state like ``y`` and ``n_contacts`` contact planes (as the
     integration calls it), compiles or loads its own copy first; nothing is
     evaluated. The results are the same to the bit either way.

@@ -8,10 +8,11 @@ holds (``docs/design.md#state-layout``):
 * ``(p, ip, matrices, scratch)``: a whole machine
   (:mod:`.machine_rhs`), any number of AMB and TDB planes.
 
-:func:`evaluator` gives, for a model's numba type, the compiled function
-that evaluates it, so the integrator is compiled once per kind of model
-and the disk's compiled code contains nothing of the machine's (it keeps
-its speed and its compile time). :func:`begin_segment` is resolved the
+:func:`is_disk` tells, from a model's numba type, which compiled evaluator
+(:func:`evaluate_disk`, :func:`evaluate_whole_machine`) evaluates it, so
+the integrator is compiled once per kind of model and the disk's compiled
+code contains nothing of the machine's (it keeps its speed and its compile
+time). :func:`begin_segment` is resolved the
 same way, in the caller.
 
 Every evaluator has the signature ``(model, t, c, s, y, dydt, gap)``,
@@ -49,11 +50,6 @@ def evaluate_whole_machine(model, t, c, s, y, dydt, gap):
 def is_disk(model) -> bool:
     """Whether the numba type ``model`` is the disk's ``(p, ip)``."""
     return isinstance(model, types.BaseTuple) and len(model.types) == 2
-
-
-def evaluator(model):
-    """The evaluator of a model of numba type ``model`` (for compile-time dispatch)."""
-    return evaluate_disk if is_disk(model) else evaluate_whole_machine
 
 
 def begin_segment(model, t):
