@@ -3,7 +3,7 @@
 numba links a copy of every function a kernel calls into the kernel's machine
 code, and calls go to the first copy loaded. ``integrator.load_evaluation``
 loads ``_frame_evaluate``'s own copy before any kernel
-(``docs/design.md#rolling-element-tdb``: the kernels' copies ran a drop 1.3x
+(``docs/design.md#integrator``: the kernels' copies ran a drop 1.3x
 slower). This checks, in a second process that finds the kernels cached, that
 the evaluation's own copy was loaded from the cache too, and not compiled
 again there (a closure's cache never hits in another process: that would cost
@@ -16,21 +16,21 @@ import sys
 from numba import typeof
 from numba.core.registry import cpu_target
 
-from ambcontact import presets
 from ambcontact.engine import integrator as I
-from ambcontact.engine.model import Solver
-from ambcontact.machine import AMBFailure, Gravity, MachineRun, Spin, simulate_machine
 
+# a short drop, run here and (as source) in the second process
 _DROP = """
-from numba.core.registry import cpu_target
 from ambcontact import presets
-from ambcontact.engine import integrator as I
 from ambcontact.engine.model import Solver
 from ambcontact.machine import AMBFailure, Gravity, MachineRun, Spin, simulate_machine
 run = MachineRun(solver=Solver(t_end=0.002, rtol=1e-5, frame="fixed", scheme="auto"),
                  failure=AMBFailure(stations="all", time=0.0),
                  gravity=Gravity(acceleration=(0.0, -9.81)), spin=Spin(free=True))
 simulate_machine(presets.machine("rigid-body-ball"), run)
+"""
+_PROBE = _DROP + """
+from numba.core.registry import cpu_target
+from ambcontact.engine import integrator as I
 fn = cpu_target.typing_context.resolve_value_type(I._frame_evaluate)
 own = [d for t in fn.templates for d, _ in t._impl_cache.values()]
 print(sum(I._integrate.stats.cache_hits.values()), len(own),
@@ -39,16 +39,10 @@ print(sum(I._integrate.stats.cache_hits.values()), len(own),
 """
 
 
-def _drop_run() -> MachineRun:
-    return MachineRun(solver=Solver(t_end=0.002, rtol=1e-5, frame="fixed", scheme="auto"),
-                      failure=AMBFailure(stations="all", time=0.0),
-                      gravity=Gravity(acceleration=(0.0, -9.81)), spin=Spin(free=True))
-
-
 def test_a_cached_process_loads_the_evaluations_own_copy_from_the_cache():
     # this process compiles (or loads) everything and leaves it in the cache
-    simulate_machine(presets.machine("rigid-body-ball"), _drop_run())
-    done = subprocess.run([sys.executable, "-c", _DROP], capture_output=True, text=True,
+    exec(_DROP, {})
+    done = subprocess.run([sys.executable, "-c", _PROBE], capture_output=True, text=True,
                           timeout=900)
     assert done.returncode == 0, done.stderr[-2000:]
     integrate_hits, copies, hits, misses = map(int, done.stdout.split())
@@ -59,7 +53,7 @@ def test_a_cached_process_loads_the_evaluations_own_copy_from_the_cache():
 
 def test_the_loaded_copy_is_the_one_the_integration_calls():
     """``load_evaluation`` types the integration's own call (its frame tuple), not another."""
-    simulate_machine(presets.machine("rigid-body-ball"), _drop_run())
+    exec(_DROP, {})
     fn = cpu_target.typing_context.resolve_value_type(I._frame_evaluate)
     frames = {args[5] for t in fn.templates for _, args in t._impl_cache.values()
               if len(args[4]) == 4}
