@@ -18,6 +18,8 @@ machine_simulate
     ``ambcontact simulate MACHINE.toml`` (a whole machine, summarised per TDB plane).
 drop
     ``ambcontact drop``.
+coastdown
+    ``ambcontact coastdown``.
 
 The console script's :func:`main` lives here, and this module imports nearly
 nothing: each command's modules load when it runs (``docs/design.md#architecture``).

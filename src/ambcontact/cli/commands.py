@@ -473,6 +473,9 @@ COMMANDS: dict[str, Command] = {
                      ".modes", "add_modes", "run_modes"),
     "drop": Command("drop the rotor onto its TDBs after an AMB failure",
                     ".drop", "add_drop", "run_drop"),
+    "coastdown": Command("coast down from an AMB failure to rest, with the TDBs' heat, "
+                         "thermal growth and life", ".coastdown", "add_coastdown",
+                         "run_coastdown"),
 }
 
 

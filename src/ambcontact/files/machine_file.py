@@ -52,6 +52,7 @@ from ..machine import (
     TDBStation,
     Unbalance,
 )
+from ..machine.coastdown import CoastDown, Thermal
 from ..machine.reduction import ReducedRotor
 from ..machine.ross_import import shaft_from_ross_file
 from ..machine.shaft import ShaftRotor
@@ -72,7 +73,7 @@ STATIONS: dict[str, type] = {"amb": AMBStation, "tdb": TDBStation, "unbalance": 
 RUN_TABLES: dict[str, type] = {"solver": Solver, "initial": MachineInitial,
                                "amb_force": StationForce, "tdb_whirl": StationWhirl,
                                "failure": AMBFailure, "gravity": Gravity, "shock": Shock,
-                               "spin": Spin}
+                               "spin": Spin, "thermal": Thermal, "coastdown": CoastDown}
 _MACHINE_KEYS = ("name", "speed", "max_speed")
 
 _CONTROLLER_NOTES = {

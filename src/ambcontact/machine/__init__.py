@@ -20,6 +20,7 @@ every TDB plane (:mod:`ambcontact.machine.layout`, :mod:`ambcontact.machine.pack
 from typing import TYPE_CHECKING
 
 from .._lazy import lazy_names
+from .coastdown import CoastDown, Thermal
 from .controllers import LinearController
 from .drop import AMBFailure, Gravity, Shock, Spin
 from .linear import LinearSystem, linear_system
@@ -41,6 +42,7 @@ if TYPE_CHECKING:
 __all__ = [
     "AMBFailure",
     "AMBStation",
+    "CoastDown",
     "Gravity",
     "LinearController",
     "LinearSystem",
@@ -60,6 +62,7 @@ __all__ = [
     "StationWhirl",
     "TDBStation",
     "TDBTrace",
+    "Thermal",
     "Unbalance",
     "campbell",
     "check_levitation",

@@ -14,6 +14,7 @@ import numpy as np
 from ..engine.model import Solver, check_run_length
 from ..engine.validation import MAX_TIME, Validated, between, finite, param, point
 from ..errors import ParameterError
+from .coastdown import CoastDown, Thermal
 from .drop import AMBFailure, Gravity, Shock, Spin
 from .machine import Machine
 from .rotors import RigidBodyRotor
@@ -111,12 +112,14 @@ class MachineRun(Validated):
     gravity: Gravity = field(default_factory=Gravity)
     shock: Shock = field(default_factory=Shock)
     spin: Spin = field(default_factory=Spin)
+    thermal: Thermal = field(default_factory=Thermal)
+    coastdown: CoastDown = field(default_factory=CoastDown)
 
     def _check_consistency(self) -> None:
         for name, kind in (("solver", Solver), ("initial", MachineInitial),
                            ("amb_force", StationForce), ("tdb_whirl", StationWhirl),
                            ("failure", AMBFailure), ("gravity", Gravity), ("shock", Shock),
-                           ("spin", Spin)):
+                           ("spin", Spin), ("thermal", Thermal), ("coastdown", CoastDown)):
             if not isinstance(getattr(self, name), kind):
                 raise ParameterError(f"run.{name}", getattr(self, name), f"a {kind.__name__}")
 

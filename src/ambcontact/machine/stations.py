@@ -292,6 +292,19 @@ class TDBStation(Validated):
                                 "ball: impact speed at which the restitution holds (0: the "
                                 "free fall over the clearance, sqrt(2 g c_r), g = 9.81 m/s^2)",
                                 "m/s")
+    width: float = param(0.016, between(1e-4, 10.0, "m"),
+                         "axial width of the races (or the bushing), for the TDB's thermal "
+                         "network (coast-downs)", "m")
+    outer_radius: float = param(0.0, zero_or_between(1e-4, 10.0, "m"),
+                                "outer radius of the outer race (ball) or of the bushing, its "
+                                "seat in the housing (0: the outer raceway plus 0.45 D_w; a "
+                                "bushing 1.2 times its bore)", "m")
+    housing_outer_radius: float = param(0.0, zero_or_between(1e-4, 10.0, "m"),
+                                        "outer radius of the housing ring round the TDB, twice "
+                                        "the width long (0: 1.5 times the seat's radius)", "m")
+    seat_conductance: float = param(1e4, between(1.0, 1e7, "W/(m^2 K)"),
+                                    "joint conductance of the TDB's seat in its housing",
+                                    "W/(m^2 K)")
 
     def _check_consistency(self) -> None:
         if self.kind == "ball":

@@ -351,15 +351,17 @@ def _collected(machine: Machine, run: MachineRun, packed: PackedMachine, p: np.n
 
 
 def result_of(machine: Machine, run: MachineRun, packed: PackedMachine, state: RunState,
-              diag: np.ndarray, wall: float) -> MachineResult:
-    """The :class:`MachineResult` of a finished run with its diagnostics per sample."""
+              diag: np.ndarray, wall: float, t: np.ndarray | None = None) -> MachineResult:
+    """The :class:`MachineResult` of a finished run with its diagnostics per sample (at the
+    times ``t``, the run's output grid if None)."""
     y = state.y_out
     diag[np.isnan(y[:, 0])] = np.nan
     tdbs, forces, currents, coils = traces(machine, packed.layout, state, diag)
     n_steps, n_rej, n_rhs = (int(v) for v in state.totals)
     return MachineResult(
         machine=machine, run=run, status=Status.from_code(int(state.status)),
-        t_final=float(state.t_final), t=output_times(machine, run), states=y,
+        t_final=float(state.t_final), t=output_times(machine, run) if t is None else t,
+        states=y,
         layout=packed.layout, tdbs=tdbs, amb_force=forces, amb_current=currents,
         coil_currents=coils,
         stats=SolverStats(steps=n_steps, rejected_steps=n_rej, rhs_evaluations=n_rhs,
