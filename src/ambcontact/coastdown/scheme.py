@@ -58,6 +58,9 @@ from .window import WindowMeasures, measure
 STEADY_WHIRL = ("resting", "contact-free")
 #: Below this radial clearance the journal grips its race (m): the machine's smallest.
 MIN_CLEARANCE = 1e-6
+#: Below this fraction of the start speed an averaged step's speed change is bounded by
+#: ``speed_step`` of it, not of the speed.
+LOW_SPEED_FRACTION = 0.1
 #: ``progress(t, speed, mode)`` after every window and step.
 Progress = Callable[[float, float, str], None]
 
@@ -81,6 +84,10 @@ def check_coast_down(machine: Machine, run: MachineRun) -> None:
             raise ParameterError(name, "given", "off for a coast-down")
     if not machine.tdbs:
         raise ParameterError("machine", machine.name, "a machine with TDBs, to coast down on")
+    if run.coastdown.until_speed >= machine.speed:
+        raise ParameterError("coastdown.until_speed", run.coastdown.until_speed,
+                             f"below the running speed the coast-down starts at, "
+                             f"{machine.speed:g} rad/s")
 
 
 def _explicit_damping(machine: Machine) -> Machine:
@@ -145,9 +152,10 @@ def _full_window(machine: Machine, run: MachineRun, stand: _Stand, length: float
     p = packed.p.copy()
     _write_preloads(packed, p, stand.heats)
     t0 = stand.state.t_final
+    # the samples evenly over the window, at least samples_per_revolution a revolution
     dt = 2.0 * math.pi / window_machine.speed / run.solver.samples_per_revolution
     n = max(math.ceil(length / dt), 2)
-    t_out = t0 + dt * np.arange(1, n + 1)
+    t_out = t0 + (length / n) * np.arange(1, n + 1)
     heat_start = {t.name: float(y[packed.layout.offset(f"{t.name}:heat")])
                   for t in machine.tdbs}
     start = replace(stand.state, y_out=np.empty((0, y.size)), ev_time=np.empty(0),
@@ -233,12 +241,18 @@ def _too_far(heats: list[TDBHeat], m: WindowMeasures, length: float, most: float
 
 
 def _step_length(settings: CoastDown, m: WindowMeasures, heats: list[TDBHeat], speed: float,
-                 stop_speed: float, time_left: float, window: float) -> float:
-    """The averaged step's length (s), 0 where none is taken."""
+                 start_speed: float, stop_speed: float, time_left: float, window: float
+                 ) -> float:
+    """The averaged step's length (s), 0 where none is taken.
+
+    The speed changes by at most ``speed_step`` of the speed, or of a tenth of the start
+    speed where the speed is lower (a constant drag slows a slow rotor at the rate it
+    slowed a fast one: the rate, not the speed, must hold over the step)."""
     length = min(settings.max_averaged_step, time_left - window)
     rate = m.speed_rate
     if rate < 0.0:
-        length = min(length, settings.speed_step * abs(speed) / -rate,
+        scale = max(abs(speed), LOW_SPEED_FRACTION * abs(start_speed))
+        length = min(length, settings.speed_step * scale / -rate,
                      (abs(speed) - stop_speed) / -rate - window)
     while length >= window and _too_far(heats, m, length, settings.temperature_step):
         length *= 0.5
@@ -347,7 +361,8 @@ def coast_down(machine: Machine, run: MachineRun, *, progress: Progress | None =
             if progress is not None:
                 progress(stand.state.t_final, speed, "full")
             if settings.averaging and _steady(before, m, settings.rate_agreement):
-                length = _step_length(settings, m, stand.heats, speed, stop_speed,
+                length = _step_length(settings, m, stand.heats, speed, machine.speed,
+                                      stop_speed,
                                       settings.t_end - stand.state.t_final,
                                       settings.window(speed))
                 if length > 0.0:

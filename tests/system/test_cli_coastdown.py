@@ -1,0 +1,75 @@
+"""``ambcontact coastdown``: a coast-down from the command line (docs/design.md#coast-downs)."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+import xarray as xr
+
+from ambcontact.cli.coastdown import OUT_FILES
+from ambcontact.cli.commands import main
+from ambcontact.files.machine_file import machine_to_toml
+from ambcontact.machine import MachineRun, Spin
+from ambcontact.presets import machine
+
+
+def test_coastdown_writes_its_files_and_a_summary_per_tdb(tmp_path, capsys):
+    out = tmp_path / "cd"
+    assert main(["coastdown", "--t-end", "4", "--out", str(out), "--json", "-q"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    assert sorted(p.name for p in out.iterdir()) == sorted(OUT_FILES)
+    assert info["status"] == "end_time" and info["t_final_s"] == pytest.approx(4.0)
+    assert info["averaged_time_s"] > 0.0 and info["full_time_s"] > 0.0
+    assert info["start_speed_rad_s"] == 1000.0 > info["final_speed_rad_s"]
+    for tdb in info["tdbs"]:
+        assert tdb["peak_rise_K"] > 0.0 and tdb["heat_in_J"] > 0.0
+        # the heat ledger of each network closes
+        assert tdb["heat_in_J"] == pytest.approx(tdb["heat_stored_J"] + tdb["heat_lost_J"],
+                                                 rel=1e-10)
+        assert tdb["min_internal_clearance_um"] < 0.0        # no clearance: a preload
+        assert tdb["impacts"] > 1 and tdb["damage"] > 0.0
+    page = (out / "report.html").read_text()
+    assert "Per TDB" in page and "Heat ledger" in page and page.count("<img") == 1
+    with xr.open_dataset(out / "coastdown.nc") as ds:
+        assert ds["temperature"].dims == ("record", "tdb", "node")
+        assert set(ds["mode"].values) == {"full", "averaged"}
+        assert ds["temperature"].attrs["units"] == "K"
+
+
+def test_coastdown_prints_where_it_stopped(capsys):
+    assert main(["coastdown", "--t-end", "0.3", "--full", "-q"]) == 0
+    text = capsys.readouterr().out
+    assert "reached the end time" in text and "0.0 s averaged" in text
+    assert "nde-tdb: peak rise" in text and "internal clearance lost at" in text
+
+
+@pytest.mark.parametrize(("argv", "says"), [
+    (["--until-speed", "2000"], "coastdown.until_speed = 2000.0: must be below the running"),
+    (["--t-end", "0.01"], "before the end of the coast-down"),
+    (["--fail-mode", "controller-frozen"], "invalid choice"),
+])
+def test_coastdown_refuses_what_it_cannot_run(argv, says, capsys):
+    with pytest.raises(SystemExit) if "invalid" in says else _returns(2):
+        main(["coastdown", *argv, "-q"])
+    assert says in capsys.readouterr().err
+
+
+def test_coastdown_refuses_a_held_spin_from_the_file(tmp_path, capsys):
+    path = tmp_path / "held.toml"
+    path.write_text(machine_to_toml(machine("rigid-body-ball"),
+                                    MachineRun(spin=Spin(free=False))))
+    # the command's drop defaults make the spin free, as drop's do: a file cannot hold it
+    assert main(["coastdown", str(path), "--t-end", "0.2", "--full", "-q"]) == 0
+    assert "coast-down of rigid-body-ball" in capsys.readouterr().out
+
+
+class _returns:
+    def __init__(self, code: int):
+        self.code = code
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
