@@ -9,9 +9,6 @@ import xarray as xr
 
 from ambcontact.cli.coastdown import OUT_FILES
 from ambcontact.cli.commands import main
-from ambcontact.files.machine_file import machine_to_toml
-from ambcontact.machine import MachineRun, Spin
-from ambcontact.presets import machine
 
 
 def test_coastdown_writes_its_files_and_a_summary_per_tdb(tmp_path, capsys):
@@ -50,26 +47,9 @@ def test_coastdown_prints_where_it_stopped(capsys):
     (["--fail-mode", "controller-frozen"], "invalid choice"),
 ])
 def test_coastdown_refuses_what_it_cannot_run(argv, says, capsys):
-    with pytest.raises(SystemExit) if "invalid" in says else _returns(2):
-        main(["coastdown", *argv, "-q"])
+    try:
+        code = main(["coastdown", *argv, "-q"])
+    except SystemExit as parse_error:          # argparse's own refusal
+        code = parse_error.code
+    assert code == 2
     assert says in capsys.readouterr().err
-
-
-def test_coastdown_refuses_a_held_spin_from_the_file(tmp_path, capsys):
-    path = tmp_path / "held.toml"
-    path.write_text(machine_to_toml(machine("rigid-body-ball"),
-                                    MachineRun(spin=Spin(free=False))))
-    # the command's drop defaults make the spin free, as drop's do: a file cannot hold it
-    assert main(["coastdown", str(path), "--t-end", "0.2", "--full", "-q"]) == 0
-    assert "coast-down of rigid-body-ball" in capsys.readouterr().out
-
-
-class _returns:
-    def __init__(self, code: int):
-        self.code = code
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        return False

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from ambcontact.coastdown.scheme import coast_down
+from ambcontact.engine.model import Solver
 from ambcontact.machine import (
     AMBFailure,
     CoastDown,
@@ -19,7 +20,6 @@ from ambcontact.machine import (
     Spin,
     simulate_machine,
 )
-from ambcontact.engine.model import Solver
 from ambcontact.presets import machine
 
 
