@@ -148,7 +148,11 @@ def _full_window(machine: Machine, run: MachineRun, stand: _Stand, length: float
     y = stand.state.y_final
     window_machine = _window_machine(machine, stand.heats, speed=_spin_speed(machine, run, y))
     window_run = run.replace(solver=run.solver.replace(t_end=max(length, 1e-6)))
-    packed = pack_machine(window_machine, window_run, check_cost=first)
+    # packed at the start speed: the absolute tolerances of the speeds and energies scale
+    # with it, and would tighten, and the steps shorten, as the rotor slows
+    packed = pack_machine(window_machine.replace(speed=machine.speed,
+                                                 max_speed=machine.max_speed),
+                          window_run, check_cost=first)
     p = packed.p.copy()
     _write_preloads(packed, p, stand.heats)
     t0 = stand.state.t_final
