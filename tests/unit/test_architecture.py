@@ -25,10 +25,12 @@ ALLOWED = {
     # numpy and scipy only: the TDB's thermal models, below machine, which will couple them
     "thermal": {"errors"},
     "machine": {"engine", "physics", "thermal", "errors", "_lazy"},
+    # a coast-down: the machine's windows and the TDBs' networks between them
+    "coastdown": {"engine", "physics", "machine", "thermal", "errors"},
     "presets": {"engine", "machine", "errors"},
     "theory": {"engine", "machine", "errors", "_lazy"},
     "crosscheck": {"engine", "physics", "machine", "errors"},
-    "files": {"engine", "machine", "errors", "_version"},
+    "files": {"engine", "machine", "coastdown", "errors", "_version"},
     "sweep": {"engine", "physics", "machine", "theory", "files", "presets", "errors",
               "_version"},
     "control": {"engine", "physics", "machine", "theory", "presets", "sweep", "errors",
@@ -36,7 +38,7 @@ ALLOWED = {
     "report": {"engine", "physics", "machine", "theory", "presets", "files", "sweep",
                "control", "errors", "_version"},
     "cli": {"engine", "machine", "theory", "presets", "files", "sweep", "control", "report",
-            "errors", "_version"},
+            "coastdown", "errors", "_version"},
     "__init__": {"engine", "presets", "_version", "_lazy"},
 }
 

@@ -6,7 +6,7 @@ nodes: a bushing's races are NaN). Temperatures in kelvin; the JSON keys
 say their units (``_s``, ``_rad_s``, ``_K``, ``_um``, ``_W``, ``_MPa``).
 
 >>> sorted(SUMMARY_KEYS)[:3]
-['energy', 'events', 'full_time_s']
+['averaged_time_s', 'conventions', 'detail']
 """
 
 from __future__ import annotations
