@@ -19,7 +19,9 @@ writes ``benchmarks/results/bench_coastdown.json``.
 
 from __future__ import annotations
 
+import datetime
 import json
+import os
 import platform
 import time
 from pathlib import Path
@@ -70,7 +72,10 @@ def main() -> None:
     averaged, short = _timed(_run(60.0, True))
     full, baseline = _timed(_run(60.0, False))
     record = {
-        "host": {"cpu": cpu_model(), "python": platform.python_version()},
+        "date": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
+        "command": "python benchmarks/bench_coastdown.py",
+        "machine": {"cpu": cpu_model(), "cpus": os.cpu_count(),
+                    "python": platform.python_version()},
         "to_rest_averaged": to_rest,
         "first_60_s_averaged": short,
         "first_60_s_full": baseline,

@@ -498,6 +498,22 @@ def _rows_cli_startup(data: dict) -> list[Row]:
             for what, r in results.items() if what != "python -c pass"]
 
 
+def _rows_coastdown(data: dict) -> list[Row]:
+    """bench_coastdown: a coast-down to rest, and the averaged scheme against the full one."""
+    rest, avg, full = (data["to_rest_averaged"], data["first_60_s_averaged"],
+                       data["first_60_s_full"])
+    errors = data["relative_error_60_s"]
+    worst = max(errors, key=errors.get)
+    return [(f"coast-down of rigid-body-ball to rest ({_num(rest['machine_time_s'])} s of "
+             "machine time), warm",
+             f"{_seconds(rest['wall_s'])}, {_num(rest['full_time_s'])} s of it in full windows",
+             f"{_count(rest['steps'])} steps"),
+            ("the first 60 s of it: averaged against full transient",
+             f"{_ratio(data['speed_up_60_s'])} faster; largest relative error "
+             f"{_num(errors[worst])} ({worst.replace('_', ' ')})",
+             f"full {_seconds(full['wall_s'])}, averaged {_seconds(avg['wall_s'])}")]
+
+
 SUMMARIES: dict[str, Callable[[dict], list[Row]]] = {
     "bench_fig4": _rows_vs_solve_ivp,
     "bench_machine": _rows_vs_solve_ivp,
@@ -513,6 +529,7 @@ SUMMARIES: dict[str, Callable[[dict], list[Row]]] = {
     "bench_cyrk": _rows_cyrk,
     "bench_engine_ab": _rows_engine_ab,
     "bench_cli_startup": _rows_cli_startup,
+    "bench_coastdown": _rows_coastdown,
 }
 
 
