@@ -118,7 +118,7 @@ import numpy as np
 import rainflow
 
 from ..errors import ParameterError
-from .ball_bearing import BallSet, ball_loads
+from .ball_bearing import BallSet
 
 if TYPE_CHECKING:
     from .stations import TDBStation
@@ -379,6 +379,16 @@ def _checked_samples(result: MachineResult, name: str, *arrays: np.ndarray) -> N
                              f"{result.status.value}); shorten t_end to where it ran")
 
 
+def _loads_over_samples(d: np.ndarray, cage: np.ndarray, k_n: float, balls: int,
+                        clearance: float) -> np.ndarray:
+    """:func:`~.ball_bearing.ball_loads` at every sample at once, shape ``(samples, balls)``:
+    the ring at ``d`` (complex, m), ball 0 at ``cage`` (rad); the same operations on each
+    element, so the same loads to the bit."""
+    psi = cage[:, None] + (2.0 * np.pi * np.arange(balls) / balls)[None, :]
+    delta = d.real[:, None] * np.cos(psi) + d.imag[:, None] * np.sin(psi) - 0.5 * clearance
+    return k_n * np.maximum(delta, 0.0) ** 1.5
+
+
 def race_loads(result: MachineResult, tdb: str | int) -> RaceLoads:
     """Ball loads, equivalent load and raceway pressures of a ball TDB over a run.
 
@@ -407,8 +417,7 @@ def race_loads(result: MachineResult, tdb: str | int) -> RaceLoads:
     d = trace.ring_position - trace.base_position
     _checked_samples(result, station.name, d, cage, trace.race_speed)
     k_n, z = balls.stiffness_constant, balls.balls
-    q = np.array([ball_loads(np.array([p.real, p.imag]), c, k_n, z, balls.clearance)
-                  for p, c in zip(d, cage, strict=True)])
+    q = _loads_over_samples(d, cage, k_n, z, balls.clearance)
     psi = cage[:, None] + 2.0 * np.pi * np.arange(z)[None, :] / z
     load = np.abs(np.sum(q * np.exp(1j * psi), axis=1))
     inner_pressure, outer_pressure = raceway_pressures(balls, q.max(axis=1))
@@ -444,8 +453,7 @@ def point_load_histories(loads: RaceLoads, balls: BallSet, rotating: bool,
     start = loads.race_angle if rotating else np.zeros(loads.time.size)
     k_n, clearance = balls.stiffness_constant, balls.clearance
     # q(theta) at the points: the ball set's own load law, with the points as its "balls"
-    q = np.array([ball_loads(np.array([p.real, p.imag]), a, k_n, points, clearance)
-                  for p, a in zip(loads.displacement, start, strict=True)])
+    q = _loads_over_samples(loads.displacement, start, k_n, points, clearance)
     q_max = k_n * np.maximum(np.abs(loads.displacement) - 0.5 * clearance, 0.0) ** 1.5
     share = np.divide(q, q_max[:, None], out=np.zeros_like(q), where=q_max[:, None] > 0.0)
     return (loads.equivalent_load[:, None] * np.minimum(share, 1.0)).T
