@@ -123,8 +123,10 @@ def _plane(result: MachineResult, k: int, late: np.ndarray, heat_start: float
     inner = outer = math.nan
     damage = bearing_heat = bearing_power = race_rate = race_speed = race_ratio = 0.0
     if tdb.kind == "ball":
-        loads = race_loads(result, k)
-        power = race_drag_power(tdb, trace.race_speed, loads.equivalent_load)
+        # only Palmgren's moment reads the ball set's load
+        load = (race_loads(result, k).equivalent_load if tdb.race_drag_model == "palmgren"
+                else np.zeros(t.size))
+        power = race_drag_power(tdb, trace.race_speed, load)
         bearing_heat = _trapezoid(t, power)
         bearing_power = float(np.mean(power[late]))
         race_speed = float(trace.race_speed[-1])

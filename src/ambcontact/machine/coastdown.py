@@ -90,7 +90,7 @@ class CoastDown(Validated):
                                       "a full transient window: this many revolutions at the "
                                       "speed it starts at ...")
     min_window: float = param(0.05, between(1e-3, 100.0, "s"), "... at least this long", "s")
-    max_window: float = param(1.0, between(1e-3, 1000.0, "s"), "... at most this long", "s")
+    max_window: float = param(0.5, between(1e-3, 1000.0, "s"), "... at most this long", "s")
     speed_step: float = param(0.05, between(1e-4, 0.5),
                               "an averaged step changes the spin speed by at most this "
                               "fraction")
