@@ -1,7 +1,7 @@
 """A bounded fuzz of signals: commands stopped at random moments stop cleanly.
 
-Each trial starts a real command (``sweep``, ``supervise run``, ``simulate``
-and ``drop``) in a folder
+Each trial starts a real command (``sweep``, ``supervise run``, ``simulate``,
+``drop`` and ``coastdown``) in a folder
 that holds an earlier run's files, waits until the command handles SIGTERM
 (its ``/proc`` signal mask says so), then a random time, and sends SIGINT
 (to its process group, as a terminal does) or SIGTERM (to it, as ``kill``
@@ -80,6 +80,9 @@ COMMANDS = {
     "drop": Command(("drop", "--t-end", "20", "--quiet", "--out", "{dir}/out"),
                     ("results.nc", "summary.json", "drop.png", "whirl.png", "report.html"),
                     latest=6.0, trials=1),
+    "coastdown": Command(("coastdown", "--t-end", "600", "--quiet", "--out", "{dir}/out"),
+                         ("coastdown.nc", "summary.json", "coastdown.png", "report.html"),
+                         latest=6.0, trials=1),
 }
 
 

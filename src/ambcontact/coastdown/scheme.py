@@ -378,6 +378,8 @@ def coast_down(machine: Machine, run: MachineRun, *, progress: Progress | None =
             before = m
     except Interrupted as stop:
         raise stop.carrying(finish(CoastDownStatus.INTERRUPTED, "")) from None
+    except KeyboardInterrupt as stop:       # between windows, in Python: keep the records too
+        raise Interrupted(finish(CoastDownStatus.INTERRUPTED, ""), stop) from None
     return finish(status, detail)
 
 
