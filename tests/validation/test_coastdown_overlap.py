@@ -65,3 +65,25 @@ def test_the_networks_receive_the_heat_a_drop_makes():
         made = trace.dissipated_energy[-1] - trace.dissipated_energy[0]
         # the coast-down's clearances grow by a few nm over 0.5 s: the drops differ by that
         assert cd.records[-1].tdbs[k].heat_in == pytest.approx(made, rel=2e-3)
+
+
+@pytest.mark.parametrize("contact", [False, True], ids=["contact-free", "with-contact"])
+def test_the_energy_closes_with_the_heat_stored_and_lost(contact):
+    """The windows' energy audit: the change of kinetic, potential and strain energy plus what
+    was dissipated (the TDBs' heat, which their networks store or lose, the damping, the drag)
+    less the work put in. Contact-free: a levitated rotor coasting on its drag."""
+    ball = machine("rigid-body-ball")
+    run = _run(1.0, False)
+    if not contact:
+        run = run.replace(failure=AMBFailure(), spin=Spin(free=True, drag=1e-3))
+    cd = coast_down(ball, run)
+    ledger = cd.energy("full")
+    scale = max(abs(ledger["mechanical_change"]), ledger["dissipated"])
+    assert abs(ledger["energy_residual"]) < (1e-8 if not contact else 1e-7) * scale
+    heat = sum(t.heat_in for t in cd.records[-1].tdbs)
+    kept = sum(t.heat_stored + t.heat_lost for t in cd.records[-1].tdbs)
+    assert heat == pytest.approx(kept, rel=1e-11, abs=1e-12)
+    if contact:
+        assert heat > 0.5 * ledger["dissipated"]          # most of it is the TDBs' heat
+    else:
+        assert heat == 0.0 and cd.records[-1].tdbs[0].whirl == "contact-free"

@@ -58,13 +58,24 @@ class TDBRecord:
 
 @dataclass(frozen=True)
 class CoastRecord:
-    """One full window (``mode = "full"``) or averaged step (``"averaged"``)."""
+    """One full window (``mode = "full"``) or averaged step (``"averaged"``).
+
+    Its energy over its span (J): the change of the kinetic, potential and strain energy,
+    what was dissipated (the TDBs' heat, which their networks store or lose, the damping's
+    and the drag's losses) and the work put in; ``energy_residual`` is ``mechanical_change
+    + dissipated - work``: the integration's error in a full window, in an averaged step
+    what the averaged rates leave unaccounted.
+    """
 
     t: float
     duration: float
     mode: str
     speed: float
     tdbs: tuple[TDBRecord, ...]
+    mechanical_change: float = 0.0
+    dissipated: float = 0.0
+    work: float = 0.0
+    energy_residual: float = 0.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -122,6 +133,12 @@ class CoastDownResult:
     @property
     def t_final(self) -> float:
         return self.records[-1].t if self.records else 0.0
+
+    def energy(self, mode: str | None = None) -> dict[str, float]:
+        """The energy ledger summed over the records (of ``mode`` only, if given) (J)."""
+        chosen = [r for r in self.records if mode is None or r.mode == mode]
+        return {name: float(sum(getattr(r, name) for r in chosen))
+                for name in ("mechanical_change", "dissipated", "work", "energy_residual")}
 
     def time_in(self, mode: str) -> float:
         """Machine time spent in ``mode`` (``"full"`` or ``"averaged"``) (s)."""

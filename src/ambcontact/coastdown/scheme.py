@@ -115,6 +115,11 @@ def _window_machine(machine: Machine, heats: list[TDBHeat], speed: float) -> Mac
     return machine.replace(tdbs=tuple(tdbs), speed=max(abs(speed), 1e-3), max_speed=top)
 
 
+def _ball_gaps(heats: list[TDBHeat]) -> dict[str, float]:
+    """Each ball set's gap ``P_d / 2`` (m) as the window runs it."""
+    return {h.name: 0.5 * h.internal_clearance() for h in heats if h.ball}
+
+
 def _write_preloads(packed: PackedMachine, p: np.ndarray, heats: list[TDBHeat]) -> None:
     """A closed internal clearance into the ball set's gap: ``P_d / 2 < 0`` preloads every
     ball (the compiled ball set's ``K_n (d - P_d / 2)^1.5``)."""
@@ -133,6 +138,7 @@ class _Stand:
     state: RunState
     heats: list[TDBHeat]
     damage: np.ndarray
+    run_spin: object = None
     steps: int = 0
     rhs: int = 0
 
@@ -170,6 +176,9 @@ def _full_window(machine: Machine, run: MachineRun, stand: _Stand, length: float
         return advance(packed, p, now, t_stop, window_run, out, tick)
 
     state = in_segments(start, t_out, float(t_out[-1]), None, step)
+    # the window's start as its first sample: its energy and heat are counted from there
+    state = replace(state, y_out=np.vstack([y[None, :], state.y_out]))
+    t_out = np.concatenate(([t0], t_out))
     d0 = int(packed.ip[ML.IP_DIAG])
     diag = integration.scratch_samples(t_out, np.nan_to_num(state.y_out),
                                       packed.model(p.copy()), window_machine.speed,
@@ -180,7 +189,7 @@ def _full_window(machine: Machine, run: MachineRun, stand: _Stand, length: float
     stand.rhs += int(state.totals[2])
     if not result.status.ok:
         return None, result
-    m = measure(result, t0, heat_start)
+    m = measure(result, t0, heat_start, _ball_gaps(stand.heats))
     span = m.length
     for heat, plane in zip(stand.heats, m.planes, strict=True):
         heat.advance(span, (plane.heat - plane.bearing_heat) / span, plane.bearing_heat / span)
@@ -196,7 +205,8 @@ def _spin_speed(machine: Machine, run: MachineRun, y: np.ndarray) -> float:
 
 
 def _record(stand: _Stand, m: WindowMeasures, mode: str, t: float, duration: float,
-            speed: float, race_speeds: list[float]) -> CoastRecord:
+            speed: float, race_speeds: list[float],
+            energy: tuple[float, float, float] | None = None) -> CoastRecord:
     tdbs = []
     for k, (heat, plane) in enumerate(zip(stand.heats, m.planes, strict=True)):
         full = mode == "full"
@@ -211,7 +221,11 @@ def _record(stand: _Stand, m: WindowMeasures, mode: str, t: float, duration: flo
             peak_inner_pressure=plane.peak_inner_pressure,
             peak_outer_pressure=plane.peak_outer_pressure, damage=float(stand.damage[k]),
             heat_in=heat.heat_in, heat_stored=heat.stored, heat_lost=heat.heat_lost))
-    return CoastRecord(t=t, duration=duration, mode=mode, speed=speed, tdbs=tuple(tdbs))
+    change, dissipated, work = energy if energy is not None else (
+        m.mechanical_change, m.dissipated, m.work)
+    return CoastRecord(t=t, duration=duration, mode=mode, speed=speed, tdbs=tuple(tdbs),
+                       mechanical_change=change, dissipated=dissipated, work=work,
+                       energy_residual=change + dissipated - work)
 
 
 def _agree(a: float, b: float, within: float) -> bool:
@@ -282,11 +296,33 @@ def _averaged_step(machine: Machine, stand: _Stand, m: WindowMeasures, length: f
         y[k + 1] += tdb.ball_set().cage_ratio * 0.5 * (w + after) * length
         y[k] = after
         race_speeds.append(float(after))
+    heat_before = sum(h.heat_in for h in stand.heats)
     for heat, plane in zip(stand.heats, m.planes, strict=True):
         heat.advance(length, plane.friction_power, plane.bearing_power)
     stand.damage = stand.damage + np.array([pl.damage for pl in m.planes]) * length / m.length
+    before = stand.state.y_final
     stand.state = replace(stand.state, y_final=y, t_final=stand.state.t_final + length)
-    return float(y[spin + 1]), race_speeds
+    spun = _spin_energy(machine, before, y, spin, races)
+    drag = _drag_loss(stand.run_spin, float(before[spin + 1]), float(y[spin + 1]),
+                             length)
+    return float(y[spin + 1]), race_speeds, (spun, sum(h.heat_in for h in stand.heats)
+                                              - heat_before + drag, 0.0)
+
+
+def _spin_energy(machine: Machine, before: np.ndarray, after: np.ndarray, spin: int,
+                 races: list[int]) -> float:
+    """The change of the spin's and the races' kinetic energy between two states (J)."""
+    change = 0.5 * machine.rotor.polar_inertia * (after[spin + 1] ** 2 - before[spin + 1] ** 2)
+    for tdb, k in zip(machine.tdbs, races, strict=True):
+        if k >= 0:
+            change += 0.5 * tdb.race_inertia * (after[k] ** 2 - before[k] ** 2)
+    return float(change)
+
+
+def _drag_loss(spin_settings, speed_0: float, speed_1: float, length: float) -> float:
+    """The spin's drag loss over an averaged step, the drag law at the mean speed (J)."""
+    return spin_settings.drag_torque(0.5 * (speed_0 + speed_1)) * 0.5 * (speed_0 + speed_1) \
+        * length
 
 
 def _events(records: list[CoastRecord], names: list[str]) -> dict[str, dict[str, float | None]]:
@@ -330,7 +366,7 @@ def coast_down(machine: Machine, run: MachineRun, *, progress: Progress | None =
     state = start_state(packed.y0, packed.model(), packed.frame, packed.n_contacts,
                         run.solver.rtol, packed.atol, packed.max_step)
     heats = tdb_heats(machine, run.thermal)
-    stand = _Stand(state=state, heats=heats, damage=np.zeros(len(heats)))
+    stand = _Stand(state=state, heats=heats, damage=np.zeros(len(heats)), run_spin=run.spin)
     spin, races = _speeds(machine, packed)
     stop_speed = settings.stop_speed(machine.speed)
     records: list[CoastRecord] = []
@@ -370,9 +406,10 @@ def coast_down(machine: Machine, run: MachineRun, *, progress: Progress | None =
                                       settings.t_end - stand.state.t_final,
                                       settings.window(speed))
                 if length > 0.0:
-                    speed, race_speeds = _averaged_step(machine, stand, m, length, spin, races)
+                    speed, race_speeds, energy = _averaged_step(machine, stand, m, length,
+                                                                spin, races)
                     records.append(_record(stand, m, "averaged", stand.state.t_final, length,
-                                           speed, race_speeds))
+                                           speed, race_speeds, energy))
                     if progress is not None:
                         progress(stand.state.t_final, speed, "averaged")
             before = m

@@ -29,6 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..machine.energy import energy_audit
 from ..machine.life import drop_life, race_loads
 from ..machine.stations import TDBStation
 from ..machine.transient import MachineResult
@@ -103,6 +104,10 @@ class WindowMeasures:
     speed: float                 # rad/s at the end
     speed_rate: float            # rad/s^2 over the second half
     planes: tuple[PlaneMeasures, ...]
+    mechanical_change: float     # J: kinetic + potential + strain, end minus start
+    dissipated: float            # J: the TDBs' heat, the damping's and the drag's losses
+    work: float                  # J: of the AMBs, drive, unbalances, cages, shocks
+    energy_residual: float       # J: the window's energy audit residual at its end
 
     @property
     def length(self) -> float:
@@ -148,13 +153,21 @@ def _plane(result: MachineResult, k: int, late: np.ndarray, heat_start: float
         peak_inner_pressure=inner, peak_outer_pressure=outer, damage=damage)
 
 
-def measure(result: MachineResult, t0: float, heat_start: dict[str, float]) -> WindowMeasures:
-    """What the window ``result`` (from ``t0``) measured; ``heat_start`` is each TDB's
-    ``NAME:heat`` state at ``t0`` (J)."""
+def measure(result: MachineResult, t0: float, heat_start: dict[str, float],
+            ball_gaps: dict[str, float] | None = None) -> WindowMeasures:
+    """What the window ``result`` (from ``t0``, its first sample) measured; ``heat_start``
+    is each TDB's ``NAME:heat`` state at ``t0`` (J); ``ball_gaps`` the ball sets' gaps as
+    the window ran them (:func:`ambcontact.machine.energy.energy_audit`)."""
     t = result.t
     late = t >= t[0] + 0.5 * (t[-1] - t[0])
     speed = result.speed
     planes = tuple(_plane(result, k, late, heat_start[tdb.name])
                    for k, tdb in enumerate(result.machine.tdbs))
+    audit = energy_audit(result, ball_gaps)
+    stored = audit.kinetic + audit.potential + audit.strain
     return WindowMeasures(t0=t0, t1=float(result.t_final), speed=float(speed[-1]),
-                          speed_rate=_slope(t[late], speed[late]), planes=planes)
+                          speed_rate=_slope(t[late], speed[late]), planes=planes,
+                          mechanical_change=float(stored[-1] - stored[0]),
+                          dissipated=float(audit.dissipated[-1] - audit.dissipated[0]),
+                          work=float(audit.work[-1] - audit.work[0]),
+                          energy_residual=float(audit.residual[-1]))

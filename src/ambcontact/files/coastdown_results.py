@@ -135,6 +135,17 @@ def _tdb_summary(result: CoastDownResult, k: int, name: str) -> dict[str, Any]:
     }
 
 
+def _energy(result: CoastDownResult, heat_in: float, stored: float, lost: float
+            ) -> dict[str, float]:
+    """The heat ledger of the networks and the energy ledger of the windows and steps (J)."""
+    out = {"heat_in_J": heat_in, "heat_stored_J": stored, "heat_lost_J": lost,
+           "thermal_residual_J": heat_in - stored - lost}
+    for mode, label in (("full", "full_windows"), ("averaged", "averaged_steps")):
+        ledger = result.energy(mode)
+        out.update({f"{label}_{name}_J": value for name, value in ledger.items()})
+    return out
+
+
 def coastdown_summary(result: CoastDownResult) -> dict[str, Any]:
     """The JSON summary of a coast-down (:data:`SUMMARY_KEYS`)."""
     names = result.tdb_names()
@@ -159,10 +170,6 @@ def coastdown_summary(result: CoastDownResult) -> dict[str, Any]:
         "events": result.events,
         "tdbs": [_tdb_summary(result, k, n) for k, n in enumerate(names)] if result.records
         else [],
-        "energy": {"heat_in_J": heat_in, "heat_stored_J": stored, "heat_lost_J": lost,
-                   "thermal_residual_J": heat_in - stored - lost,
-                   "spin_kinetic_energy_lost_J": 0.5 * result.machine.rotor.polar_inertia
-                   * (result.start_speed**2 - (float(result.speed[-1]) ** 2
-                                               if result.records else result.start_speed**2))},
+        "energy": _energy(result, heat_in, stored, lost),
         "conventions": CONVENTIONS,
     }

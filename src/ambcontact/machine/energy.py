@@ -78,15 +78,16 @@ def _contact_strain(law: str, k: float, delta: np.ndarray) -> np.ndarray:
     return 0.5 * k * d**2 if law == "linear" else k * d**2.5 / 2.5
 
 
-def _ball_set_strain(tdb, offset: np.ndarray, cage: np.ndarray) -> np.ndarray:
+def _ball_set_strain(tdb, offset: np.ndarray, cage: np.ndarray, gap: float) -> np.ndarray:
     balls = tdb.ball_set()
     angles = ball_angles(0.0, tdb.balls)[None, :] + cage[:, None]
     d = (offset.real[:, None] * np.cos(angles) + offset.imag[:, None] * np.sin(angles)
-         - tdb.bearing_clearance / 2.0)
+         - gap)
     return balls.stiffness_constant * np.sum(np.maximum(d, 0.0) ** 2.5, axis=1) / 2.5
 
 
-def _tdb_terms(result: MachineResult) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _tdb_terms(result: MachineResult, gaps: dict[str, float]
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Kinetic and strain energy of every TDB, and their friction heat."""
     y, layout = result.states, result.layout
     kinetic = np.zeros(result.t.size)
@@ -103,18 +104,23 @@ def _tdb_terms(result: MachineResult) -> tuple[np.ndarray, np.ndarray, np.ndarra
         race = layout.offset(f"{tdb.name}:race")
         if race >= 0:
             kinetic += 0.5 * tdb.race_inertia * y[:, race] ** 2
-            strain += _ball_set_strain(tdb, offset, y[:, race + 1])
+            strain += _ball_set_strain(tdb, offset, y[:, race + 1],
+                                       gaps.get(tdb.name, tdb.bearing_clearance / 2.0))
         else:
             strain += 0.5 * tdb.mount_stiffness * np.abs(offset) ** 2
     return kinetic, strain, heat
 
 
-def energy_audit(result: MachineResult) -> EnergyAudit:
+def energy_audit(result: MachineResult, ball_gaps: dict[str, float] | None = None
+                 ) -> EnergyAudit:
     """The energy balance of ``result`` at each sample (:class:`EnergyAudit`).
 
     Parameters
     ----------
     result : MachineResult
+    ball_gaps : dict, optional
+        A ball set's gap ``P_d / 2`` (m) by TDB name where the run's differs from the
+        machine's ``bearing_clearance / 2``: a coast-down's thermal preload, negative.
 
     Returns
     -------
@@ -127,7 +133,7 @@ def energy_audit(result: MachineResult) -> EnergyAudit:
     if result.free_spin:
         kinetic = kinetic + 0.5 * machine.rotor.polar_inertia * result.speed**2
     potential = -q @ gravity_force(machine, result.run.gravity.acceleration)
-    ring_kinetic, strain, heat = _tdb_terms(result)
+    ring_kinetic, strain, heat = _tdb_terms(result, ball_gaps or {})
     # a flexible rotor's bending (zero for a rigid one)
     strain = strain + 0.5 * np.einsum("ij,jk,ik->i", q, machine.rotor.stiffness_matrix(), q)
     audit = layout.offset("audit")

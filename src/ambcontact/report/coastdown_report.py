@@ -50,7 +50,8 @@ def coastdown_report(info: dict[str, Any], figure: Figure) -> str:
                     for name, e in info["events"].items()],
                    header=["TDB", "internal clearance lost (s)", "radial clearance lost (s)",
                            "seizure (s)"])
-    energy = table(list(info["energy"].items()))
+    energy = table([(key.removesuffix("_J").replace("_", " ") + " (J)", value)
+                    for key, value in info["energy"].items()])
     return page(f"coast-down of {info['machine']}",
                 [("Outcome", outcome), ("Per TDB", per_tdb), ("Clearance events", events),
                  ("Heat ledger", energy),
