@@ -9,6 +9,8 @@ import xarray as xr
 
 from ambcontact.cli.coastdown import OUT_FILES
 from ambcontact.cli.commands import main
+from ambcontact.files.machine_file import default_run, machine_to_toml
+from ambcontact.presets import machine
 
 
 def test_coastdown_writes_its_files_and_a_summary_per_tdb(tmp_path, capsys):
@@ -53,3 +55,20 @@ def test_coastdown_refuses_what_it_cannot_run(argv, says, capsys):
         code = parse_error.code
     assert code == 2
     assert says in capsys.readouterr().err
+
+
+def test_the_flywheel_coasts_down_in_vacuum(tmp_path, capsys):
+    """flywheel-ball comes with its vacuum: its TDBs lose heat by radiation only, far less
+    than the same machine's in air, by convection (docs/design.md#coast-downs)."""
+    assert main(["coastdown", "--preset", "flywheel-ball", "--t-end", "1", "--json", "-q"]) == 0
+    vacuum = json.loads(capsys.readouterr().out)
+    air = tmp_path / "air.toml"
+    fly = machine("flywheel-ball")
+    air.write_text(machine_to_toml(fly, default_run(fly)))        # [thermal] vacuum = false
+    assert main(["coastdown", str(air), "--t-end", "1", "--json", "-q"]) == 0
+    in_air = json.loads(capsys.readouterr().out)
+    assert vacuum["start_speed_rad_s"] == 3000.0
+    for v, a in zip(vacuum["tdbs"], in_air["tdbs"], strict=True):
+        assert v["heat_lost_J"] < 0.2 * a["heat_lost_J"]
+        assert v["heat_in_J"] == pytest.approx(v["heat_stored_J"] + v["heat_lost_J"],
+                                               rel=1e-10)

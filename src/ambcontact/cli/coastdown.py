@@ -70,7 +70,6 @@ def add_coastdown(p: argparse.ArgumentParser) -> None:
 
 
 def _machine_and_run(args: argparse.Namespace):
-    from ..machine import MachineRun
     from .drop import drop_run
 
     if args.machine:
@@ -79,8 +78,9 @@ def _machine_and_run(args: argparse.Namespace):
         machine, run = load_machine_run(args.machine)
     else:
         from ..presets import machine as preset
+        from ..presets import machine_run
 
-        machine, run = preset(args.preset), MachineRun()
+        machine, run = preset(args.preset), machine_run(args.preset)
     run = drop_run(run, args, None)
     settings = run.coastdown.replace(**given(t_end=args.t_end, until_speed=args.until_speed))
     if args.to_rest:

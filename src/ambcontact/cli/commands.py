@@ -135,9 +135,13 @@ def _run_preset(args: argparse.Namespace) -> int:
                   f"{kinds} TDBs, {m.speed:g} rad/s (machine file)")
         return EXIT_OK
     if args.name in presets.MACHINES:
-        from ..files.machine_file import machine_to_toml
+        from ..files.machine_file import default_run, machine_to_toml
+        from ..machine import MachineRun
 
-        sys.stdout.write(machine_to_toml(presets.machine(args.name)))
+        run = presets.machine_run(args.name)
+        machine = presets.machine(args.name)
+        sys.stdout.write(machine_to_toml(machine, None if run == MachineRun() else
+                                         default_run(machine).replace(thermal=run.thermal)))
         return EXIT_OK
     from ..files.scenario_file import to_toml
 

@@ -168,9 +168,16 @@ def _full_window(machine: Machine, run: MachineRun, stand: _Stand, length: float
     t_out = t0 + (length / n) * np.arange(1, n + 1)
     heat_start = {t.name: float(y[packed.layout.offset(f"{t.name}:heat")])
                   for t in machine.tdbs}
+    # the contacts as the window's inputs find them: a window may end between a contact's
+    # loss and its location, and its clearances differ from the last window's
+    gap = integration.evaluate_fixed(t0, y, packed.model(p), packed.frame[0],
+                                     packed.n_contacts)[1][:packed.n_contacts]
+    touching = gap > 0.0
     start = replace(stand.state, y_out=np.empty((0, y.size)), ev_time=np.empty(0),
                     ev_kind=np.empty(0, np.int64), ev_peak=np.empty(0),
-                    ev_plane=np.empty(0, np.int64), totals=np.zeros(3, dtype=np.int64))
+                    ev_plane=np.empty(0, np.int64), totals=np.zeros(3, dtype=np.int64),
+                    in_contact=touching, started_in_contact=touching.copy(),
+                    peak=np.where(touching, stand.state.peak, 0.0))
 
     def step(now, t_stop, out, tick):
         return advance(packed, p, now, t_stop, window_run, out, tick)
@@ -325,18 +332,21 @@ def _drag_loss(spin_settings, speed_0: float, speed_1: float, length: float) -> 
         * length
 
 
-def _events(records: list[CoastRecord], names: list[str]) -> dict[str, dict[str, float | None]]:
+def _events(records: list[CoastRecord], heats: list[TDBHeat]
+            ) -> dict[str, dict[str, float | None]]:
     """First times of each TDB's clearance events over the records (at a record's end)."""
     out = {}
-    for k, name in enumerate(names):
+    for k, heat in enumerate(heats):
         first = dict.fromkeys(("internal_clearance_lost", "clearance_lost", "seizure"))
+        limit = -heat.growth.seizure_interference if heat.ball else -math.inf
         for r in records:
             rec = r.tdbs[k]
-            if first["internal_clearance_lost"] is None and rec.internal_clearance < 0.0:
-                first["internal_clearance_lost"] = r.t
-            if first["clearance_lost"] is None and rec.clearance < MIN_CLEARANCE:
-                first["clearance_lost"] = r.t
-        out[name] = first
+            for event, happened in (("internal_clearance_lost", rec.internal_clearance < 0.0),
+                                    ("clearance_lost", rec.clearance < MIN_CLEARANCE),
+                                    ("seizure", rec.internal_clearance <= limit)):
+                if first[event] is None and happened:
+                    first[event] = r.t
+        out[heat.name] = first
     return out
 
 
@@ -376,7 +386,7 @@ def coast_down(machine: Machine, run: MachineRun, *, progress: Progress | None =
         return CoastDownResult(
             machine=machine, run=run, status=status, detail=detail, records=tuple(records),
             nodes={h.name: h.nodes for h in heats}, start_speed=machine.speed,
-            events=_events(records, [t.name for t in machine.tdbs]),
+            events=_events(records, heats),
             first_window=first_window, steps=stand.steps, rhs_evaluations=stand.rhs,
             wall_time_s=time.perf_counter() - wall)
 

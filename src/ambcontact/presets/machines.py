@@ -47,6 +47,20 @@ undamped (no damper beside the ball set). Its
 ratings from that geometry (ISO 76 and ISO 281,
 :mod:`ambcontact.machine.ball_bearing`): C0r 13.8 kN, Cr 18.1 kN.
 
+``flywheel-ball``: a vacuum flywheel-like machine on ``rigid-body-ball``'s
+6010-size ball TDBs, for coast-downs (``ambcontact coastdown --preset
+flywheel-ball``), values chosen here, not a published machine's: a solid
+steel cylinder 0.16 m across and 0.5 m long (78.9 kg, polar inertia 0.252
+kg m^2, transverse 1.78 kg m^2), horizontal, running at 3000 rad/s (28,650
+rpm, 1.13 MJ of spin energy; a rim speed of 240 m/s), range up to 3300
+rad/s; AMBs at 0.1 and 0.4 m with ``rigid-body``'s air gap and filter but
+twice its magnets (2e6 N/m, 400 N/A) and a 3 A current limit (1200 N a
+axis, against a 387 N share of the weight), PID placed as
+``rigid-body``'s on half the rotor's mass; TDBs at 0.04 and 0.46 m; a G 1
+unbalance (``e = 1 mm/s / Omega``) in two planes at 0 and 90 deg. Its run
+(:func:`machine_run`) is in vacuum: ``[thermal] vacuum = true``, the
+TDBs losing their heat by radiation only, no windage (the spin's drag 0).
+
 ``flexible``: a machine whose first bending mode lies in its speed range,
 values chosen here: a solid steel shaft 1.0 m long and 50 mm across, ten
 Timoshenko elements (:class:`~ambcontact.machine.ShaftRotor`, ROSS's steel),
@@ -120,10 +134,12 @@ from ..errors import ParameterError
 from ..machine import (
     AMBStation,
     Machine,
+    MachineRun,
     RigidBodyRotor,
     ShaftDisk,
     ShaftRotor,
     TDBStation,
+    Thermal,
     Unbalance,
 )
 from .ross_rig import AMB_NODES, ross_rig_rotor
@@ -262,8 +278,38 @@ def ross_rig() -> Machine:
                    speed=speed, max_speed=1200.0)
 
 
+def flywheel_ball() -> Machine:
+    """A vacuum flywheel-like machine on ball TDBs (values in the module docstring)."""
+    rotor = cylinder(0.16, 0.5)
+    speed = 3000.0
+    magnet = {"air_gap": 0.5e-3, "force_displacement": 2.0e6, "force_current": 400.0,
+              "derivative_filter_time": 50e-6, "current_limit": 3.0}
+    gains = placed_pid(rotor.mass / 2.0, 2.0e6, 400.0, 300.0, 0.15, 0.05)
+    ambs = (AMBStation(name="nde", position=0.1, sensor_offset=-0.03, **magnet, **gains),
+            AMBStation(name="de", position=0.4, sensor_offset=0.03, **magnet, **gains))
+    ball = {k: getattr(rigid_body_ball().tdbs[0], k) for k in _BALL_TDB_FIELDS}
+    tdbs = (TDBStation(name="nde-tdb", position=0.04, clearance=0.25e-3, **ball),
+            TDBStation(name="de-tdb", position=0.46, clearance=0.25e-3, **ball))
+    u = rotor.mass * 1.0e-3 / speed / 2.0          # kg m a plane, G 1
+    unbalances = (Unbalance(position=0.15, magnitude=u, phase_deg=0.0),
+                  Unbalance(position=0.35, magnitude=u, phase_deg=90.0))
+    return Machine(name="flywheel-ball", rotor=rotor, ambs=ambs, tdbs=tdbs,
+                   unbalances=unbalances, speed=speed, max_speed=3300.0)
+
+
 MACHINES = {"rigid-body": rigid_body, "rigid-body-ball": rigid_body_ball,
-            "flexible": flexible, "flexible-ball": flexible_ball, "ross-rig": ross_rig}
+            "flexible": flexible, "flexible-ball": flexible_ball, "ross-rig": ross_rig,
+            "flywheel-ball": flywheel_ball}
+
+
+def machine_run(name: str) -> MachineRun:
+    """The run a shipped machine comes with: the defaults, in vacuum for ``flywheel-ball``.
+
+    >>> machine_run("flywheel-ball").thermal.vacuum, machine_run("rigid-body").thermal.vacuum
+    (True, False)
+    """
+    machine(name)                                  # refuses an unknown name
+    return MachineRun(thermal=Thermal(vacuum=True)) if name == "flywheel-ball" else MachineRun()
 
 
 def machine(name: str) -> Machine:
