@@ -17,7 +17,8 @@ A study file names its base scenario and its cases::
 
 Parameter names are those of :mod:`ambcontact.sweep.parameters`. A base
 ``file`` that is a machine file (:func:`~ambcontact.files.machine_file.is_machine_file`)
-makes a machine study: ``[base.machine]``, ``[base.rotor]``,
+makes a machine study (``command = "coastdown"`` in ``[base]`` runs each case as a
+whole coast-down, :mod:`ambcontact.sweep.coastdowns`): ``[base.machine]``, ``[base.rotor]``,
 ``[base.solver]``, ``[base.initial]`` and ``[base.amb_force]`` then override
 the machine file's tables, and the parameters are the machine file's paths
 (:mod:`ambcontact.sweep.machine_parameters`, e.g. ``"tdb[0].clearance"``).
@@ -93,14 +94,18 @@ def _axis_values(name: str, spec: Any) -> Any:
     return spec
 
 
-def _from_file(file: Any, folder: Path, tables: dict[str, Any]) -> Scenario | MachineCase:
+def _from_file(file: Any, folder: Path, tables: dict[str, Any],
+               command: str | None = None) -> Scenario | MachineCase:
     """The base a ``[base] file`` names: a machine file's machine, else a scenario file's."""
     from ..files.scenario_file import load_scenario
 
     if not isinstance(file, str):
         raise ParameterError("base.file", file, "a path to a scenario or machine file")
     if is_machine_file(folder / file):
-        return load_machine_case(folder / file, tables)
+        return load_machine_case(folder / file, tables, command or "simulate")
+    if command is not None:
+        raise ParameterError("base.command", command, "given with a machine file only "
+                             f"({file} is a scenario of the disk)")
     return _with_tables(load_scenario(folder / file), tables)
 
 
@@ -123,10 +128,13 @@ def _base(table: Any, folder: Path) -> Scenario | MachineCase:
         raise ParameterError("base", table, "a table with case or file, and scenario tables")
     table = dict(table)
     case, file = table.pop("case", None), table.pop("file", None)
+    command = table.pop("command", None)
     if case is not None and file is not None:
         raise ParameterError("base.file", file, "given alone (not with base.case)")
     if file is not None:
-        return _from_file(file, folder, table)
+        return _from_file(file, folder, table, command)
+    if command is not None:
+        raise ParameterError("base.command", command, "given with a machine file (base.file)")
     case = "fig4" if case is None else case
     if case not in PAPER_CASES:
         raise ParameterError("base.case", case, "one of " + ", ".join(PAPER_CASES))

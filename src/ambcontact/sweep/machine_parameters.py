@@ -60,7 +60,7 @@ from .parameters import DERIVED, finite_number
 
 #: Tables of a machine file that hold one set of keys.
 TABLES = ("machine", "rotor", "solver", "initial", "amb_force", "tdb_whirl", "failure",
-          "gravity", "shock", "spin")
+          "gravity", "shock", "spin", "thermal", "coastdown")
 #: Arrays of tables of a machine file, one entry a station.
 STATIONS = ("amb", "tdb", "unbalance")
 #: Keys that cannot be varied, and why.
@@ -236,6 +236,6 @@ def with_machine_parameters(base: MachineCase, values: Mapping[str, Any]) -> Mac
             table[path.key][path.part] = finite_number(name, value)
     _set_derived(tables, values)
     _widen_speed_range(tables, values)
-    case = case_from_dict(tables)
+    case = case_from_dict(tables, base.command)
     check_levitation(case.machine)
     return case

@@ -38,6 +38,9 @@ from .machine_outcomes import machine_case_outcomes
 
 #: Tables of a machine file that ``[base]`` of a study may override (station arrays excepted).
 BASE_TABLES = ("machine", "rotor", *RUN_TABLES)
+#: What each case of a machine study runs: a run as ``ambcontact simulate`` (or ``drop``)
+#: does, or a whole coast-down (:mod:`.coastdowns`).
+COMMANDS = ("simulate", "coastdown")
 #: Simulated time of the warm-up run that loads the compiled machine core (s).
 WARM_UP_T_END = 1e-3
 
@@ -55,14 +58,24 @@ class MachineCase:
 
     machine: Machine
     run: MachineRun
+    command: str = "simulate"
 
     def __post_init__(self) -> None:
         if not isinstance(self.machine, Machine):
             raise ParameterError("machine", type(self.machine).__name__, "a Machine")
         if not isinstance(self.run, MachineRun):
             raise ParameterError("run", type(self.run).__name__, "a MachineRun")
+        if self.command not in COMMANDS:
+            raise ParameterError("base.command", self.command, " or ".join(
+                f'"{c}"' for c in COMMANDS) + " (what each case runs)")
         self.run.check_against(self.machine)
-        check_failure_within(self.run)
+        if self.command == "coastdown":
+            from ..coastdown.scheme import check_coast_down
+
+            check_coast_down(self.machine, self.run)
+            check_failure_within(self.run, self.run.coastdown.t_end)
+        else:
+            check_failure_within(self.run)
 
     def to_dict(self) -> dict[str, Any]:
         """Every table of the machine file (the machine's, then the run's), as plain values."""
@@ -73,7 +86,7 @@ class MachineCase:
     def with_solver(self, **changes: Any) -> MachineCase:
         """The same case with some solver settings changed (validated)."""
         return MachineCase(self.machine, self.run.replace(solver=self.run.solver.replace(
-            **changes)))
+            **changes)), self.command)
 
     @property
     def tdb_names(self) -> tuple[str, ...]:
@@ -81,23 +94,25 @@ class MachineCase:
         return tuple(t.name for t in self.machine.tdbs)
 
 
-def check_failure_within(run: MachineRun) -> None:
-    """Refuse a failure at or after the end of the run: it is no drop.
+def check_failure_within(run: MachineRun, t_end: float | None = None) -> None:
+    """Refuse a failure at or after the end of the run (``t_end``, the solver's by default):
+    it is no drop.
 
     The same rule as ``ambcontact drop --fail-at``; in a study, a case whose
     ``failure.time`` is past its ``t_end`` is then ``invalid``, not a
     ``success`` that never dropped.
     """
-    failure, t_end = run.failure, run.solver.t_end
+    failure = run.failure
+    t_end = run.solver.t_end if t_end is None else t_end
     if failure.active and failure.time >= t_end:
         raise ParameterError("failure.time", failure.time,
                              f"before the end of the run, t_end = {t_end:g} s (a failure at "
                              "or after it is no drop)")
 
 
-def case_from_dict(tables: Mapping[str, Any]) -> MachineCase:
+def case_from_dict(tables: Mapping[str, Any], command: str = "simulate") -> MachineCase:
     """The case the tables of a machine file describe (errors name the key's path)."""
-    return MachineCase(machine_from_dict(tables), run_from_dict(tables))
+    return MachineCase(machine_from_dict(tables), run_from_dict(tables), command)
 
 
 def _override(tables: dict[str, Any], overrides: Mapping[str, Any]) -> None:
@@ -113,7 +128,8 @@ def _override(tables: dict[str, Any], overrides: Mapping[str, Any]) -> None:
 
 
 def load_machine_case(path: str | os.PathLike,
-                      overrides: Mapping[str, Any] | None = None) -> MachineCase:
+                      overrides: Mapping[str, Any] | None = None,
+                      command: str = "simulate") -> MachineCase:
     """Read a machine file as a study's base, its tables updated by ``overrides``.
 
     Parameters
@@ -134,7 +150,7 @@ def load_machine_case(path: str | os.PathLike,
     p = Path(path)
     tables = parse_toml(read_text(p, MachineFileError, "machine"), str(p), MachineFileError)
     _override(tables, overrides or {})
-    return case_from_dict(tables)
+    return case_from_dict(tables, command)
 
 
 def run_machine_case(case: MachineCase, values: Mapping[str, Any]) -> dict[str, Any]:

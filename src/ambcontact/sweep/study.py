@@ -42,6 +42,7 @@ from ..engine.analysis import CONVENTIONS
 from ..engine.model import Scenario
 from ..errors import ParameterError
 from ..files.serialize import scenario_to_dict
+from .coastdowns import coastdown_outcome_table, run_coastdown_case
 from .executors import LocalProcesses, Lost
 from .limits import (
     ANNOUNCE_CASES,
@@ -136,7 +137,8 @@ class Study:
         if self.builder is with_parameters:
             object.__setattr__(self, "builder", with_machine_parameters)
         if self.runner is None:
-            object.__setattr__(self, "runner", run_machine_case)
+            object.__setattr__(self, "runner", run_coastdown_case
+                               if self.base.command == "coastdown" else run_machine_case)
         if self.builder is with_machine_parameters:
             check_machine_names(self.base, self.space.names)
 
@@ -148,7 +150,11 @@ class Study:
     @property
     def outcomes(self) -> dict[str, Outcome]:
         """The outcome variables of every case, in dataset order."""
-        return machine_outcome_table(self.base.machine) if self.is_machine else OUTCOMES
+        if not self.is_machine:
+            return OUTCOMES
+        if self.base.command == "coastdown":
+            return coastdown_outcome_table(self.base.machine)
+        return machine_outcome_table(self.base.machine)
 
     @property
     def n_cases(self) -> int:
@@ -157,7 +163,8 @@ class Study:
     @property
     def n_values(self) -> int:
         """Values kept per case: the outcomes, the parameters, and room for a runner's own."""
-        own = self.runner not in (None, run_machine_case) or self.extra_outcomes is not None
+        own = (self.runner not in (None, run_machine_case, run_coastdown_case)
+               or self.extra_outcomes is not None)
         return len(self.outcomes) + len(self.space.names) + (EXTRA_VALUES if own else 0)
 
     def scenario(self, index: int) -> Scenario | MachineCase:
