@@ -514,6 +514,16 @@ def _rows_coastdown(data: dict) -> list[Row]:
              f"full {_seconds(full['wall_s'])}, averaged {_seconds(avg['wall_s'])}")]
 
 
+def _rows_coastdown_study(data: dict) -> list[Row]:
+    """bench_coastdown_study: a coast-down study on two local workers."""
+    rise = data["peak_rise_K"]
+    return [(f"{data['cases']} coast-downs of rigid-body-ball ({_num(data['t_end_s'])} s each "
+             f"at most) on {data['workers']} local workers",
+             f"{_seconds(data['wall_time_s'])}, {data['succeeded']} succeeded",
+             f"peak rise {_num(rise['min'])} to {_num(rise['max'])} K (median "
+             f"{_num(rise['median'])})")]
+
+
 SUMMARIES: dict[str, Callable[[dict], list[Row]]] = {
     "bench_fig4": _rows_vs_solve_ivp,
     "bench_machine": _rows_vs_solve_ivp,
@@ -530,6 +540,7 @@ SUMMARIES: dict[str, Callable[[dict], list[Row]]] = {
     "bench_engine_ab": _rows_engine_ab,
     "bench_cli_startup": _rows_cli_startup,
     "bench_coastdown": _rows_coastdown,
+    "bench_coastdown_study": _rows_coastdown_study,
 }
 
 
