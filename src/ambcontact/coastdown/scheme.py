@@ -16,7 +16,8 @@ spin speed, the race speeds (and the key mark's and cages' angles) advance
 on the rates the last window's second half measured, the temperatures
 under its heat powers, the fatigue damage at its rate per second, the
 rotor's lateral state left as it lies. A step changes the speed by at
-most ``coastdown.speed_step`` of it, is at most
+most ``coastdown.speed_step`` of it, crosses no critical speed of the
+rotor on its TDBs (:mod:`.critical`), is at most
 ``coastdown.max_averaged_step`` long, stops short of the speed the
 coast-down ends at, and is shortened until no clearance is lost and no
 seizure is reached within it: those moments are crossed in full windows.
@@ -50,6 +51,7 @@ from ..machine.packing import PackedMachine, effective_mass, pack_machine
 from ..machine.run import MachineRun
 from ..machine.transient import advance, result_of
 from ..physics import machine_layout as ML
+from .critical import critical_speeds, step_crossing
 from .heat import TDBHeat, tdb_heats
 from .result import CoastDownResult, CoastDownStatus, CoastRecord, TDBRecord
 from .window import WindowMeasures, measure
@@ -266,8 +268,8 @@ def _too_far(heats: list[TDBHeat], m: WindowMeasures, length: float, most: float
 
 
 def _step_length(settings: CoastDown, m: WindowMeasures, heats: list[TDBHeat], speed: float,
-                 start_speed: float, stop_speed: float, time_left: float, window: float
-                 ) -> float:
+                 start_speed: float, stop_speed: float, time_left: float, window: float,
+                 criticals: list[float]) -> float:
     """The averaged step's length (s), 0 where none is taken.
 
     The speed changes by at most ``speed_step`` of the speed, or of a tenth of the start
@@ -279,6 +281,8 @@ def _step_length(settings: CoastDown, m: WindowMeasures, heats: list[TDBHeat], s
         scale = max(abs(speed), LOW_SPEED_FRACTION * abs(start_speed))
         length = min(length, settings.speed_step * scale / -rate,
                      (abs(speed) - stop_speed) / -rate - window)
+    # a critical speed on the TDBs is crossed in full windows, never averaged over
+    length = step_crossing(criticals, speed, rate, length, window)
     while length >= window and _too_far(heats, m, length, settings.temperature_step):
         length *= 0.5
     return length if length >= window else 0.0
@@ -379,6 +383,7 @@ def coast_down(machine: Machine, run: MachineRun, *, progress: Progress | None =
     stand = _Stand(state=state, heats=heats, damage=np.zeros(len(heats)), run_spin=run.spin)
     spin, races = _speeds(machine, packed)
     stop_speed = settings.stop_speed(machine.speed)
+    criticals = critical_speeds(machine)
     records: list[CoastRecord] = []
     status, detail, first_window, before = CoastDownStatus.END_TIME, "", None, None
 
@@ -414,7 +419,7 @@ def coast_down(machine: Machine, run: MachineRun, *, progress: Progress | None =
                 length = _step_length(settings, m, stand.heats, speed, machine.speed,
                                       stop_speed,
                                       settings.t_end - stand.state.t_final,
-                                      settings.window(speed))
+                                      settings.window(speed), criticals)
                 if length > 0.0:
                     speed, race_speeds, energy = _averaged_step(machine, stand, m, length,
                                                                 spin, races)
