@@ -1,0 +1,129 @@
+"""Averaged steps of a coast-down: when the motion is steady, and how far to step.
+
+Two windows in a row in one class of :data:`STEADY_WHIRL` at every plane,
+no impact in the later one's second half and their rates agreeing make the
+motion steady (:func:`steady`). A step (:func:`averaged_step`) advances the
+spin, the races, the key mark's and the cages' angles, the temperatures and
+the damage on the last window's second-half rates; :func:`step_length`
+bounds it (``docs/design.md#coast-downs``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from ..machine.coastdown import CoastDown
+from ..machine.machine import Machine
+from .critical import step_crossing
+from .full_window import Stand
+from .heat import TDBHeat
+from .window import WindowMeasures
+
+#: Whirl classes in which the motion is steady enough to average over.
+STEADY_WHIRL = ("resting", "contact-free")
+#: Below this radial clearance the journal grips its race (m): the machine's smallest.
+MIN_CLEARANCE = 1e-6
+#: Below this fraction of the start speed an averaged step's speed change is bounded by
+#: ``speed_step`` of it, not of the speed.
+LOW_SPEED_FRACTION = 0.1
+
+
+def _agree(a: float, b: float, within: float) -> bool:
+    return abs(a - b) <= within * max(abs(a), abs(b))
+
+
+def steady(before: WindowMeasures | None, now: WindowMeasures, within: float) -> bool:
+    """Two windows in one steady class at every plane, no impact in the later one's second
+    half, and the rates of the spin and of every race agreeing ``within`` a fraction."""
+    if before is None or not _agree(before.speed_rate, now.speed_rate, within):
+        return False
+    return all(b.whirl == a.whirl and b.whirl in STEADY_WHIRL and b.late_impacts == 0
+               and (b.whirl == "resting" or _agree(a.race_rate, b.race_rate, within))
+               for a, b in zip(before.planes, now.planes, strict=True))
+
+
+def _too_far(heats: list[TDBHeat], m: WindowMeasures, length: float, most: float) -> bool:
+    """Whether averaging ``length`` under ``m``'s heat would close a clearance, seize, or
+    change a temperature by more than ``most`` (K)."""
+    for heat, plane in zip(heats, m.planes, strict=True):
+        trial = heat.copy()
+        before = trial.internal_clearance()
+        trial.advance(length, plane.friction_power, plane.bearing_power)
+        after = trial.internal_clearance()
+        if (trial.clearance() < MIN_CLEARANCE or trial.seized()
+                or np.max(np.abs(trial.temperature - heat.temperature)) > most):
+            return True
+        if heat.ball and before >= 0.0 > after:
+            return True
+    return False
+
+
+def step_length(settings: CoastDown, m: WindowMeasures, heats: list[TDBHeat], speed: float,
+                 start_speed: float, stop_speed: float, time_left: float, window: float,
+                 criticals: list[float]) -> float:
+    """The averaged step's length (s), 0 where none is taken.
+
+    The speed changes by at most ``speed_step`` of the speed, or of a tenth of the start
+    speed where the speed is lower (a constant drag slows a slow rotor at the rate it
+    slowed a fast one: the rate, not the speed, must hold over the step)."""
+    length = min(settings.max_averaged_step, time_left - window)
+    rate = m.speed_rate
+    if rate < 0.0:
+        scale = max(abs(speed), LOW_SPEED_FRACTION * abs(start_speed))
+        length = min(length, settings.speed_step * scale / -rate,
+                     (abs(speed) - stop_speed) / -rate - window)
+    # a critical speed on the TDBs is crossed in full windows, never averaged over
+    length = step_crossing(criticals, speed, rate, length, window)
+    while length >= window and _too_far(heats, m, length, settings.temperature_step):
+        length *= 0.5
+    return length if length >= window else 0.0
+
+
+def averaged_step(machine: Machine, stand: Stand, m: WindowMeasures, length: float,
+                   spin: int, races: list[int]) -> tuple[float, list[float]]:
+    """Advance the slow states by ``length`` on ``m``'s rates; the speeds reached."""
+    y = stand.state.y_final.copy()
+    speed = y[spin + 1]
+    y[spin] += speed * length + 0.5 * m.speed_rate * length**2
+    y[spin + 1] = speed + m.speed_rate * length
+    race_speeds = []
+    for tdb, k, plane in zip(machine.tdbs, races, m.planes, strict=True):
+        if k < 0:
+            race_speeds.append(0.0)
+            continue
+        w = y[k]
+        # a race the journal rolls on turns with it; a free one on its own rate
+        after = (plane.race_ratio * y[spin + 1] if plane.whirl == "resting"
+                 else w + plane.race_rate * length)
+        y[k + 1] += tdb.ball_set().cage_ratio * 0.5 * (w + after) * length
+        y[k] = after
+        race_speeds.append(float(after))
+    heat_before = sum(h.heat_in for h in stand.heats)
+    for heat, plane in zip(stand.heats, m.planes, strict=True):
+        heat.advance(length, plane.friction_power, plane.bearing_power)
+    stand.damage = stand.damage + np.array([pl.damage for pl in m.planes]) * length / m.length
+    before = stand.state.y_final
+    stand.state = replace(stand.state, y_final=y, t_final=stand.state.t_final + length)
+    spun = _spin_energy(machine, before, y, spin, races)
+    drag = _drag_loss(stand.run_spin, float(before[spin + 1]), float(y[spin + 1]),
+                             length)
+    return float(y[spin + 1]), race_speeds, (spun, sum(h.heat_in for h in stand.heats)
+                                              - heat_before + drag, 0.0)
+
+
+def _spin_energy(machine: Machine, before: np.ndarray, after: np.ndarray, spin: int,
+                 races: list[int]) -> float:
+    """The change of the spin's and the races' kinetic energy between two states (J)."""
+    change = 0.5 * machine.rotor.polar_inertia * (after[spin + 1] ** 2 - before[spin + 1] ** 2)
+    for tdb, k in zip(machine.tdbs, races, strict=True):
+        if k >= 0:
+            change += 0.5 * tdb.race_inertia * (after[k] ** 2 - before[k] ** 2)
+    return float(change)
+
+
+def _drag_loss(spin_settings, speed_0: float, speed_1: float, length: float) -> float:
+    """The spin's drag loss over an averaged step, the drag law at the mean speed (J)."""
+    return spin_settings.drag_torque(0.5 * (speed_0 + speed_1)) * 0.5 * (speed_0 + speed_1) \
+        * length

@@ -1,0 +1,152 @@
+"""One full transient window of a coast-down, integrated from where the coast-down stands.
+
+The window's machine is the coast-down's with the clearances its TDBs'
+temperatures give (:mod:`.heat`): the radial clearance, and a ball set's
+internal clearance, whose closed part (a thermal preload, ``P_d < 0``) is
+written into the packed inputs as the ball set's gap. The window is packed
+at the start speed (its absolute tolerances those of the drop), starts
+from the contacts its inputs find, continues the integrator's state, keeps
+its start as its first sample, and is measured (:mod:`.window`); the
+networks then advance over it under the heat it made
+(``docs/design.md#coast-downs``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ..engine import integration
+from ..engine.runs import RunState, in_segments
+from ..machine.impact import ball_damping
+from ..machine.machine import Machine
+from ..machine.packing import PackedMachine, effective_mass, pack_machine
+from ..machine.run import MachineRun
+from ..machine.transient import MachineResult, advance, result_of
+from ..physics import machine_layout as ML
+from .heat import TDBHeat
+from .window import WindowMeasures, measure
+
+
+def explicit_damping(machine: Machine) -> Machine:
+    """``machine`` with each ball TDB's restitution turned into its ``ball_damping``, so that
+    the clearances may change from window to window and the damping stays as it was."""
+    tdbs = []
+    for tdb in machine.tdbs:
+        if tdb.kind == "ball" and tdb.restitution != 0.0:
+            alpha = ball_damping(tdb, effective_mass(machine.rotor, tdb.position))
+            tdb = tdb.replace(restitution=0.0, ball_damping=alpha, impact_speed=0.0)
+        tdbs.append(tdb)
+    return machine.replace(tdbs=tuple(tdbs))
+
+
+def _window_machine(machine: Machine, heats: list[TDBHeat], speed: float) -> Machine:
+    """The machine as the window starts: its speed, the clearances grown (an internal
+    clearance closed is written into the packed inputs by :func:`_write_preloads`)."""
+    tdbs = []
+    for tdb, heat in zip(machine.tdbs, heats, strict=True):
+        changed = {"clearance": heat.clearance()}
+        if heat.ball:
+            changed["bearing_clearance"] = max(heat.internal_clearance(), 0.0)
+        tdbs.append(tdb.replace(**changed))
+    top = max(machine.max_speed, abs(speed))
+    return machine.replace(tdbs=tuple(tdbs), speed=max(abs(speed), 1e-3), max_speed=top)
+
+
+def _ball_gaps(heats: list[TDBHeat]) -> dict[str, float]:
+    """Each ball set's gap ``P_d / 2`` (m) as the window runs it."""
+    return {h.name: 0.5 * h.internal_clearance() for h in heats if h.ball}
+
+
+def _write_preloads(packed: PackedMachine, p: np.ndarray, heats: list[TDBHeat]) -> None:
+    """A closed internal clearance into the ball set's gap: ``P_d / 2 < 0`` preloads every
+    ball (the compiled ball set's ``K_n (d - P_d / 2)^1.5``)."""
+    start = int(packed.ip[ML.IP_TDB_START])
+    for k, heat in enumerate(heats):
+        internal = heat.internal_clearance()
+        if heat.ball and internal < 0.0:
+            po = int(packed.ip[start + k * ML.IT_SIZE + ML.IT_P])
+            p[po + ML.T_BALL_GAP] = 0.5 * internal
+
+
+@dataclass
+class Stand:
+    """Where the coast-down stands: the integrator's state, the temperatures, the damage."""
+
+    state: RunState
+    heats: list[TDBHeat]
+    damage: np.ndarray
+    run_spin: object = None
+    steps: int = 0
+    rhs: int = 0
+
+
+def speed_offsets(machine: Machine, packed: PackedMachine) -> tuple[int, list[int]]:
+    """Where the spin's and every race's state sit (a race's -1 for a bushing)."""
+    layout = packed.layout
+    return layout.offset("spin"), [layout.offset(f"{t.name}:race") for t in machine.tdbs]
+
+
+def run_full_window(machine: Machine, run: MachineRun, stand: Stand, length: float,
+                    first: bool) -> tuple[WindowMeasures | None, MachineResult]:
+    """Integrate one window of ``length`` from where ``stand`` is; advance the temperatures."""
+    y = stand.state.y_final
+    window_machine = _window_machine(machine, stand.heats, speed=_spin_speed(machine, run, y))
+    window_run = run.replace(solver=run.solver.replace(t_end=max(length, 1e-6)))
+    # packed at the start speed: the absolute tolerances of the speeds and energies scale
+    # with it, and would tighten, and the steps shorten, as the rotor slows
+    packed = pack_machine(window_machine.replace(speed=machine.speed,
+                                                 max_speed=machine.max_speed),
+                          window_run, check_cost=first)
+    p = packed.p.copy()
+    _write_preloads(packed, p, stand.heats)
+    t0 = stand.state.t_final
+    # the samples evenly over the window, at least samples_per_revolution a revolution
+    dt = 2.0 * math.pi / window_machine.speed / run.solver.samples_per_revolution
+    n = max(math.ceil(length / dt), 2)
+    t_out = t0 + (length / n) * np.arange(1, n + 1)
+    heat_start = {t.name: float(y[packed.layout.offset(f"{t.name}:heat")])
+                  for t in machine.tdbs}
+    # the contacts as the window's inputs find them: a window may end between a contact's
+    # loss and its location, and its clearances differ from the last window's
+    gap = integration.evaluate_fixed(t0, y, packed.model(p), packed.frame[0],
+                                     packed.n_contacts)[1][:packed.n_contacts]
+    touching = gap > 0.0
+    start = replace(stand.state, y_out=np.empty((0, y.size)), ev_time=np.empty(0),
+                    ev_kind=np.empty(0, np.int64), ev_peak=np.empty(0),
+                    ev_plane=np.empty(0, np.int64), totals=np.zeros(3, dtype=np.int64),
+                    in_contact=touching, started_in_contact=touching.copy(),
+                    peak=np.where(touching, stand.state.peak, 0.0))
+
+    def step(now, t_stop, out, tick):
+        return advance(packed, p, now, t_stop, window_run, out, tick)
+
+    state = in_segments(start, t_out, float(t_out[-1]), None, step)
+    # the window's start as its first sample: its energy and heat are counted from there
+    state = replace(state, y_out=np.vstack([y[None, :], state.y_out]))
+    t_out = np.concatenate(([t0], t_out))
+    d0 = int(packed.ip[ML.IP_DIAG])
+    diag = integration.scratch_samples(t_out, np.nan_to_num(state.y_out),
+                                      packed.model(p.copy()), window_machine.speed,
+                                      packed.n_contacts, d0, packed.scratch.size - d0)
+    result = result_of(window_machine, window_run, packed, state, diag, 0.0, t=t_out)
+    stand.state = state
+    stand.steps += int(state.totals[0] + state.totals[1])
+    stand.rhs += int(state.totals[2])
+    if not result.status.ok:
+        return None, result
+    m = measure(result, t0, heat_start, _ball_gaps(stand.heats))
+    span = m.length
+    for heat, plane in zip(stand.heats, m.planes, strict=True):
+        heat.advance(span, (plane.heat - plane.bearing_heat) / span, plane.bearing_heat / span)
+    stand.damage = stand.damage + np.array([pl.damage for pl in m.planes])
+    return m, result
+
+
+def _spin_speed(machine: Machine, run: MachineRun, y: np.ndarray) -> float:
+    from ..machine.layout import state_layout
+
+    k = state_layout(machine, free_spin=True).offset("spin")
+    return float(y[k + 1])
