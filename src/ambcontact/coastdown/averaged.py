@@ -44,6 +44,24 @@ def steady(before: WindowMeasures | None, now: WindowMeasures, within: float) ->
                for a, b in zip(before.planes, now.planes, strict=True))
 
 
+def recent_rates(before: WindowMeasures, now: WindowMeasures) -> WindowMeasures:
+    """``now`` with the rates an averaged step advances on averaged over the two last
+    windows (each over its second half): the spin's and races' rates and ratios, the heat
+    powers and the damage per second. One window's second half is a few tens of
+    milliseconds, its slope of the spin speed noisy by about 1 %; two halve that."""
+    def mean(a: float, b: float) -> float:
+        return 0.5 * (a + b)
+
+    planes = tuple(replace(b, heat_power=mean(a.heat_power, b.heat_power),
+                           bearing_power=mean(a.bearing_power, b.bearing_power),
+                           race_rate=mean(a.race_rate, b.race_rate),
+                           race_ratio=mean(a.race_ratio, b.race_ratio),
+                           damage=mean(a.damage / before.length, b.damage / now.length)
+                           * now.length)
+                   for a, b in zip(before.planes, now.planes, strict=True))
+    return replace(now, speed_rate=mean(before.speed_rate, now.speed_rate), planes=planes)
+
+
 def _too_far(heats: list[TDBHeat], m: WindowMeasures, length: float, most: float) -> bool:
     """Whether averaging ``length`` under ``m``'s heat would close a clearance, seize, or
     change a temperature by more than ``most`` (K)."""

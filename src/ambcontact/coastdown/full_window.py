@@ -140,6 +140,7 @@ def run_full_window(machine: Machine, run: MachineRun, stand: Stand, length: flo
     m = measure(result, t0, heat_start, _ball_gaps(stand.heats))
     span = m.length
     for heat, plane in zip(stand.heats, m.planes, strict=True):
+        heat.load_balls(np.array(plane.ball_loads))  # the contacts the window loaded
         heat.advance(span, (plane.heat - plane.bearing_heat) / span, plane.bearing_heat / span)
     stand.damage = stand.damage + np.array([pl.damage for pl in m.planes])
     return m, result

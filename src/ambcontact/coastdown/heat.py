@@ -73,6 +73,17 @@ def _material(thermal: Thermal) -> Material:
     return Material(emissivity=thermal.emissivity)
 
 
+def contacts_of(tdb: TDBStation, loads: np.ndarray) -> BallContacts | None:
+    """The Hertz ellipses of the balls loaded by ``loads`` (N, one a ball; None if none is)."""
+    balls = tdb.ball_set()
+    loaded = np.asarray(loads, dtype=float)
+    loaded = loaded[loaded > 0.0]
+    if loaded.size == 0:
+        return None
+    return BallContacts.of([balls.contact(f, True) for f in loaded],
+                           [balls.contact(f, False) for f in loaded])
+
+
 def reference_contacts(machine: Machine, tdb: TDBStation) -> BallContacts:
     """The loaded balls' Hertz ellipses under the rotor's effective mass at the plane."""
     from ..machine.ball_bearing import ball_loads, equilibrium_displacement
@@ -81,14 +92,14 @@ def reference_contacts(machine: Machine, tdb: TDBStation) -> BallContacts:
     load = effective_mass(machine.rotor, tdb.position) * REFERENCE_GRAVITY
     d = equilibrium_displacement(load, balls.stiffness_constant, tdb.balls,
                                  tdb.bearing_clearance)
-    q = ball_loads(d, 0.0, balls.stiffness_constant, tdb.balls, tdb.bearing_clearance)
-    loaded = q[q > 0.0]
-    return BallContacts.of([balls.contact(f, True) for f in loaded],
-                           [balls.contact(f, False) for f in loaded])
+    return contacts_of(tdb, ball_loads(d, 0.0, balls.stiffness_constant, tdb.balls,
+                                       tdb.bearing_clearance))
 
 
-def tdb_network(machine: Machine, tdb: TDBStation, thermal: Thermal) -> ThermalNetwork:
-    """The thermal network of ``tdb`` (:mod:`ambcontact.thermal.tdb_network`)."""
+def tdb_network(machine: Machine, tdb: TDBStation, thermal: Thermal,
+                contacts: BallContacts | None = None) -> ThermalNetwork:
+    """The thermal network of ``tdb`` (:mod:`ambcontact.thermal.tdb_network`); a ball TDB's
+    ball contacts ``contacts``, the reference load's if None."""
     steel = _material(thermal)
     common = {"surroundings": surroundings(thermal), "journal": steel, "housing": steel,
               "seat_conductance": tdb.seat_conductance,
@@ -102,8 +113,8 @@ def tdb_network(machine: Machine, tdb: TDBStation, thermal: Thermal) -> ThermalN
             balls=tdb.balls, ball_diameter=tdb.ball_diameter,
             pitch_diameter=tdb.pitch_diameter, outer_race_outer_radius=tdb.outer_radius or None,
             housing_outer_radius=housing)
-        return ball_tdb_network(geometry, reference_contacts(machine, tdb), race=steel,
-                                ball=steel, **common)
+        return ball_tdb_network(geometry, contacts or reference_contacts(machine, tdb),
+                                race=steel, ball=steel, **common)
     outer = tdb.outer_radius or BUSHING_RADIUS_FACTOR * tdb.race_radius
     geometry = BushingTDBGeometry(journal_radius=tdb.journal_radius, clearance=tdb.clearance,
                                   width=tdb.width, bushing_outer_radius=outer,
@@ -149,6 +160,8 @@ class TDBHeat:
     temperature: np.ndarray = field(init=False)
     heat_in: float = 0.0
     heat_lost: float = 0.0
+    machine: Machine | None = field(default=None, repr=False)
+    thermal: Thermal | None = field(default=None, repr=False)
 
     def __post_init__(self) -> None:
         self.temperature = np.full(self.network.size, self.network.ambient_temperature)
@@ -197,6 +210,16 @@ class TDBHeat:
         self.heat_in += float(np.sum(q)) * dt
         self.temperature = steady + step @ offset
 
+    def load_balls(self, loads: np.ndarray) -> None:
+        """The ball contacts' conductances from now on those of ``loads`` (N, one a ball),
+        the temperatures as they are (the capacities do not change); kept if none is
+        loaded."""
+        contacts = contacts_of(self.tdb, loads) if self.ball else None
+        if contacts is None or self.machine is None or self.thermal is None:
+            return
+        self.network = tdb_network(self.machine, self.tdb, self.thermal, contacts)
+        self._cache = {}
+
     def clearance(self) -> float:
         """The radial clearance between the journal and its race or bushing now (m)."""
         t0 = self.network.ambient_temperature
@@ -219,7 +242,8 @@ class TDBHeat:
 
     def copy(self) -> TDBHeat:
         other = TDBHeat(self.name, self.tdb, self.network, self.split, self.growth,
-                        heat_in=self.heat_in, heat_lost=self.heat_lost)
+                        heat_in=self.heat_in, heat_lost=self.heat_lost, machine=self.machine,
+                        thermal=self.thermal)
         other.temperature = self.temperature.copy()
         other._start = self._start
         other._cache = self._cache
@@ -242,4 +266,5 @@ def _growth(tdb: TDBStation, thermal: Thermal) -> BallTDBGrowth | None:
 def tdb_heats(machine: Machine, thermal: Thermal) -> list[TDBHeat]:
     """A :class:`TDBHeat` for every TDB of ``machine``, at the ambient temperature."""
     return [TDBHeat(t.name, t, tdb_network(machine, t, thermal), thermal.split(),
-                    _growth(t, thermal)) for t in machine.tdbs]
+                    _growth(t, thermal), machine=machine, thermal=thermal)
+            for t in machine.tdbs]

@@ -47,7 +47,14 @@ from ..machine.machine import Machine
 from ..machine.modes import check_levitation
 from ..machine.packing import pack_machine
 from ..machine.run import MachineRun
-from .averaged import MIN_CLEARANCE, STEADY_WHIRL, averaged_step, steady, step_length
+from .averaged import (
+    MIN_CLEARANCE,
+    STEADY_WHIRL,
+    averaged_step,
+    recent_rates,
+    steady,
+    step_length,
+)
 from .critical import critical_speeds
 from .full_window import Stand, explicit_damping, run_full_window, speed_offsets
 from .heat import TDBHeat, tdb_heats
@@ -189,23 +196,31 @@ def coast_down(machine: Machine, run: MachineRun, *, progress: Progress | None =
             if progress is not None:
                 progress(stand.state.t_final, speed, "full")
             if settings.averaging and steady(before, m, settings.rate_agreement):
-                length = step_length(settings, m, stand.heats, speed, machine.speed,
-                                      stop_speed,
-                                      settings.t_end - stand.state.t_final,
-                                      settings.window(speed), criticals)
-                if length > 0.0:
-                    speed, race_speeds, energy = averaged_step(machine, stand, m, length,
-                                                                spin, races)
-                    records.append(_record(stand, m, "averaged", stand.state.t_final, length,
-                                           speed, race_speeds, energy))
-                    if progress is not None:
-                        progress(stand.state.t_final, speed, "averaged")
+                _average(machine, stand, recent_rates(before, m), settings, records,
+                         (spin, races, stop_speed, criticals), progress)
             before = m
     except Interrupted as stop:
         raise stop.carrying(finish(CoastDownStatus.INTERRUPTED, "")) from None
     except KeyboardInterrupt as stop:       # between windows, in Python: keep the records too
         raise Interrupted(finish(CoastDownStatus.INTERRUPTED, ""), stop) from None
     return finish(status, detail)
+
+
+def _average(machine: Machine, stand: Stand, rates: WindowMeasures, settings: CoastDown,
+             records: list[CoastRecord], where: tuple, progress: Progress | None) -> None:
+    """One averaged step on ``rates``, if one is to be taken here, and its record."""
+    spin, races, stop_speed, criticals = where
+    speed = float(stand.state.y_final[spin + 1])
+    length = step_length(settings, rates, stand.heats, speed, machine.speed, stop_speed,
+                         settings.t_end - stand.state.t_final, settings.window(speed),
+                         criticals)
+    if length <= 0.0:
+        return
+    speed, race_speeds, energy = averaged_step(machine, stand, rates, length, spin, races)
+    records.append(_record(stand, rates, "averaged", stand.state.t_final, length, speed,
+                           race_speeds, energy))
+    if progress is not None:
+        progress(stand.state.t_final, speed, "averaged")
 
 
 def _verdict(stand: Stand, speed: float, stop_speed: float, settings: CoastDown,

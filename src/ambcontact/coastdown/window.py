@@ -88,6 +88,7 @@ class PlaneMeasures:
     peak_inner_pressure: float   # Pa (NaN for a bushing)
     peak_outer_pressure: float   # Pa
     damage: float                # Miner's sum over the window (0 for a bushing)
+    ball_loads: tuple[float, ...] = ()   # N, the balls' loads by rank, mean of the 2nd half
 
     @property
     def friction_power(self) -> float:
@@ -119,25 +120,30 @@ def _whirl(result: MachineResult, name: str) -> str:
     return found[-1].whirl if found else "non-periodic"
 
 
-def _plane(result: MachineResult, k: int, late: np.ndarray, heat_start: float
-           ) -> PlaneMeasures:
+def _ranked_loads(q: np.ndarray) -> tuple[float, ...]:
+    """The balls' loads sorted by size at each sample, then averaged over the samples."""
+    return tuple(float(v) for v in np.mean(-np.sort(-q, axis=1), axis=0))
+
+
+def _plane(result: MachineResult, k: int, late: np.ndarray, heat_start: float,
+           internal_clearance: float | None) -> PlaneMeasures:
     tdb, trace = result.machine.tdbs[k], result.tdbs[k]
     t = result.t
     heat_end = float(result.final_state[result.layout.offset(f"{tdb.name}:heat")])
     begun = [e.start for e in trace.episodes if e.start > t[0] - 1e-15]
     inner = outer = math.nan
     damage = bearing_heat = bearing_power = race_rate = race_speed = race_ratio = 0.0
+    ranked: tuple[float, ...] = ()
     if tdb.kind == "ball":
-        # only Palmgren's moment reads the ball set's load
-        load = (race_loads(result, k).equivalent_load if tdb.race_drag_model == "palmgren"
-                else np.zeros(t.size))
-        power = race_drag_power(tdb, trace.race_speed, load)
+        loads = race_loads(result, k, internal_clearance)
+        ranked = _ranked_loads(loads.ball_loads[late])
+        power = race_drag_power(tdb, trace.race_speed, loads.equivalent_load)
         bearing_heat = _trapezoid(t, power)
         bearing_power = float(np.mean(power[late]))
         race_speed = float(trace.race_speed[-1])
         race_rate = _slope(t[late], trace.race_speed[late])
         race_ratio = float(np.mean(trace.race_speed[late]) / np.mean(result.speed[late]))
-        life = drop_life(result, k)
+        life = drop_life(result, k, internal_clearance=internal_clearance)
         inner, outer, damage = (life.peak_inner_pressure_Pa, life.peak_outer_pressure_Pa,
                                 life.damage_per_drop)
     heat = heat_end - heat_start
@@ -150,7 +156,8 @@ def _plane(result: MachineResult, k: int, late: np.ndarray, heat_start: float
         impacts=len(begun),
         late_impacts=sum(1 for s in begun if s >= t[late][0]),
         peak_normal_force=float(np.max(trace.normal_force, initial=0.0)),
-        peak_inner_pressure=inner, peak_outer_pressure=outer, damage=damage)
+        peak_inner_pressure=inner, peak_outer_pressure=outer, damage=damage,
+        ball_loads=ranked)
 
 
 def measure(result: MachineResult, t0: float, heat_start: dict[str, float],
@@ -161,7 +168,9 @@ def measure(result: MachineResult, t0: float, heat_start: dict[str, float],
     t = result.t
     late = t >= t[0] + 0.5 * (t[-1] - t[0])
     speed = result.speed
-    planes = tuple(_plane(result, k, late, heat_start[tdb.name])
+    gaps = ball_gaps or {}
+    planes = tuple(_plane(result, k, late, heat_start[tdb.name],
+                          2.0 * gaps[tdb.name] if tdb.name in gaps else None)
                    for k, tdb in enumerate(result.machine.tdbs))
     audit = energy_audit(result, ball_gaps)
     stored = audit.kinetic + audit.potential + audit.strain

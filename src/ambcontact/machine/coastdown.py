@@ -94,7 +94,7 @@ class CoastDown(Validated):
     speed_step: float = param(0.05, between(1e-4, 0.5),
                               "an averaged step changes the spin speed by at most this "
                               "fraction")
-    temperature_step: float = param(2.0, between(1e-3, 100.0, "K"),
+    temperature_step: float = param(0.5, between(1e-3, 100.0, "K"),
                                     "an averaged step changes no temperature by more than "
                                     "this", "K")
     rate_agreement: float = param(0.2, between(1e-3, 1.0),

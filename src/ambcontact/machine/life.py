@@ -389,7 +389,8 @@ def _loads_over_samples(d: np.ndarray, cage: np.ndarray, k_n: float, balls: int,
     return k_n * np.maximum(delta, 0.0) ** 1.5
 
 
-def race_loads(result: MachineResult, tdb: str | int) -> RaceLoads:
+def race_loads(result: MachineResult, tdb: str | int,
+               internal_clearance: float | None = None) -> RaceLoads:
     """Ball loads, equivalent load and raceway pressures of a ball TDB over a run.
 
     Parameters
@@ -398,6 +399,9 @@ def race_loads(result: MachineResult, tdb: str | int) -> RaceLoads:
         A machine's run (a drop, or any run with a ball TDB).
     tdb : str or int
         The ball TDB's name or index among the machine's TDBs.
+    internal_clearance : float, optional
+        The ball set's diametral internal clearance as the run ran it (m), where it
+        differs from the machine's: a coast-down's thermal preload, negative.
 
     Returns
     -------
@@ -417,7 +421,8 @@ def race_loads(result: MachineResult, tdb: str | int) -> RaceLoads:
     d = trace.ring_position - trace.base_position
     _checked_samples(result, station.name, d, cage, trace.race_speed)
     k_n, z = balls.stiffness_constant, balls.balls
-    q = _loads_over_samples(d, cage, k_n, z, balls.clearance)
+    clearance = balls.clearance if internal_clearance is None else internal_clearance
+    q = _loads_over_samples(d, cage, k_n, z, clearance)
     psi = cage[:, None] + 2.0 * np.pi * np.arange(z)[None, :] / z
     load = np.abs(np.sum(q * np.exp(1j * psi), axis=1))
     inner_pressure, outer_pressure = raceway_pressures(balls, q.max(axis=1))
@@ -430,7 +435,8 @@ def race_loads(result: MachineResult, tdb: str | int) -> RaceLoads:
 
 
 def point_load_histories(loads: RaceLoads, balls: BallSet, rotating: bool,
-                         points: int = RACE_POINTS) -> np.ndarray:
+                         points: int = RACE_POINTS,
+                         internal_clearance: float | None = None) -> np.ndarray:
     """The equivalent load ``y = P q(theta) / q_max`` felt by points of a race (N).
 
     Parameters
@@ -443,6 +449,8 @@ def point_load_histories(loads: RaceLoads, balls: BallSet, rotating: bool,
         False: points of the outer race, fixed in the housing.
     points : int
         Points equally spaced round the race, ``>= 4``.
+    internal_clearance : float, optional
+        As :func:`race_loads`' (the ball set's own if None).
 
     Returns
     -------
@@ -451,7 +459,8 @@ def point_load_histories(loads: RaceLoads, balls: BallSet, rotating: bool,
     if not (isinstance(points, int) and not isinstance(points, bool) and points >= 4):
         raise ParameterError("race_points", points, "an integer >= 4")
     start = loads.race_angle if rotating else np.zeros(loads.time.size)
-    k_n, clearance = balls.stiffness_constant, balls.clearance
+    k_n = balls.stiffness_constant
+    clearance = balls.clearance if internal_clearance is None else internal_clearance
     # q(theta) at the points: the ball set's own load law, with the points as its "balls"
     q = _loads_over_samples(loads.displacement, start, k_n, points, clearance)
     q_max = k_n * np.maximum(np.abs(loads.displacement) - 0.5 * clearance, 0.0) ** 1.5
@@ -541,7 +550,8 @@ def _check_sampling(loads: RaceLoads, name: str) -> None:
 
 
 def drop_life(result: MachineResult, tdb: str | int, *, bearing_type: str = "radial ball",
-              life_factor: float = 1.0, race_points: int = RACE_POINTS) -> DropLife:
+              life_factor: float = 1.0, race_points: int = RACE_POINTS,
+              internal_clearance: float | None = None) -> DropLife:
     """Static overload (ISO 76) and fatigue damage (rainflow, Miner, ISO 281) of a ball TDB.
 
     The model is the module's (:mod:`ambcontact.machine.life`).
@@ -558,6 +568,8 @@ def drop_life(result: MachineResult, tdb: str | int, *, bearing_type: str = "rad
         ``a_1 a_ISO`` (ISO 281's life modification factors), 1 by default.
     race_points : int
         Points round each race whose histories are counted.
+    internal_clearance : float, optional
+        As :func:`race_loads`' (the ball set's own if None).
 
     Returns
     -------
@@ -590,13 +602,15 @@ def drop_life(result: MachineResult, tdb: str | int, *, bearing_type: str = "rad
     bound = permissible_pressure(bearing_type)
     _positive("life_factor", life_factor, "the product a_1 a_ISO")
     station, _ = _ball_tdb(result, tdb)
-    loads = race_loads(result, tdb)
+    loads = race_loads(result, tdb, internal_clearance)
     _check_sampling(loads, station.name)
     balls = station.ball_set()
     rating = balls.dynamic_load_rating
-    inner_d, inner_n = _worst_point(point_load_histories(loads, balls, True, race_points),
+    inner_d, inner_n = _worst_point(point_load_histories(loads, balls, True, race_points,
+                                                         internal_clearance),
                                     rating, life_factor)
-    outer_d, outer_n = _worst_point(point_load_histories(loads, balls, False, race_points),
+    outer_d, outer_n = _worst_point(point_load_histories(loads, balls, False, race_points,
+                                                         internal_clearance),
                                     rating, life_factor)
     damage = max(inner_d, outer_d)
     p_in, p_out = float(loads.inner_pressure.max()), float(loads.outer_pressure.max())
