@@ -31,7 +31,7 @@ ALLOWED = {
     "theory": {"engine", "machine", "errors", "_lazy"},
     "crosscheck": {"engine", "physics", "machine", "errors"},
     "files": {"engine", "machine", "coastdown", "errors", "_version"},
-    "sweep": {"engine", "physics", "machine", "theory", "files", "presets", "errors",
+    "sweep": {"engine", "physics", "machine", "theory", "files", "presets", "coastdown", "errors",
               "_version"},
     "control": {"engine", "physics", "machine", "theory", "presets", "sweep", "errors",
                 "_version", "_lazy"},

@@ -77,12 +77,14 @@ def layout_problems(text: str) -> list[str]:
 def test_every_machine_preset_reads_back_to_the_bit(name, capsys):
     machine = presets.machine(name)
     text = _written(capsys, name)
-    assert text == machine_to_toml(machine)
+    # the run a preset comes with (flywheel-ball's is in vacuum) over the file's defaults
+    run = default_run(machine).replace(thermal=presets.machine_run(name).thermal)
+    assert text == machine_to_toml(machine, run)
     back = machine_from_toml(text)
     assert back == machine
     assert repr(machine_to_dict(back)) == repr(machine_to_dict(machine))
-    assert run_from_toml(text) == default_run(machine)
-    assert repr(run_from_toml(text)) == repr(default_run(machine))
+    assert run_from_toml(text) == run
+    assert repr(run_from_toml(text)) == repr(run)
 
 
 @pytest.mark.parametrize("case", sorted(presets.PAPER_CASES))
