@@ -50,3 +50,19 @@ def test_a_ball_tdbs_clearances_follow_its_temperatures():
     assert heat.clearance() > c0      # the inner race grows away from the cooler journal
     assert heat.internal_clearance() < 0.0       # no clearance to start with: a preload
     assert not heat.seized()
+
+
+@pytest.mark.parametrize(("limit", "passed"), [(294.0, True), (1000.0, False)])
+def test_a_tdb_over_its_temperature_limit_is_reported_with_its_time(limit, passed):
+    from ambcontact.coastdown.scheme import coast_down
+    from ambcontact.machine import AMBFailure, CoastDown, Gravity, MachineRun, Spin
+
+    run = MachineRun(failure=AMBFailure(stations="all", time=0.02),
+                     gravity=Gravity(acceleration=(0.0, -9.81)), spin=Spin(free=True),
+                     coastdown=CoastDown(t_end=1.0, temperature_limit=limit))
+    cd = coast_down(machine("rigid-body-ball"), run)
+    when = cd.events["nde-tdb"]["over_temperature"]
+    assert (when is not None) is passed
+    if passed:       # the first record whose hottest node is over 294 K
+        first = next(r for r in cd.records if r.tdbs[0].temperature.max() > limit)
+        assert when == first.t and cd.status.value == "reached the end time"

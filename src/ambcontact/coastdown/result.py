@@ -94,8 +94,9 @@ class CoastDownResult:
     start_speed : float
         The spin speed at the start (rad/s).
     events : dict
-        First times (s) of each TDB's ``internal_clearance_lost``, ``clearance_lost`` and
-        ``seizure`` (None if never).
+        First times (s) of each TDB's ``internal_clearance_lost``, ``clearance_lost``,
+        ``seizure`` and ``over_temperature`` (a node above ``coastdown.temperature_limit``)
+        (None if never).
     first_window : MachineResult
         The first full window (the drop's impacts), whole.
     steps, rhs_evaluations : int

@@ -61,7 +61,7 @@ from .heat import TDBHeat, tdb_heats
 from .result import CoastDownResult, CoastDownStatus, CoastRecord, TDBRecord
 from .window import WindowMeasures
 
-__all__ = ["MIN_CLEARANCE", "STEADY_WHIRL", "check_coast_down", "coast_down"]
+__all__ = ["EVENTS", "MIN_CLEARANCE", "STEADY_WHIRL", "check_coast_down", "coast_down"]
 
 #: ``progress(t, speed, mode)`` after every window and step.
 Progress = Callable[[float, float, str], None]
@@ -116,18 +116,24 @@ def _record(stand: Stand, m: WindowMeasures, mode: str, t: float, duration: floa
                        energy_residual=change + dissipated - work)
 
 
-def _events(records: list[CoastRecord], heats: list[TDBHeat]
+#: The events a coast-down reports per TDB, by the first time (s) each happened.
+EVENTS = ("internal_clearance_lost", "clearance_lost", "seizure", "over_temperature")
+
+
+def _events(records: list[CoastRecord], heats: list[TDBHeat], hottest: float
             ) -> dict[str, dict[str, float | None]]:
-    """First times of each TDB's clearance events over the records (at a record's end)."""
+    """First times of each TDB's :data:`EVENTS` over the records (at a record's end);
+    ``hottest`` is the temperature limit (K)."""
     out = {}
     for k, heat in enumerate(heats):
-        first = dict.fromkeys(("internal_clearance_lost", "clearance_lost", "seizure"))
+        first = dict.fromkeys(EVENTS)
         limit = -heat.growth.seizure_interference if heat.ball else -math.inf
         for r in records:
             rec = r.tdbs[k]
             for event, happened in (("internal_clearance_lost", rec.internal_clearance < 0.0),
                                     ("clearance_lost", rec.clearance < MIN_CLEARANCE),
-                                    ("seizure", rec.internal_clearance <= limit)):
+                                    ("seizure", rec.internal_clearance <= limit),
+                                    ("over_temperature", rec.temperature.max() > hottest)):
                 if first[event] is None and happened:
                     first[event] = r.t
         out[heat.name] = first
@@ -171,7 +177,7 @@ def coast_down(machine: Machine, run: MachineRun, *, progress: Progress | None =
         return CoastDownResult(
             machine=machine, run=run, status=status, detail=detail, records=tuple(records),
             nodes={h.name: h.nodes for h in heats}, start_speed=machine.speed,
-            events=_events(records, heats),
+            events=_events(records, heats, settings.temperature_limit),
             first_window=first_window, steps=stand.steps, rhs_evaluations=stand.rhs,
             wall_time_s=time.perf_counter() - wall)
 

@@ -22,7 +22,8 @@ from ..coastdown.result import CoastDownResult
 
 #: The top-level keys of :func:`coastdown_summary`.
 SUMMARY_KEYS = ("machine", "status", "status_message", "detail", "t_final_s",
-                "start_speed_rad_s", "final_speed_rad_s", "stop_speed_rad_s", "full_time_s",
+                "start_speed_rad_s", "final_speed_rad_s", "stop_speed_rad_s", "temperature_limit_K",
+                "full_time_s",
                 "averaged_time_s", "records", "steps", "rhs_evaluations", "wall_time_s",
                 "events", "tdbs", "energy", "conventions")
 
@@ -161,6 +162,7 @@ def coastdown_summary(result: CoastDownResult) -> dict[str, Any]:
         "start_speed_rad_s": result.start_speed,
         "final_speed_rad_s": float(result.speed[-1]) if result.records else result.start_speed,
         "stop_speed_rad_s": result.run.coastdown.stop_speed(result.start_speed),
+        "temperature_limit_K": result.run.coastdown.temperature_limit,
         "full_time_s": result.time_in("full"),
         "averaged_time_s": result.time_in("averaged"),
         "records": len(result.records),

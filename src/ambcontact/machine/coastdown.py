@@ -100,6 +100,11 @@ class CoastDown(Validated):
     rate_agreement: float = param(0.2, between(1e-3, 1.0),
                                   "steady: two windows' rates of the spin and the races agree "
                                   "within this fraction")
+    temperature_limit: float = param(423.15, between(250.0, 2000.0, "K"),
+                                     "a TDB node above this is reported as over its limit "
+                                     "(423.15 K, 150 C: the S0 class of dimensional "
+                                     "stabilisation of rolling bearing steel; set it per "
+                                     "bearing)", "K")
     max_averaged_step: float = param(60.0, between(1e-3, MAX_TIME, "s"),
                                      "longest averaged step", "s")
 

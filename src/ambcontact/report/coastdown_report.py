@@ -46,10 +46,10 @@ def coastdown_report(info: dict[str, Any], figure: Figure) -> str:
     per_tdb = table([(label, *(t[key] for t in tdbs)) for label, key in _ROWS],
                     header=["", *(t["name"] for t in tdbs)])
     events = table([(name, *(e[k] for k in ("internal_clearance_lost", "clearance_lost",
-                                            "seizure")))
+                                            "seizure", "over_temperature")))
                     for name, e in info["events"].items()],
                    header=["TDB", "internal clearance lost (s)", "radial clearance lost (s)",
-                           "seizure (s)"])
+                           "seizure (s)", "over the temperature limit (s)"])
     energy = table([(key.removesuffix("_J").replace("_", " ") + " (J)", value)
                     for key, value in info["energy"].items()])
     return page(f"coast-down of {info['machine']}",

@@ -61,6 +61,8 @@ PLANE_OUTCOMES: dict[str, Outcome] = {
                                          "ball set (negative: a preload; NaN for a bushing)"),
     "internal_clearance_lost_s": Outcome("float64", "s", "when the internal clearance closed "
                                          "(NaN if never)"),
+    "over_temperature_s": Outcome("float64", "s", "when a node first passed the temperature "
+                                  "limit (NaN if never)"),
     "heat_in_J": Outcome("float64", "J", "heat put into this TDB's network"),
     "damage": Outcome("float64", "", "fatigue damage of the coast-down (Miner's sum)"),
     "impacts": Outcome("int64", "", "impacts in the full windows"),
@@ -93,6 +95,7 @@ def _plane(result: CoastDownResult, k: int, name: str) -> dict[str, Any]:
         "min_internal_clearance_um": min(internal) * 1e6 if not math.isnan(internal[0])
         else math.nan,
         "internal_clearance_lost_s": _nan(result.events[name]["internal_clearance_lost"]),
+        "over_temperature_s": _nan(result.events[name]["over_temperature"]),
         "heat_in_J": recs[-1].heat_in,
         "damage": recs[-1].damage,
         "impacts": int(sum(r.impacts for r in recs)),
