@@ -45,7 +45,13 @@ contacts (:mod:`ambcontact.machine.impact`: 7.95 s/m at the planes'
 effective mass of 11.5 kg); the journal's contact and the outer ring's seat
 undamped (no damper beside the ball set). Its
 ratings from that geometry (ISO 76 and ISO 281,
-:mod:`ambcontact.machine.ball_bearing`): C0r 13.8 kN, Cr 18.1 kN.
+:mod:`ambcontact.machine.ball_bearing`): C0r 13.8 kN, Cr 18.1 kN. For
+coast-downs (``docs/design.md#coast-downs``) its thermal data are the TDB
+fields' defaults, those of the same 6010 size: races 16 mm wide, the outer
+race 80 mm outside (the outer raceway plus 0.45 of a ball), a steel
+housing ring 120 mm outside and 32 mm long seated at 1e4 W/(m^2 K), a solid
+journal; in air at 293.15 K with 10 W/(m^2 K) of free convection (the
+run's ``[thermal]`` defaults).
 
 ``flywheel-ball``: a vacuum flywheel-like machine on ``rigid-body-ball``'s
 6010-size ball TDBs, for coast-downs (``ambcontact coastdown --preset
