@@ -26,6 +26,7 @@ from ..machine.packing import PackedMachine, effective_mass, pack_machine
 from ..machine.run import MachineRun
 from ..machine.transient import MachineResult, advance, result_of
 from ..physics import machine_layout as ML
+from ..thermal.lubricant import WaltherOil
 from .heat import TDBHeat
 from .window import WindowMeasures, measure
 
@@ -50,6 +51,11 @@ def _window_machine(machine: Machine, heats: list[TDBHeat], speed: float) -> Mac
         changed = {"clearance": heat.clearance()}
         if heat.ball:
             changed["bearing_clearance"] = max(heat.internal_clearance(), 0.0)
+        if tdb.palmgren_viscosity_100 > 0.0:
+            # the oil is in the ball set: its viscosity at the balls' temperature
+            oil = WaltherOil(tdb.palmgren_viscosity, tdb.palmgren_viscosity_100)
+            changed["palmgren_viscosity"] = oil.viscosity(heat.node("balls"))
+            changed["palmgren_viscosity_100"] = 0.0
         tdbs.append(tdb.replace(**changed))
     top = max(machine.max_speed, abs(speed))
     return machine.replace(tdbs=tuple(tdbs), speed=max(abs(speed), 1e-3), max_speed=top)

@@ -271,6 +271,12 @@ class TDBStation(Validated):
     palmgren_viscosity: float = param(0.0, between(0.0, 1e-2, "m^2/s"),
                                       "ball, palmgren: the lubricant's kinematic viscosity nu "
                                       "at its temperature (32e-6: ISO VG 32 at 40 C)", "m^2/s")
+    palmgren_viscosity_100: float = param(0.0, zero_or_between(2e-6, 1e-2, "m^2/s"),
+                                          "ball, palmgren: the lubricant's viscosity at 100 C; "
+                                          "given, palmgren_viscosity is its viscosity at 40 C "
+                                          "and a coast-down follows the balls' temperature "
+                                          "(ASTM D341, thermal.lubricant; 0: constant)",
+                                          "m^2/s")
     palmgren_z: float = param(0.0007, between(0.0, 0.1),
                               "ball, palmgren: z of M1 = f1 P1 d_m, f1 = z (P1 / C0r)^y "
                               "(deep-groove: 0.0007 light to 0.001 heavy series)")
@@ -314,6 +320,13 @@ class TDBStation(Validated):
             if self.ball_diameter >= self.pitch_diameter:
                 raise ParameterError("tdb.ball_diameter", self.ball_diameter,
                                      f"below the pitch diameter, {self.pitch_diameter} m")
+            if 0.0 < self.palmgren_viscosity_100 and not (
+                    self.race_drag_model == "palmgren"
+                    and self.palmgren_viscosity_100 < self.palmgren_viscosity):
+                raise ParameterError("tdb.palmgren_viscosity_100", self.palmgren_viscosity_100,
+                                     "0, or below palmgren_viscosity (at 40 C, "
+                                     f"{self.palmgren_viscosity} m^2/s) with race_drag_model "
+                                     '"palmgren"')
         elif self.race_drag_model != "constant":
             raise ParameterError("tdb.race_drag_model", self.race_drag_model,
                                  '"constant" for a bushing (it has no race)')

@@ -1,9 +1,8 @@
-"""Thermal models of a touchdown bearing, standalone (not yet coupled to the dynamics).
+"""Thermal models of a touchdown bearing, in numpy and scipy only.
 
-Groundwork for whole coast-downs, in numpy and scipy
-only, below the ``machine`` layer so that a later step can put the
-network's temperatures into the engine's state vector
-(``docs/design.md#thermal-network-of-a-tdb``):
+Below the ``machine`` layer; a coast-down (:mod:`ambcontact.coastdown`)
+couples them to the dynamics window by window
+(``docs/design.md#thermal-network-of-a-tdb``, ``docs/design.md#coast-downs``):
 
 * :mod:`.network`: a lumped thermal network as arrays (capacities ``C``,
   conductances ``G``, conductances to the ambient ``g``), its rates
@@ -19,7 +18,9 @@ network's temperatures into the engine's state vector
   temperatures, the thermal preload once that closes, and a seizure
   criterion;
 * :mod:`.friction_moment`: Palmgren's load- and speed-dependent friction
-  moment of a rolling bearing, ``M = M0 + M1``, in SI at the interface.
+  moment of a rolling bearing, ``M = M0 + M1``, in SI at the interface;
+* :mod:`.lubricant`: a lubricant's viscosity at its temperature (ASTM D341's
+  Walther equation through its viscosities at 40 C and 100 C).
 
 Every temperature is in kelvin; every other quantity SI.
 """
