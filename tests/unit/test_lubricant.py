@@ -2,8 +2,8 @@
 
 Reference: ASTM D341's Walther equation, ``log log (nu + 0.7) = A - B log T``
 (nu in mm^2/s, T in K), a straight line through an oil's viscosities at 40 C
-and 100 C; and, coupled, a coast-down whose lubricated TDBs thin as they heat
-loses less speed to Palmgren's viscous moment than one at a constant viscosity.
+and 100 C; and, coupled, a coast-down's window running a lubricated TDB at the
+viscosity its balls' temperature gives.
 """
 
 import math
@@ -36,19 +36,22 @@ def test_an_oil_thicker_when_hot_is_refused():
         WaltherOil(32e-6, 40e-6)
 
 
-def test_a_lubricated_tdb_that_thins_as_it_heats_drags_less():
-    from ambcontact.coastdown.scheme import coast_down
-    from ambcontact.machine import AMBFailure, CoastDown, Gravity, MachineRun, Spin
+def test_a_coast_down_window_runs_the_oil_at_the_balls_temperature():
+    from ambcontact.coastdown.full_window import _window_machine
+    from ambcontact.coastdown.heat import tdb_heats
+    from ambcontact.machine import Thermal
     from ambcontact.presets import machine
 
     base = machine("rigid-body-ball")
-    run = MachineRun(failure=AMBFailure(stations="all", time=0.02),
-                     gravity=Gravity(acceleration=(0.0, -9.81)), spin=Spin(free=True),
-                     coastdown=CoastDown(t_end=10.0))
-    speeds = []
-    for nu_100 in (0.0, 5.4e-6):
-        oiled = base.replace(tdbs=tuple(t.replace(
-            race_drag_model="palmgren", palmgren_viscous_factor=2.0, palmgren_viscosity=32e-6,
-            palmgren_viscosity_100=nu_100) for t in base.tdbs))
-        speeds.append(coast_down(oiled, run).records[-1].speed)
-    assert speeds[1] > speeds[0]    # the oil above 40 C is thinner: less viscous moment
+    oiled = base.replace(tdbs=tuple(t.replace(
+        race_drag_model="palmgren", palmgren_viscous_factor=2.0, palmgren_viscosity=32e-6,
+        palmgren_viscosity_100=5.4e-6) for t in base.tdbs))
+    heats = tdb_heats(oiled, Thermal())
+    for heat in heats:
+        heat.advance(30.0, 0.0, 60.0)                  # the bearing's loss heats the balls
+    window = _window_machine(oiled, heats, 1000.0)
+    balls = heats[0].node("balls")
+    assert balls > T_40                                 # past 40 C: thinner than 32 mm^2/s
+    expected = WaltherOil(32e-6, 5.4e-6).viscosity(balls)
+    assert window.tdbs[0].palmgren_viscosity == pytest.approx(expected, rel=1e-12)
+    assert window.tdbs[0].palmgren_viscosity < 32e-6
