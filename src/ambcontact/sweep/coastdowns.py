@@ -31,7 +31,7 @@ from ..coastdown.scheme import coast_down
 from ..engine.result import Status
 from ..errors import ParameterError
 from ..machine import Machine
-from .machine_outcomes import plane_key
+from .machine_outcomes import plane_outcome_table, with_planes
 from .outcomes import OUTCOMES, Outcome
 
 #: Run-wide outcomes of a coast-down case, in dataset order.
@@ -71,12 +71,7 @@ PLANE_OUTCOMES: dict[str, Outcome] = {
 
 def coastdown_outcome_table(machine: Machine) -> dict[str, Outcome]:
     """Every outcome of a coast-down case of ``machine``: the run's, then each plane's."""
-    table = dict(RUN_OUTCOMES)
-    for tdb in machine.tdbs:
-        for key, outcome in PLANE_OUTCOMES.items():
-            table[plane_key(tdb.name, key)] = Outcome(outcome.dtype, outcome.unit,
-                                                      f"{tdb.name}: {outcome.description}")
-    return table
+    return plane_outcome_table(machine, RUN_OUTCOMES, PLANE_OUTCOMES)
 
 
 def _nan(value: float | None) -> float:
@@ -129,9 +124,7 @@ def coastdown_case_outcomes(result: CoastDownResult) -> dict[str, Any]:
         "full_time_s": result.time_in("full"),
         "steps": result.steps,
     }
-    for name, values in planes.items():
-        out.update({plane_key(name, k): v for k, v in values.items()})
-    return out
+    return with_planes(out, planes)
 
 
 def run_coastdown_case(case, values) -> dict[str, Any]:

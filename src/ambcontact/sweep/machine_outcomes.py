@@ -97,14 +97,28 @@ def plane_key(plane: str, key: str) -> str:
     return f"{plane}.{key}"
 
 
-def machine_outcome_table(machine: Machine) -> dict[str, Outcome]:
-    """Every outcome of a case of ``machine``: :data:`RUN_OUTCOMES`, then each plane's."""
-    table = dict(RUN_OUTCOMES)
+def plane_outcome_table(machine: Machine, run_outcomes: dict[str, Outcome],
+                        plane_outcomes: dict[str, Outcome]) -> dict[str, Outcome]:
+    """``run_outcomes``, then ``plane_outcomes`` for each TDB plane of ``machine`` (named
+    ``PLANE.KEY``, :func:`plane_key`)."""
+    table = dict(run_outcomes)
     for tdb in machine.tdbs:
-        for key, outcome in PLANE_OUTCOMES.items():
+        for key, outcome in plane_outcomes.items():
             table[plane_key(tdb.name, key)] = Outcome(outcome.dtype, outcome.unit,
                                                       f"{tdb.name}: {outcome.description}")
     return table
+
+
+def with_planes(out: dict[str, Any], planes: dict[str, dict[str, Any]]) -> dict[str, Any]:
+    """``out`` with each plane's outcomes added under ``PLANE.KEY``."""
+    for name, values in planes.items():
+        out.update({plane_key(name, k): v for k, v in values.items()})
+    return out
+
+
+def machine_outcome_table(machine: Machine) -> dict[str, Outcome]:
+    """Every outcome of a case of ``machine``: :data:`RUN_OUTCOMES`, then each plane's."""
+    return plane_outcome_table(machine, RUN_OUTCOMES, PLANE_OUTCOMES)
 
 
 def _number(value: float | None) -> float:
@@ -164,6 +178,4 @@ def machine_case_outcomes(result: MachineResult) -> dict[str, Any]:
         "t_final_s": float(result.t_final),
         "steps": int(result.stats.steps),
     }
-    for name, values in planes.items():
-        out.update({plane_key(name, k): v for k, v in values.items()})
-    return out
+    return with_planes(out, planes)
