@@ -15,7 +15,7 @@ from typing import Any
 from ..errors import ParameterError
 from ..files.json_safe import to_json
 from ..files.output_paths import check_output_folder
-from .drop import DEFAULT_FAIL_AT
+from .drop import add_failure_options
 from .options import given, interrupted_exit, kept_on_interrupt
 
 #: The files ``coastdown --out DIR`` writes in ``DIR``.
@@ -47,14 +47,9 @@ def add_coastdown(p: argparse.ArgumentParser) -> None:
                         "reference the averaged scheme is checked against)")
     p.add_argument("--vacuum", action="store_true",
                    help="the TDBs run in vacuum: radiation only")
-    p.add_argument("--fail", metavar="WHAT",
-                   help='which AMBs fail: "all" (default), an AMB\'s name, or NAME:x / NAME:y')
-    p.add_argument("--fail-mode", choices=[m for m in FAILURE_MODES if "-" not in m],
-                   help="what fails: the power (default), the controller or the sensor")
-    p.add_argument("--fail-at", type=float, metavar="S",
-                   help=f"failure time t_f (default {DEFAULT_FAIL_AT} s)")
-    p.add_argument("--decay", type=float, metavar="S",
-                   help="coil current decay time L/R after the failure (default 0: at once)")
+    # a failure that holds a value (frozen, stuck) is refused: every window would read it
+    add_failure_options(p, [m for m in FAILURE_MODES if "-" not in m],
+                        "what fails: the power (default), the controller or the sensor")
     p.add_argument("--gravity", type=float, nargs=2, metavar=("GX", "GY"),
                    help="gravity in the fixed frame, m/s^2 (default 0 -9.81: horizontal, y up)")
     p.add_argument("--drag-law", type=float, nargs=3, metavar=("C0", "C1", "C2"),

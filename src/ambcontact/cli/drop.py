@@ -42,6 +42,18 @@ _EXIT_OK = 0
 _EXIT_NUMERICAL = 3
 
 
+def add_failure_options(p: argparse.ArgumentParser, modes, mode_help: str) -> None:
+    """The AMB failure's options, which ``drop`` and ``coastdown`` share: which AMBs fail,
+    how (one of ``modes``), when, and the coils' decay."""
+    p.add_argument("--fail", metavar="WHAT",
+                   help='which AMBs fail: "all" (default), an AMB\'s name, or NAME:x / NAME:y')
+    p.add_argument("--fail-mode", choices=modes, help=mode_help)
+    p.add_argument("--fail-at", type=float, metavar="S",
+                   help=f"failure time t_f (default {DEFAULT_FAIL_AT} s)")
+    p.add_argument("--decay", type=float, metavar="S",
+                   help="coil current decay time L/R after the failure (default 0: at once)")
+
+
 def add_drop(p: argparse.ArgumentParser) -> None:
     """The options of the ``drop`` command."""
     from ..machine.drop import FAILURE_MODES
@@ -51,16 +63,10 @@ def add_drop(p: argparse.ArgumentParser) -> None:
                    help="machine file (default: --preset)")
     p.add_argument("--preset", default="rigid-body", choices=sorted(MACHINES),
                    help="shipped machine, when no file is given (default rigid-body)")
-    p.add_argument("--fail", metavar="WHAT",
-                   help='which AMBs fail: "all" (default), an AMB\'s name, or NAME:x / NAME:y')
-    p.add_argument("--fail-mode", choices=FAILURE_MODES,
-                   help="what fails: the power (default), the controller (output zero; "
+    add_failure_options(p, FAILURE_MODES,
+                        "what fails: the power (default), the controller (output zero; "
                         "controller-frozen: held at its value at the failure) or the sensor "
                         "(reads zero; sensor-stuck: reads its value at the failure)")
-    p.add_argument("--fail-at", type=float, metavar="S",
-                   help=f"failure time t_f (default {DEFAULT_FAIL_AT} s)")
-    p.add_argument("--decay", type=float, metavar="S",
-                   help="coil current decay time L/R after the failure (default 0: at once)")
     p.add_argument("--restart-at", type=float, metavar="S",
                    help="restart the failed AMBs at S, their PID integrals reset (a "
                         "re-levitation)")
