@@ -15,6 +15,7 @@ from dataclasses import replace
 import numpy as np
 
 from ..machine.coastdown import CoastDown
+from ..machine.drop import Spin
 from ..machine.machine import Machine
 from .critical import step_crossing
 from .full_window import Stand
@@ -125,7 +126,7 @@ def averaged_step(machine: Machine, stand: Stand, m: WindowMeasures, length: flo
     before = stand.state.y_final
     stand.state = replace(stand.state, y_final=y, t_final=stand.state.t_final + length)
     spun = _spin_energy(machine, before, y, spin, races)
-    drag = _drag_loss(stand.run_spin, float(before[spin + 1]), float(y[spin + 1]),
+    drag = _drag_loss(stand.drag_law, float(before[spin + 1]), float(y[spin + 1]),
                              length)
     return float(y[spin + 1]), race_speeds, (spun, sum(h.heat_in for h in stand.heats)
                                               - heat_before + drag, 0.0)
@@ -141,7 +142,7 @@ def _spin_energy(machine: Machine, before: np.ndarray, after: np.ndarray, spin: 
     return float(change)
 
 
-def _drag_loss(spin_settings, speed_0: float, speed_1: float, length: float) -> float:
+def _drag_loss(drag_law: Spin, speed_0: float, speed_1: float, length: float) -> float:
     """The spin's drag loss over an averaged step, the drag law at the mean speed (J)."""
-    return spin_settings.drag_torque(0.5 * (speed_0 + speed_1)) * 0.5 * (speed_0 + speed_1) \
-        * length
+    mean = 0.5 * (speed_0 + speed_1)
+    return drag_law.drag_torque(mean) * mean * length

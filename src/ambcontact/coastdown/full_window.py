@@ -20,6 +20,7 @@ import numpy as np
 
 from ..engine import integration
 from ..engine.runs import RunState, in_segments
+from ..machine.drop import Spin
 from ..machine.impact import ball_damping
 from ..machine.machine import Machine
 from ..machine.packing import PackedMachine, effective_mass, pack_machine
@@ -84,7 +85,8 @@ class Stand:
     state: RunState
     heats: list[TDBHeat]
     damage: np.ndarray
-    run_spin: object = None
+    spin: int                    # where the key mark's angle and the spin speed sit
+    drag_law: Spin               # the spin's drag (an averaged step books its loss)
     steps: int = 0
     rhs: int = 0
 
@@ -99,7 +101,7 @@ def run_full_window(machine: Machine, run: MachineRun, stand: Stand, length: flo
                     first: bool) -> tuple[WindowMeasures | None, MachineResult]:
     """Integrate one window of ``length`` from where ``stand`` is; advance the temperatures."""
     y = stand.state.y_final
-    window_machine = _window_machine(machine, stand.heats, speed=_spin_speed(machine, run, y))
+    window_machine = _window_machine(machine, stand.heats, speed=float(y[stand.spin + 1]))
     window_run = run.replace(solver=run.solver.replace(t_end=max(length, 1e-6)))
     # packed at the start speed: the absolute tolerances of the speeds and energies scale
     # with it, and would tighten, and the steps shorten, as the rotor slows
@@ -150,10 +152,3 @@ def run_full_window(machine: Machine, run: MachineRun, stand: Stand, length: flo
         heat.advance(span, (plane.heat - plane.bearing_heat) / span, plane.bearing_heat / span)
     stand.damage = stand.damage + np.array([pl.damage for pl in m.planes])
     return m, result
-
-
-def _spin_speed(machine: Machine, run: MachineRun, y: np.ndarray) -> float:
-    from ..machine.layout import state_layout
-
-    k = state_layout(machine, free_spin=True).offset("spin")
-    return float(y[k + 1])

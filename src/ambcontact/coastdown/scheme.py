@@ -166,8 +166,9 @@ def coast_down(machine: Machine, run: MachineRun, *, progress: Progress | None =
     state = start_state(packed.y0, packed.model(), packed.frame, packed.n_contacts,
                         run.solver.rtol, packed.atol, packed.max_step)
     heats = tdb_heats(machine, run.thermal)
-    stand = Stand(state=state, heats=heats, damage=np.zeros(len(heats)), run_spin=run.spin)
     spin, races = speed_offsets(machine, packed)
+    stand = Stand(state=state, heats=heats, damage=np.zeros(len(heats)), spin=spin,
+                  drag_law=run.spin)
     stop_speed = settings.stop_speed(machine.speed)
     criticals = critical_speeds(machine)
     records: list[CoastRecord] = []

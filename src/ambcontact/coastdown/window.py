@@ -143,7 +143,7 @@ def _plane(result: MachineResult, k: int, late: np.ndarray, heat_start: float,
         race_speed = float(trace.race_speed[-1])
         race_rate = _slope(t[late], trace.race_speed[late])
         race_ratio = float(np.mean(trace.race_speed[late]) / np.mean(result.speed[late]))
-        life = drop_life(result, k, internal_clearance=internal_clearance)
+        life = drop_life(result, k, internal_clearance=internal_clearance, loads=loads)
         inner, outer, damage = (life.peak_inner_pressure_Pa, life.peak_outer_pressure_Pa,
                                 life.damage_per_drop)
     heat = heat_end - heat_start

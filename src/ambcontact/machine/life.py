@@ -551,7 +551,8 @@ def _check_sampling(loads: RaceLoads, name: str) -> None:
 
 def drop_life(result: MachineResult, tdb: str | int, *, bearing_type: str = "radial ball",
               life_factor: float = 1.0, race_points: int = RACE_POINTS,
-              internal_clearance: float | None = None) -> DropLife:
+              internal_clearance: float | None = None,
+              loads: RaceLoads | None = None) -> DropLife:
     """Static overload (ISO 76) and fatigue damage (rainflow, Miner, ISO 281) of a ball TDB.
 
     The model is the module's (:mod:`ambcontact.machine.life`).
@@ -570,6 +571,8 @@ def drop_life(result: MachineResult, tdb: str | int, *, bearing_type: str = "rad
         Points round each race whose histories are counted.
     internal_clearance : float, optional
         As :func:`race_loads`' (the ball set's own if None).
+    loads : RaceLoads, optional
+        The run's :func:`race_loads` at that clearance, where the caller has them already.
 
     Returns
     -------
@@ -602,7 +605,8 @@ def drop_life(result: MachineResult, tdb: str | int, *, bearing_type: str = "rad
     bound = permissible_pressure(bearing_type)
     _positive("life_factor", life_factor, "the product a_1 a_ISO")
     station, _ = _ball_tdb(result, tdb)
-    loads = race_loads(result, tdb, internal_clearance)
+    if loads is None:
+        loads = race_loads(result, tdb, internal_clearance)
     _check_sampling(loads, station.name)
     balls = station.ball_set()
     rating = balls.dynamic_load_rating
