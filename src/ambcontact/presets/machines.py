@@ -181,15 +181,26 @@ def placed_pid(mass: float, force_displacement: float, force_current: float, wn:
             "derivative_gain": mass * (2 * xi * wn + p) / force_current}
 
 
+def _two_plane_ambs(mass: float, positions: tuple[float, float], force_displacement: float,
+                    force_current: float, current_limit: float) -> tuple[AMBStation, ...]:
+    """``nde`` and ``de`` AMBs with sensors 30 mm outboard, a 0.5 mm air gap and a 50 us
+    derivative filter, their PID placed on half of ``mass`` at ``wn`` = 300 rad/s, ``xi`` =
+    0.15, ``p`` = 0.05 ``wn`` (:func:`placed_pid`)."""
+    magnet = {"air_gap": 0.5e-3, "force_displacement": force_displacement,
+              "force_current": force_current, "derivative_filter_time": 50e-6,
+              "current_limit": current_limit}
+    gains = placed_pid(mass / 2.0, force_displacement, force_current, 300.0, 0.15, 0.05)
+    return (AMBStation(name="nde", position=positions[0], sensor_offset=-0.03, **magnet,
+                       **gains),
+            AMBStation(name="de", position=positions[1], sensor_offset=0.03, **magnet,
+                       **gains))
+
+
 def rigid_body() -> Machine:
     """The two-plane rigid-body machine (values in the module docstring)."""
     rotor = cylinder(0.1, 0.6)
     speed = 1000.0
-    magnet = {"air_gap": 0.5e-3, "force_displacement": 1.0e6, "force_current": 200.0,
-              "derivative_filter_time": 50e-6, "current_limit": 2.5}
-    gains = placed_pid(rotor.mass / 2.0, 1.0e6, 200.0, 300.0, 0.15, 0.05)
-    ambs = (AMBStation(name="nde", position=0.1, sensor_offset=-0.03, **magnet, **gains),
-            AMBStation(name="de", position=0.5, sensor_offset=0.03, **magnet, **gains))
+    ambs = _two_plane_ambs(rotor.mass, (0.1, 0.5), 1.0e6, 200.0, 2.5)
     ring = {"clearance": 0.25e-3, "ring_mass": 0.4, "mount_stiffness": 5e7,
             "mount_damping": 2e3, "contact_stiffness": 1e9, "friction_coefficient": 0.1}
     tdbs = (TDBStation(name="nde-tdb", position=0.04, **ring),
@@ -288,11 +299,7 @@ def flywheel_ball() -> Machine:
     """A vacuum flywheel-like machine on ball TDBs (values in the module docstring)."""
     rotor = cylinder(0.16, 0.5)
     speed = 3000.0
-    magnet = {"air_gap": 0.5e-3, "force_displacement": 2.0e6, "force_current": 400.0,
-              "derivative_filter_time": 50e-6, "current_limit": 3.0}
-    gains = placed_pid(rotor.mass / 2.0, 2.0e6, 400.0, 300.0, 0.15, 0.05)
-    ambs = (AMBStation(name="nde", position=0.1, sensor_offset=-0.03, **magnet, **gains),
-            AMBStation(name="de", position=0.4, sensor_offset=0.03, **magnet, **gains))
+    ambs = _two_plane_ambs(rotor.mass, (0.1, 0.4), 2.0e6, 400.0, 3.0)
     ball = {k: getattr(rigid_body_ball().tdbs[0], k) for k in _BALL_TDB_FIELDS}
     tdbs = (TDBStation(name="nde-tdb", position=0.04, clearance=0.25e-3, **ball),
             TDBStation(name="de-tdb", position=0.46, clearance=0.25e-3, **ball))
