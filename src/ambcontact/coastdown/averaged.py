@@ -4,8 +4,9 @@ Two windows in a row in one class of :data:`STEADY_WHIRL` at every plane,
 no impact in the later one's second half and their rates agreeing make the
 motion steady (:func:`steady`). A step (:func:`averaged_step`) advances the
 spin, the races, the key mark's and the cages' angles, the temperatures and
-the damage on the last window's second-half rates; :func:`step_length`
-bounds it (``docs/design.md#coast-downs``).
+the damage on the last window's second-half rates, and carries a whirl's
+orbit across it (:func:`carry_orbit`); :func:`step_length` bounds it
+(``docs/design.md#coast-downs``).
 """
 
 from __future__ import annotations
@@ -22,8 +23,18 @@ from .full_window import Stand
 from .heat import TDBHeat
 from .window import WindowMeasures
 
-#: Whirl classes in which the motion is steady enough to average over.
-STEADY_WHIRL = ("resting", "contact-free")
+#: Whirl classes in which the motion is steady enough to average over: steady rolling
+#: contact, none, and the persistent whirls whose speed the spin's sets. A backward whip
+#: locks on a natural frequency and grows; bouncing and non-periodic motion are no one
+#: state to carry across a step.
+STEADY_WHIRL = ("resting", "contact-free", "forward rub", "backward whirl")
+#: The classes in which the journal keeps its race turning at a ratio to the spin.
+ROLLING = ("resting", "forward rub", "backward whirl")
+#: The classes whose orbit an averaged step carries (:func:`carry_orbit`).
+WHIRLING = ("forward rub", "backward whirl")
+#: A whirl whose ratio to the spin is within this of 1 is synchronous: locked to the
+#: key mark (the unbalance), so its orbit turns with it across a step.
+SYNCHRONOUS = 0.02
 #: Below this radial clearance the journal grips its race (m): the machine's smallest.
 MIN_CLEARANCE = 1e-6
 #: Below this fraction of the start speed an averaged step's speed change is bounded by
@@ -40,8 +51,11 @@ def steady(before: WindowMeasures | None, now: WindowMeasures, within: float) ->
     half, and the rates of the spin and of every race agreeing ``within`` a fraction."""
     if before is None or not _agree(before.speed_rate, now.speed_rate, within):
         return False
+    if len({p.whirl in WHIRLING for p in now.planes}) > 1:
+        return False        # a whirl at one plane and not at another: no one orbit to carry
     return all(b.whirl == a.whirl and b.whirl in STEADY_WHIRL and b.late_impacts == 0
-               and (b.whirl == "resting" or _agree(a.race_rate, b.race_rate, within))
+               and (b.whirl in ROLLING or _agree(a.race_rate, b.race_rate, within))
+               and (b.whirl not in WHIRLING or _agree(a.whirl_ratio, b.whirl_ratio, within))
                for a, b in zip(before.planes, now.planes, strict=True))
 
 
@@ -100,13 +114,52 @@ def step_length(settings: CoastDown, m: WindowMeasures, heats: list[TDBHeat], sp
     return length if length >= window else 0.0
 
 
+def synchronous(m: WindowMeasures) -> bool:
+    """Whether every plane whirls in one of :data:`WHIRLING`, locked to the key mark."""
+    return all(p.whirl in WHIRLING and abs(p.whirl_ratio - 1.0) <= SYNCHRONOUS
+               for p in m.planes)
+
+
+def carry_orbit(y: np.ndarray, centre: np.ndarray, velocities: np.ndarray, turn: float,
+                scale: float) -> None:
+    """Carry a whirl's orbit across an averaged step, in place.
+
+    Every planar pair of ``y`` (the leading ``centre.size`` states, which
+    the rotating frame turns) is turned about ``centre``, its mean over the
+    last window's second half, by ``turn`` (rad), and the pairs marked in
+    ``velocities`` have their part about the centre scaled by ``scale``,
+    the spin's speed after the step over before: a whirl turning with the
+    spin keeps its radius and turns ``scale`` times as fast.
+
+    >>> y = np.array([1.0, 0.0, 0.0, 2.0, 7.0])
+    >>> carry_orbit(y, np.zeros(4), np.array([False, False, True, True]), np.pi / 2, 0.5)
+    >>> y.round(12).tolist()
+    [0.0, 1.0, -1.0, 0.0, 7.0]
+    """
+    n = centre.size
+    d = y[:n] - centre
+    x, v = d[0::2].copy(), d[1::2].copy()
+    c, s = np.cos(turn), np.sin(turn)
+    d[0::2], d[1::2] = c * x - s * v, s * x + c * v
+    d[velocities] *= scale
+    y[:n] = centre + d
+
+
 def averaged_step(machine: Machine, stand: Stand, m: WindowMeasures, length: float,
-                   spin: int, races: list[int]) -> tuple[float, list[float]]:
-    """Advance the slow states by ``length`` on ``m``'s rates; the speeds reached."""
+                  spin: int, races: list[int]) -> tuple[float, list[float], tuple]:
+    """Advance the slow states by ``length`` on ``m``'s rates; the speeds reached and the
+    step's energy books (the spin's and races' kinetic energy change, the heat and drag
+    loss, no work; a whirl's orbit carried is left out: its kinetic energy is a few joules
+    against the spin's thousands)."""
     y = stand.state.y_final.copy()
     speed = y[spin + 1]
     y[spin] += speed * length + 0.5 * m.speed_rate * length**2
     y[spin + 1] = speed + m.speed_rate * length
+    if all(p.whirl in WHIRLING for p in m.planes):
+        # a synchronous whirl keeps its phase to the key mark; another's phase drifts
+        turn = float(y[spin] - stand.state.y_final[spin]) if synchronous(m) else 0.0
+        carry_orbit(y, m.orbit_centre, stand.velocities, turn,
+                    float(y[spin + 1] / speed) if speed != 0.0 else 1.0)
     race_speeds = []
     for tdb, k, plane in zip(machine.tdbs, races, m.planes, strict=True):
         if k < 0:
@@ -114,7 +167,7 @@ def averaged_step(machine: Machine, stand: Stand, m: WindowMeasures, length: flo
             continue
         w = y[k]
         # a race the journal rolls on turns with it; a free one on its own rate
-        after = (plane.race_ratio * y[spin + 1] if plane.whirl == "resting"
+        after = (plane.race_ratio * y[spin + 1] if plane.whirl in ROLLING
                  else w + plane.race_rate * length)
         y[k + 1] += tdb.ball_set().cage_ratio * 0.5 * (w + after) * length
         y[k] = after

@@ -18,8 +18,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..engine import integration
-from ..engine.runs import RunState, in_segments
+from ..engine import core, integration
+from ..engine.runs import RunState, in_segments, start_state
 from ..machine.drop import Spin
 from ..machine.impact import ball_damping
 from ..machine.machine import Machine
@@ -28,7 +28,7 @@ from ..machine.run import MachineRun
 from ..machine.transient import MachineResult, advance, result_of
 from ..physics import machine_layout as ML
 from ..thermal.lubricant import WaltherOil
-from .heat import TDBHeat
+from .heat import TDBHeat, tdb_heats
 from .window import WindowMeasures, measure
 
 
@@ -87,14 +87,42 @@ class Stand:
     damage: np.ndarray
     spin: int                    # where the key mark's angle and the spin speed sit
     drag_law: Spin               # the spin's drag (an averaged step books its loss)
+    velocities: np.ndarray       # which of the planar states are velocities (a whirl's
+                                 # part of them scales with the spin across a step)
     steps: int = 0
     rhs: int = 0
+
+
+def planar_velocities(packed: PackedMachine) -> np.ndarray:
+    """Which of the planar states (those the rotating frame turns) are velocities: the
+    rotor's and the TDB rings'."""
+    layout = packed.layout
+    return np.array([b.kind == "velocity" or name.endswith((":vx", ":vy"))
+                     for b in layout.blocks if b.planar for name in b.names], dtype=bool)
 
 
 def speed_offsets(machine: Machine, packed: PackedMachine) -> tuple[int, list[int]]:
     """Where the spin's and every race's state sit (a race's -1 for a bushing)."""
     layout = packed.layout
     return layout.offset("spin"), [layout.offset(f"{t.name}:race") for t in machine.tdbs]
+
+
+def open_stand(machine: Machine, run: MachineRun) -> tuple[Machine, Stand, list[int]]:
+    """Where a coast-down of ``machine`` under ``run`` starts: the machine it integrates
+    (:func:`explicit_damping`), its stand at the start, and each race's state offset.
+    The numerical core is compiled here, if it is not yet, once the inputs have passed
+    their checks."""
+    machine = explicit_damping(machine)
+    packed = pack_machine(machine, run.replace(solver=run.solver.replace(
+        t_end=run.coastdown.window(machine.speed))))
+    core.prepare("machine")
+    state = start_state(packed.y0, packed.model(), packed.frame, packed.n_contacts,
+                        run.solver.rtol, packed.atol, packed.max_step)
+    heats = tdb_heats(machine, run.thermal)
+    spin, races = speed_offsets(machine, packed)
+    stand = Stand(state=state, heats=heats, damage=np.zeros(len(heats)), spin=spin,
+                  drag_law=run.spin, velocities=planar_velocities(packed))
+    return machine, stand, races
 
 
 def run_full_window(machine: Machine, run: MachineRun, stand: Stand, length: float,

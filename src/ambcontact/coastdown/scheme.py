@@ -10,12 +10,14 @@ the ball set's Hertz law carries). The coupling lags by one window, a few
 tenths of a second against thermal time constants of seconds to hours.
 
 Where the motion is steady, two windows running at every plane in one
-class of :data:`STEADY_WHIRL` (resting, or contact-free) and no impact in
-the later one's second half, the scheme takes an **averaged step**: the
-spin speed, the race speeds (and the key mark's and cages' angles) advance
-on the rates the last window's second half measured, the temperatures
-under its heat powers, the fatigue damage at its rate per second, the
-rotor's lateral state left as it lies. A step changes the speed by at
+class of :data:`STEADY_WHIRL` (resting, contact-free, a persistent forward
+rub or rolling backward whirl) and no impact in the later one's second
+half, the scheme takes an **averaged step**: the spin speed, the race
+speeds (and the key mark's and cages' angles) advance on the rates the
+last windows' second halves measured, the temperatures under their heat
+powers, the fatigue damage at its rate per second; a resting rotor's
+lateral state is left as it lies, a whirl's orbit carried across
+(:func:`.averaged.carry_orbit`). A step changes the speed by at
 most ``coastdown.speed_step`` of it, crosses no critical speed of the
 rotor on its TDBs (:mod:`.critical`), is at most
 ``coastdown.max_averaged_step`` long, stops short of the speed the
@@ -37,15 +39,10 @@ import math
 import time
 from collections.abc import Callable
 
-import numpy as np
-
-from ..engine import core
-from ..engine.runs import start_state
 from ..errors import Interrupted, ParameterError
 from ..machine.coastdown import CoastDown
 from ..machine.machine import Machine
 from ..machine.modes import check_levitation
-from ..machine.packing import pack_machine
 from ..machine.run import MachineRun
 from .averaged import (
     MIN_CLEARANCE,
@@ -56,8 +53,8 @@ from .averaged import (
     step_length,
 )
 from .critical import critical_speeds
-from .full_window import Stand, explicit_damping, run_full_window, speed_offsets
-from .heat import TDBHeat, tdb_heats
+from .full_window import Stand, open_stand, run_full_window
+from .heat import TDBHeat
 from .result import CoastDownResult, CoastDownStatus, CoastRecord, TDBRecord
 from .window import WindowMeasures
 
@@ -157,18 +154,10 @@ def coast_down(machine: Machine, run: MachineRun, *, progress: Progress | None =
     """
     check_coast_down(machine, run)
     check_levitation(machine)
-    machine = explicit_damping(machine)
     settings = run.coastdown
-    packed = pack_machine(machine, run.replace(solver=run.solver.replace(
-        t_end=settings.window(machine.speed))))
-    core.prepare("machine")
+    machine, stand, races = open_stand(machine, run)
     wall = time.perf_counter()
-    state = start_state(packed.y0, packed.model(), packed.frame, packed.n_contacts,
-                        run.solver.rtol, packed.atol, packed.max_step)
-    heats = tdb_heats(machine, run.thermal)
-    spin, races = speed_offsets(machine, packed)
-    stand = Stand(state=state, heats=heats, damage=np.zeros(len(heats)), spin=spin,
-                  drag_law=run.spin)
+    spin, heats = stand.spin, stand.heats
     stop_speed = settings.stop_speed(machine.speed)
     criticals = critical_speeds(machine)
     records: list[CoastRecord] = []

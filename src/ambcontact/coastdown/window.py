@@ -12,9 +12,13 @@ its start give (:mod:`.heat`). What it measures (:class:`WindowMeasures`):
 - the rates of the slow states over its second half (least-squares slopes
   of the spin speed and the race speeds; the heat powers), which an
   averaged step advances on;
-- each plane's whirl class at its end, its impacts, its peak normal
-  force, a ball TDB's peak raceway pressures and fatigue damage
-  (:mod:`ambcontact.machine.life`).
+- each plane's whirl class at its end, the orbit's turning rate against
+  the spin's (``whirl_ratio``, 1 for a synchronous whirl), its impacts,
+  its peak normal force, a ball TDB's peak raceway pressures and fatigue
+  damage (:mod:`ambcontact.machine.life`);
+- the mean over the second half of every planar state (the orbit's
+  centre), about which an averaged step turns a whirl
+  (:func:`ambcontact.coastdown.averaged.carry_orbit`).
 
 Examples
 --------
@@ -25,7 +29,7 @@ Examples
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -89,6 +93,7 @@ class PlaneMeasures:
     peak_outer_pressure: float   # Pa
     damage: float                # Miner's sum over the window (0 for a bushing)
     ball_loads: tuple[float, ...] = ()   # N, the balls' loads by rank, mean of the 2nd half
+    whirl_ratio: float = 0.0     # the orbit's mean angular rate over the spin's, 2nd half
 
     @property
     def friction_power(self) -> float:
@@ -109,6 +114,7 @@ class WindowMeasures:
     dissipated: float            # J: the TDBs' heat, the damping's and the drag's losses
     work: float                  # J: of the AMBs, drive, unbalances, cages, shocks
     energy_residual: float       # J: the window's energy audit residual at its end
+    orbit_centre: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
 
     @property
     def length(self) -> float:
@@ -118,6 +124,20 @@ class WindowMeasures:
 def _whirl(result: MachineResult, name: str) -> str:
     found = classify_signals(PlaneSignals.of_result(result, name))
     return found[-1].whirl if found else "non-periodic"
+
+
+def whirl_ratio(t: np.ndarray, z: np.ndarray, speed: np.ndarray) -> float:
+    """The orbit ``z(t)``'s mean angular rate about the TDB centre over the spin's mean
+    speed: 1 for a synchronous forward whirl, negative backward, near 0 at rest.
+
+    >>> t = np.linspace(0.0, 1.0, 201)
+    >>> round(whirl_ratio(t, np.exp(-30j * t), np.full(t.size, 10.0)), 6)
+    -3.0
+    """
+    if t.size < 2 or t[-1] <= t[0]:
+        return 0.0
+    angle = np.unwrap(np.angle(z))
+    return float((angle[-1] - angle[0]) / (t[-1] - t[0]) / np.mean(speed))
 
 
 def _ranked_loads(q: np.ndarray) -> tuple[float, ...]:
@@ -157,7 +177,9 @@ def _plane(result: MachineResult, k: int, late: np.ndarray, heat_start: float,
         late_impacts=sum(1 for s in begun if s >= t[late][0]),
         peak_normal_force=float(np.max(trace.normal_force, initial=0.0)),
         peak_inner_pressure=inner, peak_outer_pressure=outer, damage=damage,
-        ball_loads=ranked)
+        ball_loads=ranked,
+        whirl_ratio=whirl_ratio(t[late], (trace.position - trace.ring_position)[late],
+                                result.speed[late]))
 
 
 def measure(result: MachineResult, t0: float, heat_start: dict[str, float],
@@ -179,4 +201,5 @@ def measure(result: MachineResult, t0: float, heat_start: dict[str, float],
                           mechanical_change=float(stored[-1] - stored[0]),
                           dissipated=float(audit.dissipated[-1] - audit.dissipated[0]),
                           work=float(audit.work[-1] - audit.work[0]),
-                          energy_residual=float(audit.residual[-1]))
+                          energy_residual=float(audit.residual[-1]),
+                          orbit_centre=result.states[late, :result.layout.turned].mean(axis=0))
