@@ -511,7 +511,21 @@ def _rows_coastdown(data: dict) -> list[Row]:
             ("the first 60 s of it: averaged against full transient",
              f"{_ratio(data['speed_up_60_s'])} faster; largest relative error "
              f"{_num(errors[worst])} ({worst.replace('_', ' ')})",
-             f"full {_seconds(full['wall_s'])}, averaged {_seconds(avg['wall_s'])}")]
+             f"full {_seconds(full['wall_s'])}, averaged {_seconds(avg['wall_s'])}"),
+            *_rows_whirl(data)]
+
+
+def _rows_whirl(data: dict) -> list[Row]:
+    """bench_coastdown's forward-whirl pair, where the file has it."""
+    if "whirl_5_s_full" not in data:
+        return []
+    errors = data["whirl_relative_error_5_s"]
+    worst = max(errors, key=errors.get)
+    return [("the first 5 s of a forward whirl (1.5e-3 kg m a plane): averaged against full",
+             f"{_ratio(data['whirl_speed_up_5_s'])} faster; largest relative error "
+             f"{_num(errors[worst])} ({worst.replace('_', ' ')})",
+             f"full {_seconds(data['whirl_5_s_full']['wall_s'])}, averaged "
+             f"{_seconds(data['whirl_5_s_averaged']['wall_s'])}")]
 
 
 def _rows_coastdown_study(data: dict) -> list[Row]:

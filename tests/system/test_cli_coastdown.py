@@ -72,3 +72,24 @@ def test_the_flywheel_coasts_down_in_vacuum(tmp_path, capsys):
         assert v["heat_lost_J"] < 0.2 * a["heat_lost_J"]
         assert v["heat_in_J"] == pytest.approx(v["heat_stored_J"] + v["heat_lost_J"],
                                                rel=1e-10)
+
+
+def test_a_coast_down_stops_at_the_temperature_limit_when_asked(capsys):
+    """3 K over the ambient (293.15 K) is reached within seconds of the drop; with
+    ``--stop-at-limit`` the run ends at the window that passed it, within one averaged
+    step's temperature bound (0.5 K) plus that window's rise of the limit; without, it is
+    an event and the run goes on."""
+    argv = ["coastdown", "--t-end", "20", "--temperature-limit", "296.15", "--json", "-q"]
+    assert main([*argv, "--stop-at-limit"]) == 0
+    stopped = json.loads(capsys.readouterr().out)
+    assert stopped["status"] == "over_temperature"
+    assert stopped["detail"].startswith(("nde-tdb", "de-tdb"))
+    first = min(e["over_temperature"] for e in stopped["events"].values()
+                if e["over_temperature"] is not None)
+    assert stopped["t_final_s"] == pytest.approx(first)
+    peak = max(max(t["peak_temperature_K"].values()) for t in stopped["tdbs"])
+    assert 296.15 < peak < 296.15 + 1.0
+    assert main(argv) == 0
+    went_on = json.loads(capsys.readouterr().out)
+    assert went_on["status"] == "end_time" and went_on["t_final_s"] == pytest.approx(20.0)
+    assert went_on["events"]["nde-tdb"]["over_temperature"] == pytest.approx(first)

@@ -47,6 +47,11 @@ def add_coastdown(p: argparse.ArgumentParser) -> None:
                         "reference the averaged scheme is checked against)")
     p.add_argument("--vacuum", action="store_true",
                    help="the TDBs run in vacuum: radiation only")
+    p.add_argument("--temperature-limit", type=float, metavar="K",
+                   help="a TDB node above this is over its limit (default 423.15 K, 150 C)")
+    p.add_argument("--stop-at-limit", action="store_true",
+                   help="stop when a TDB node passes the temperature limit (default: report "
+                        "it and run on)")
     # a failure that holds a value (frozen, stuck) is refused: every window would read it
     add_failure_options(p, [m for m in FAILURE_MODES if "-" not in m],
                         "what fails: the power (default), the controller or the sensor")
@@ -77,11 +82,14 @@ def _machine_and_run(args: argparse.Namespace):
 
         machine, run = preset(args.preset), machine_run(args.preset)
     run = drop_run(run, args, None)
-    settings = run.coastdown.replace(**given(t_end=args.t_end, until_speed=args.until_speed))
+    settings = run.coastdown.replace(**given(t_end=args.t_end, until_speed=args.until_speed,
+                                             temperature_limit=args.temperature_limit))
     if args.to_rest:
         settings = settings.replace(until_speed=0.0)
     if args.full:
         settings = settings.replace(averaging=False)
+    if args.stop_at_limit:
+        settings = settings.replace(stop_at_temperature_limit=True)
     thermal = run.thermal.replace(vacuum=True) if args.vacuum else run.thermal
     if run.failure.time >= settings.t_end:
         raise ParameterError("--fail-at", run.failure.time,

@@ -26,6 +26,7 @@ class CoastDownStatus(enum.Enum):
     END_TIME = "reached the end time"
     SEIZED = "seized: the thermal preload brings a ball to ISO 76's static ball load"
     CLEARANCE_LOST = "the journal grips its race: the radial clearance closed"
+    OVER_TEMPERATURE = "a TDB passed its temperature limit"
     INTERRUPTED = "stopped: interrupted by the user"
     NUMERICAL = "stopped: the integration failed"
 

@@ -30,7 +30,11 @@ back to full windows.
 The coast-down stops at rest (``CoastDown.stop_speed``), at the speed or
 time asked, when a ball TDB seizes (:meth:`.heat.TDBHeat.seized`), when
 a journal grips its race (the radial clearance below
-:data:`MIN_CLEARANCE`), or when the integration fails.
+:data:`MIN_CLEARANCE`), when a TDB node passes
+``coastdown.temperature_limit`` if ``stop_at_temperature_limit`` says so
+(an averaged step changes no temperature by more than
+``coastdown.temperature_step``: the stop comes that close to the limit,
+or a window's rise past it), or when the integration fails.
 """
 
 from __future__ import annotations
@@ -38,6 +42,8 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
+
+import numpy as np
 
 from ..errors import Interrupted, ParameterError
 from ..machine.coastdown import CoastDown
@@ -191,7 +197,10 @@ def coast_down(machine: Machine, run: MachineRun, *, progress: Progress | None =
                                    [p.race_speed for p in m.planes]))
             if progress is not None:
                 progress(stand.state.t_final, speed, "full")
-            if settings.averaging and steady(before, m, settings.rate_agreement):
+            # no step past a stop the window reached (a limit, a seizure, the end)
+            if (settings.averaging and steady(before, m, settings.rate_agreement)
+                    and _verdict(stand, speed, stop_speed, settings, stand.state.t_final)
+                    is None):
                 _average(machine, stand, recent_rates(before, m), settings, records,
                          (spin, races, stop_speed, criticals), progress)
             before = m
@@ -227,6 +236,12 @@ def _verdict(stand: Stand, speed: float, stop_speed: float, settings: CoastDown,
             return CoastDownStatus.SEIZED, heat.name
         if heat.clearance() < MIN_CLEARANCE:
             return CoastDownStatus.CLEARANCE_LOST, heat.name
+        hottest = int(np.argmax(heat.temperature))
+        if (settings.stop_at_temperature_limit
+                and heat.temperature[hottest] > settings.temperature_limit):
+            return (CoastDownStatus.OVER_TEMPERATURE,
+                    f"{heat.name} ({heat.nodes[hottest]}, "
+                    f"{heat.temperature[hottest]:.1f} K)")
     if abs(speed) <= stop_speed:
         rest = settings.until_speed == 0.0
         return (CoastDownStatus.AT_REST if rest else CoastDownStatus.AT_SPEED), ""

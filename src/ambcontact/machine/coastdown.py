@@ -107,6 +107,9 @@ class CoastDown(Validated):
                                      "bearing)", "K")
     max_averaged_step: float = param(60.0, between(1e-3, MAX_TIME, "s"),
                                      "longest averaged step", "s")
+    stop_at_temperature_limit: bool = param(False, boolean(),
+                                            "stop when a TDB node passes temperature_limit "
+                                            "(false: report it and run on)")
 
     def _check_consistency(self) -> None:
         if self.max_window < self.min_window:

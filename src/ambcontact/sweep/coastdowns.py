@@ -39,7 +39,7 @@ RUN_OUTCOMES: dict[str, Outcome] = {
     "status": OUTCOMES["status"],
     "message": OUTCOMES["message"],
     "stopped": Outcome("<U16", "", "why the coast-down stopped: at_rest, at_speed, end_time, "
-                       "seized, clearance_lost (ambcontact.coastdown.result)"),
+                       "seized, clearance_lost, over_temperature (ambcontact.coastdown.result)"),
     "persistent_rub": Outcome("bool", "", "on a TDB at the end (resting or rubbing) at any "
                               "plane"),
     "peak_contact_force_N": Outcome("float64", "N", "largest normal contact force of the "
