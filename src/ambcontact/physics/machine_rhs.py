@@ -40,9 +40,12 @@ from .contact import normal_force, penetration
 from .drag import palmgren_moment, spin_drag
 from .friction import friction_force, slip_velocity
 
-# Each part compiled (and cached) on its own: inlined by numba, the whole machine was one
-# body that took most of a minute to compile. Only compiled code calls them: no entry
-# points for Python.
+# One part a kind of station (the AMBs, the TDBs, the inputs, the free spin), compiled and
+# cached on its own: inlined by numba, the whole machine was one body that took most of a
+# minute to compile. Each part's helpers, called once or twice each, are inlined into it:
+# a call between separately compiled functions passes each array as its seven words, and
+# the helpers' calls had cost about a fifth of an evaluation. Only compiled code calls
+# them: no entry points for Python.
 _PART = {"cache": True, "error_model": "numpy", "_nrt": False, "no_cpython_wrapper": True,
          "no_cfunc_wrapper": True}
 _INLINE = {**_PART, "inline": "always"}
@@ -111,7 +114,7 @@ def _clip(value, limit):
     return min(max(value, -limit), limit)
 
 
-@njit(**_PART)
+@njit(**_INLINE)
 def _magnets(ax, ay, ix, iy, p, po, diag, d, record):
     """The 8-pole AMB's force at actuator displacement ``(ax, ay)`` under control currents
     ``(ix, iy)``: coils at ``i0 +- i_c``, clipped to ``[0, i0 + limit]`` (:mod:`.amb`); the
@@ -128,7 +131,7 @@ def _magnets(ax, ay, ix, iy, p, po, diag, d, record):
     return axis_force(ax, ixp, ixm, km, gap, cp), axis_force(ay, iyp, iym, km, gap, cp)
 
 
-@njit(**_PART)
+@njit(**_INLINE)
 def _power_left(t, p):
     """The failed magnets' share of their current at ``t``: 1 before the failure, then
     ``exp(-(t - t_f) / tau)`` (0 if the current goes at once); after a restart at ``t_r``
@@ -145,7 +148,7 @@ def _power_left(t, p):
     return math.exp(-0.5 * rate * (t - t_f)) if rate >= 0.0 else 0.0
 
 
-@njit(**_PART)
+@njit(**_INLINE)
 def _fault(p):
     """The failure acting on the segment under way: its ``FAIL_*`` mode, or -1 for none
     (from the failure time to a restart)."""
@@ -155,7 +158,7 @@ def _fault(p):
     return int(p[ML.P_FAIL_MODE])
 
 
-@njit(**_PART)
+@njit(**_INLINE)
 def _fail(fx, fy, ix, iy, left, p, po, diag, d, record):
     """A failed axis's force scales as the square of the current left (bias and control
     current decay together), its currents as the current left (the coils' recorded ones
@@ -175,7 +178,7 @@ def _fail(fx, fy, ix, iy, left, p, po, diag, d, record):
     return fx, fy, ix, iy
 
 
-@njit(**_PART)
+@njit(**_INLINE)
 def _failed_axes(vx, vy, held, p, po):
     """``(vx, vy)`` of AMB ``po`` with each failed axis's value replaced: by the value held at
     the failure (``A_HELD_*``) if ``held``, else by zero."""
@@ -186,7 +189,7 @@ def _failed_axes(vx, vy, held, p, po):
     return vx, vy
 
 
-@njit(**_PART)
+@njit(**_INLINE)
 def _sensors(y, p, ip, mat, diag, fault, n):
     """Every AMB's sensor reading into its diagnostics (a lost sensor reads zero, a stuck one
     its reading at the failure)."""
@@ -203,7 +206,7 @@ def _sensors(y, p, ip, mat, diag, fault, n):
         diag[d + ML.DA_SY] = sy
 
 
-@njit(**_PART)
+@njit(**_INLINE)
 def _state_space_row(p, on_states, on_inputs, y, k, nc, diag, ip, ka, m, d0, axis):
     """One row of ``[A B] (z, s)`` or ``[C D] (z, s)`` on one axis.
 
@@ -219,7 +222,7 @@ def _state_space_row(p, on_states, on_inputs, y, k, nc, diag, ip, ka, m, d0, axi
     return acc
 
 
-@njit(**_PART)
+@njit(**_INLINE)
 def _controllers(y, p, ip, diag, dydt):
     """Each general controller's states' rates and its AMBs' currents, per axis:
     ``z' = A z + B s``, ``i = -(C z + D s)`` (the currents before the limit, into the
@@ -241,7 +244,7 @@ def _controllers(y, p, ip, diag, dydt):
                     p, pc + row * nc, pd + row * m, y, k, nc, diag, ip, ka, m, d0, axis)
 
 
-@njit(**_PART)
+@njit(**_INLINE)
 def _pid(y, p, ip, mat, diag, fault, dydt, a, n):
     """The control currents of AMB ``a``'s own PID, and its integrals' and filter's rates."""
     rec = ip[ML.IP_AMB_START] + a * ML.IA_SIZE
@@ -314,7 +317,7 @@ def _ambs(t, y, p, ip, mat, forces, diag, dydt, n, record):
             diag[d + ML.DA_IY] = iy
 
 
-@njit(**_PART)
+@njit(**_INLINE)
 def _base(t, c, s, speed, p, ip, k):
     """Position and velocity of TDB ``k``'s base: its ramped synchronous whirl, or at rest."""
     if k != ip[ML.IP_WHIRL_TDB]:
@@ -324,7 +327,7 @@ def _base(t, c, s, speed, p, ip, k):
                                    p[ML.P_WHIRL_START], p[ML.P_WHIRL_TIME])
 
 
-@njit(**_PART)
+@njit(**_INLINE)
 def _ball_set(dx, dy, vx, vy, cage, p, po, at):
     """The ball set's force on the inner race displaced by ``(dx, dy)`` from its housing at
     velocity ``(vx, vy)``: ``-sum_j Q_j e_j`` over the balls at ``cage + 2 pi j / Z``, each
@@ -363,7 +366,7 @@ def _ball_set(dx, dy, vx, vy, cage, p, po, at):
     return fu * c - fv * s, fv * c + fu * s, dv, loss
 
 
-@njit(**_PART)
+@njit(**_INLINE)
 def _race(race_speed, ft, load, p, po, dydt, k):
     """A ball TDB's race: ``J omega_r' = -R_i F_t - c omega_r - T_c sgn(omega_r)`` (the
     friction on the race is the rotor's, reversed, at the bore), or with Palmgren's moment
@@ -518,7 +521,7 @@ def _inputs(t, c, s, speed, free, y, p, ip, mat, forces, dydt, n):
             dydt[k_audit + ML.AU_AMB] += fx * vx + fy * vy
 
 
-@njit(**_PART)
+@njit(**_INLINE)
 def _shock(t, p):
     """The base's acceleration ``(a_x, a_y)`` at ``t``: a half-sine over the segments
     that start within it (its start and end are breakpoints), else 0."""
@@ -530,7 +533,7 @@ def _shock(t, p):
     return p[ML.P_SHOCK_AX] * s, p[ML.P_SHOCK_AY] * s
 
 
-@njit(**_PART)
+@njit(**_INLINE)
 def _shock_forces(ax, ay, y, p, ip, forces, dydt, n):
     """The shock's inertial force on the rotor, ``-M T a``, and its work in the audit."""
     k = ip[ML.IP_SHOCK]
@@ -542,7 +545,7 @@ def _shock_forces(ax, ay, y, p, ip, forces, dydt, n):
             dydt[k_audit + ML.AU_SHOCK] += f * y[n + j]
 
 
-@njit(**_PART)
+@njit(**_INLINE)
 def _unbalance_work(fx, fy, row, y, ip, mat, dydt, n):
     """The power of an unbalance's force at its station, into the energy audit."""
     k_audit = ip[ML.IP_AUDIT]
