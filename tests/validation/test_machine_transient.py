@@ -30,49 +30,13 @@ from ambcontact.machine import (
     TDBStation,
     Unbalance,
 )
+from ambcontact.machine.disk_scenario import disk_machine
 from ambcontact.machine.packing import pack_machine
 from ambcontact.machine.run import MachineInitial, MachineRun, StationForce, StationWhirl
 from ambcontact.machine.transient import simulate_machine
 from ambcontact.physics import machine_layout as ML
 
 KICK = MachineInitial(rotor_velocity=(0.3, 0.0))
-
-
-def _disk_amb(case):
-    """The disk's AMB as a station: the equivalent spring-damper, or the 8-pole AMB under PID."""
-    r, a = case.system.rotor, case.system.amb
-    if a.kind == "linear":
-        return AMBStation.equivalent("amb", 0.0, r.mass * a.natural_frequency**2,
-                                     2 * a.damping_ratio * a.natural_frequency * r.mass,
-                                     current_limit=1e12, air_gap=1e-3)
-    kp, ki, kd = a.gains(r.mass)
-    return AMBStation(name="amb", model="nonlinear", air_gap=a.nominal_gap,
-                      force_displacement=a.negative_stiffness, force_current=a.current_gain,
-                      pole_angle_deg=a.pole_angle_deg, proportional_gain=kp, integral_gain=ki,
-                      derivative_gain=kd, derivative_filter_time=a.derivative_filter_time,
-                      current_limit=a.max_current - a.bias_current)
-
-
-def disk_as_machine(case):
-    """The paper's disk case as a machine: one disk, its AMB as a station, one TDB."""
-    s = case.system
-    r, t, c = s.rotor, s.tdb, s.contact
-    amb = _disk_amb(case)
-    tdb = TDBStation(name="tdb", clearance=t.clearance, ring_mass=t.mass,
-                     mount_stiffness=t.mount_stiffness, mount_damping=t.mount_damping,
-                     contact_stiffness=c.stiffness, friction_coefficient=c.friction_coefficient,
-                     journal_radius=t.rotor_radius, slip_regularisation=c.slip_regularisation)
-    unb = Unbalance(magnitude=r.unbalance_force / r.speed**2, phase_deg=r.unbalance_phase_deg)
-    machine = Machine(rotor=RigidDiskRotor(mass=r.mass), ambs=(amb,), tdbs=(tdb,),
-                      unbalances=(unb,), speed=r.speed, max_speed=r.speed)
-    f, w = case.amb_force, case.tdb_whirl
-    force = StationForce(station="amb", amplitude=f.amplitude, phase_deg=f.phase_deg,
-                         ramp_start=f.ramp_start, ramp_time=f.ramp_time)
-    whirl = StationWhirl(station="tdb", radius=w.radius, phase_deg=w.phase_deg,
-                         ramp_start=w.ramp_start, ramp_time=w.ramp_time)
-    run = MachineRun(solver=case.solver, amb_force=force, tdb_whirl=whirl, initial=MachineInitial(
-        rotor_position=case.initial.rotor_position, rotor_velocity=case.initial.rotor_velocity))
-    return machine, run
 
 
 @pytest.mark.parametrize("name", ["fig1", "fig3", "fig4", "fig5", "fig8"])
@@ -86,7 +50,7 @@ def test_a_disk_machine_moves_as_the_disk_engine(name):
     """
     case = presets.paper(name).with_solver(rtol=1e-10)
     disk = simulate(case)
-    machine, run = disk_as_machine(case)
+    machine, run = disk_machine(case)
     r = simulate_machine(machine, run)
     c_r = case.system.tdb.clearance
     bound = (1e-9 if case.system.amb.kind == "linear" else 1e-7) * c_r
@@ -103,6 +67,28 @@ def test_a_disk_machine_moves_as_the_disk_engine(name):
         assert theirs.peak_force * (1 - 1e-9) <= mine.peak_force
         assert mine.peak_force == pytest.approx(theirs.peak_force, rel=3e-2)
     assert trace.in_contact_at_end == disk.in_contact_at_end
+
+
+def test_the_phases_of_a_disk_scenario_are_carried_to_the_key_mark():
+    """Fig 5 with the unbalance at 40 deg: the scenario phases its AMB force from the
+    unbalance force, the machine from the key mark (docs/design.md#whole-machines); the
+    adapter adds the unbalance's phase, and the two engines agree as at 0 deg."""
+    case = presets.paper("fig5").with_solver(rtol=1e-10)
+    case = case.replace(system=case.system.replace(
+        rotor=case.system.rotor.replace(unbalance_phase_deg=40.0)))
+    machine, run = disk_machine(case)
+    assert run.amb_force.phase_deg == pytest.approx(case.amb_force.phase_deg + 40.0)
+    disk, r = simulate(case), simulate_machine(machine, run)
+    c_r = case.system.tdb.clearance
+    assert np.max(np.abs(r.tdbs[0].position - disk.rotor_position)) < 1e-7 * c_r
+
+
+def test_a_disk_scenario_with_what_a_machine_lacks_is_refused():
+    case = presets.paper("fig4")
+    late = case.replace(system=case.system.replace(
+        rotor=case.system.rotor.replace(unbalance_on_time=0.1)))
+    with pytest.raises(ParameterError, match=r"rotor\.unbalance_on_time"):
+        disk_machine(late)
 
 
 def _symmetric_body(unbalances, n_planes=2):

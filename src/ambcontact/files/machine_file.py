@@ -53,6 +53,7 @@ from ..machine import (
     Unbalance,
 )
 from ..machine.coastdown import CoastDown, Thermal
+from ..machine.disk_scenario import disk_machine
 from ..machine.reduction import ReducedRotor
 from ..machine.ross_import import shaft_from_ross_file
 from ..machine.shaft import ShaftRotor
@@ -345,23 +346,43 @@ def _check_has_rotor(data: Mapping[str, Any], source: str) -> None:
 
 
 def load_machine(path: str | os.PathLike) -> Machine:
-    """Read a machine file (it must have a ``[rotor]`` table)."""
+    """Read a machine file (it must have a ``[rotor]`` table), or a scenario file of the
+    paper's disk as its machine (:func:`load_machine_run`)."""
     p = Path(path)
     data = parse_toml(read_text(p, MachineFileError, "machine"), str(p), MachineFileError)
+    if is_scenario_document(data):
+        return load_machine_run(p)[0]
     machine = machine_from_dict(data, p.parent)
     _check_has_rotor(data, str(p))
     return machine
 
 
+def is_scenario_document(data: Mapping[str, Any]) -> bool:
+    """Whether parsed TOML is a scenario of the paper's disk: its tables, no machine's.
+
+    >>> is_scenario_document({"rotor": {"mass": 4.25}, "contact": {}})
+    True
+    >>> is_scenario_document({"rotor": {"kind": "disk"}}), is_scenario_document({})
+    (False, False)
+    """
+    return not is_machine_document(data) and any(
+        isinstance(data.get(k), Mapping) for k in ("rotor", "amb", "tdb", "contact"))
+
+
 def load_machine_run(path: str | os.PathLike) -> tuple[Machine, MachineRun]:
     """Read a machine file: the machine and its run (the optional run tables); it must have
-    a ``[rotor]`` table.
+    a ``[rotor]`` table. A scenario file of the paper's disk is read as the one-disk
+    machine it describes (:func:`ambcontact.machine.disk_scenario.disk_machine`).
 
     The run is checked against the machine (an AMB force at a station it
     has, no tilt of a rotor that cannot tilt).
     """
     p = Path(path)
     data = parse_toml(read_text(p, MachineFileError, "machine"), str(p), MachineFileError)
+    if is_scenario_document(data):
+        from .scenario_file import from_toml
+
+        return disk_machine(from_toml(read_text(p, MachineFileError, "machine"), str(p)))
     machine, run = machine_from_dict(data, p.parent), run_from_dict(data)
     _check_has_rotor(data, str(p))
     run.check_against(machine)

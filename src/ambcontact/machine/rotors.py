@@ -41,6 +41,9 @@ class RigidDiskRotor(Validated):
 
     section = "rotor"
     mass: float = param(4.25, between(*MASS_RANGE, "kg"), "rotor mass", "kg")
+    polar_inertia: float = param(0.0, zero_or_between(*INERTIA_RANGE, "kg m^2"),
+                                 "polar moment of inertia (0: none; a free spin needs it)",
+                                 "kg m^2")
 
     kind = "disk"
     dofs = ("x", "y")

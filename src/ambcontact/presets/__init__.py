@@ -2,8 +2,8 @@
 (:mod:`.machines`)."""
 
 from .machines import MACHINES, machine, machine_run
-from .paper import PAPER_CASES, paper
+from .paper import PAPER_CASES, paper, paper_machine
 
 PRESETS = {"paper": paper}
 
-__all__ = ["MACHINES", "PAPER_CASES", "PRESETS", "machine", "machine_run", "paper"]
+__all__ = ["MACHINES", "PAPER_CASES", "PRESETS", "machine", "machine_run", "paper", "paper_machine"]

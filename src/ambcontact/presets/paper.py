@@ -25,6 +25,9 @@ from ..engine.model import (
     TDBWhirl,
 )
 from ..errors import ParameterError
+from ..machine.disk_scenario import disk_machine
+from ..machine.machine import Machine
+from ..machine.run import MachineRun
 
 KICK = InitialState(rotor_velocity=(0.3, 0.0))
 RAMP = {"ramp_start": 0.1, "ramp_time": 0.1}
@@ -70,3 +73,14 @@ def paper(case: str = "fig4") -> Scenario:
     if case in ("fig6b", "fig7"):
         return nonlinear.replace(amb_force=SynchronousAMBForce(425.0, -150.0, **RAMP))
     return nonlinear.replace(tdb_whirl=TDBWhirl(0.1e-3, 90.0, **RAMP))
+
+
+def paper_machine(case: str = "fig4") -> tuple[Machine, MachineRun]:
+    """The scenario of one of the paper's figures as the one-disk machine it describes, and
+    its run (:func:`ambcontact.machine.disk_scenario.disk_machine`).
+
+    >>> machine, run = paper_machine("fig1")
+    >>> machine.name, machine.ambs[0].model, run.initial.rotor_velocity
+    ('paper-disk', 'linear', (0.3, 0.0))
+    """
+    return disk_machine(paper(case))

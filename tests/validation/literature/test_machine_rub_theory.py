@@ -36,6 +36,7 @@ from ambcontact.machine import (
     Unbalance,
     linear_system,
 )
+from ambcontact.machine.disk_scenario import disk_machine
 
 MASS, WN, XI, SPEED, C_R, MU, FU = 4.25, 638.0, 0.086, 1000.0, 0.4e-3, 0.05, 425.0
 PHASES = [180.0, 150.0, -150.0, 120.0, -170.0, 90.0]
@@ -64,6 +65,16 @@ def _assert_same_branches(machine_branches, disk_branches, angle_shift=0.0):
         assert b.psi_deg == pytest.approx(theory.rub.wrap_deg(d.psi_deg - angle_shift), abs=1e-7)
         assert b.angle_deg == pytest.approx(theory.rub.wrap_deg(d.angle_deg + angle_shift),
                                             abs=1e-7)
+
+
+@pytest.mark.parametrize("form", ["paper", "hardware"])
+def test_the_papers_fig1_read_as_a_machine_has_the_papers_branches(form):
+    """The input adapter's machine of the paper's Fig 1 (its linearised AMB as the
+    equivalent spring-damper) against Eqs 4-10 and their hardware form, on the scenario."""
+    case = presets.paper("fig1")
+    machine, _ = disk_machine(case)
+    _assert_same_branches(theory.machine_rub_branches(machine, "tdb", form=form),
+                          theory.rub_branches(case.system, form=form))
 
 
 @pytest.mark.parametrize("speed", [300.0, 638.0, 1000.0, 2000.0])
