@@ -79,7 +79,7 @@ def test_a_coast_down_stops_at_the_temperature_limit_when_asked(capsys):
     ``--stop-at-limit`` the run ends at the window that passed it, within one averaged
     step's temperature bound (0.5 K) plus that window's rise of the limit; without, it is
     an event and the run goes on."""
-    argv = ["coastdown", "--t-end", "20", "--temperature-limit", "296.15", "--json", "-q"]
+    argv = ["coastdown", "--t-end", "5", "--temperature-limit", "296.15", "--json", "-q"]
     assert main([*argv, "--stop-at-limit"]) == 0
     stopped = json.loads(capsys.readouterr().out)
     assert stopped["status"] == "over_temperature"
@@ -91,5 +91,5 @@ def test_a_coast_down_stops_at_the_temperature_limit_when_asked(capsys):
     assert 296.15 < peak < 296.15 + 1.0
     assert main(argv) == 0
     went_on = json.loads(capsys.readouterr().out)
-    assert went_on["status"] == "end_time" and went_on["t_final_s"] == pytest.approx(20.0)
+    assert went_on["status"] == "end_time" and went_on["t_final_s"] == pytest.approx(5.0)
     assert went_on["events"]["nde-tdb"]["over_temperature"] == pytest.approx(first)

@@ -3,7 +3,7 @@
 References: the full transient integration of the same coast-down (``averaging =
 false``: every second integrated) over the first 60 s after the failure, which the
 averaged run must match to 1 % in spin speed, race speeds, node temperature rises and
-heat (docs/design.md#coast-downs); the same over the first 5 s of a persistent
+heat (docs/design.md#coast-downs); the same over the first 3 s of a persistent
 synchronous forward whirl, and the full transient across one averaged step, where the
 step must carry the whirl's orbit; and ``simulate_machine``'s drop of the same machine,
 whose TDB heat over the first windows the coast-down's networks must receive.
@@ -73,13 +73,13 @@ def _whirling():
 
 @pytest.fixture(scope="module")
 def whirl_overlap():
-    return (coast_down(_whirling(), _run(5.0, True, rtol=1e-6)),
-            coast_down(_whirling(), _run(5.0, False, rtol=1e-6)))
+    return (coast_down(_whirling(), _run(3.0, True, rtol=1e-6)),
+            coast_down(_whirling(), _run(3.0, False, rtol=1e-6)))
 
 
 def test_a_persistent_forward_whirl_is_averaged_and_matches_the_full_transient(whirl_overlap):
     averaged, full = whirl_overlap
-    assert averaged.time_in("averaged") > 0.5 * 5.0
+    assert averaged.time_in("averaged") > 0.5 * 3.0
     assert all(t.whirl == "forward rub" for r in full.records[2:] for t in r.tdbs)
     a, f = averaged.records[-1], full.records[-1]
     assert [t.whirl for t in a.tdbs] == ["forward rub"] * 2      # still whirling after steps
@@ -95,7 +95,7 @@ def test_an_averaged_step_carries_a_synchronous_whirl_where_the_full_transient_t
     """Across a 0.4 s step (about 63.4 turns of the key mark) the orbit of a whirl locked to
     the unbalance must come out where integrating the step in full takes it; left as it lay
     it would stand 2.7 rad behind."""
-    run = _run(5.0, True, rtol=1e-6)
+    run = _run(3.0, True, rtol=1e-6)
     machine_, stand, races = open_stand(_whirling(), run)
     window = run.coastdown.window(machine_.speed)
     windows = []

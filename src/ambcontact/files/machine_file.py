@@ -357,16 +357,27 @@ def load_machine(path: str | os.PathLike) -> Machine:
     return machine
 
 
+#: What only a scenario of the paper's disk has: single ``[amb]``, ``[tdb]`` and ``[contact]``
+#: tables, and the spin and unbalance in ``[rotor]``.
+_SCENARIO_TABLES = ("amb", "tdb", "contact")
+_SCENARIO_ROTOR_KEYS = ("speed", "unbalance_force", "unbalance_phase_deg", "unbalance_on_time")
+
+
 def is_scenario_document(data: Mapping[str, Any]) -> bool:
-    """Whether parsed TOML is a scenario of the paper's disk: its tables, no machine's.
+    """Whether parsed TOML is a scenario of the paper's disk: a table or key only a scenario
+    has, and nothing of a machine's.
 
     >>> is_scenario_document({"rotor": {"mass": 4.25}, "contact": {}})
     True
     >>> is_scenario_document({"rotor": {"kind": "disk"}}), is_scenario_document({})
     (False, False)
+    >>> is_scenario_document({"rotor": {"ross_file": "rig.json"}})
+    False
     """
-    return not is_machine_document(data) and any(
-        isinstance(data.get(k), Mapping) for k in ("rotor", "amb", "tdb", "contact"))
+    rotor = data.get("rotor")
+    return not is_machine_document(data) and (
+        any(isinstance(data.get(k), Mapping) for k in _SCENARIO_TABLES)
+        or (isinstance(rotor, Mapping) and any(k in rotor for k in _SCENARIO_ROTOR_KEYS)))
 
 
 def load_machine_run(path: str | os.PathLike) -> tuple[Machine, MachineRun]:
