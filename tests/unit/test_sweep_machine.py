@@ -116,6 +116,9 @@ def test_resume_computes_nothing_new(reference, tmp_path):
     ("tdb[0].clearence", "did you mean 'tdb[0].clearance'"),
     ("tdb[2].clearance", "it has 2 [[tdb]]"),
     ("amb.proportional_gain", "amb[0].proportional_gain"),
+    ("amb.proportional_gain", "amb.NAME.proportional_gain"),
+    ("tdb.de.clearance", "the name of a [[tdb]] of the machine: nde-tdb, de-tdb"),
+    ("tdb.de-tdb.clearence", "did you mean 'tdb[1].clearance'"),
     ("initial.rotor_velocity", "initial.rotor_velocity[1]"),
     ("tdb[0].name", "names label the outcomes"),
     ("rotr.mass", "did you mean 'rotor'"),
@@ -172,6 +175,18 @@ def test_speed_and_station_parameters_build_the_case():
     assert case.run.initial.rotor_position == (0.0, 1e-5)
     with pytest.raises(ParameterError, match=r"^amb_force\.ramp_time"):  # ends after t_end
         with_machine_parameters(BASE, {"amb_force.amplitude": 20.0})
+
+
+def test_a_station_named_is_the_station_numbered():
+    """``amb.de.proportional_gain`` and ``tdb.nde-tdb.clearance`` set the keys of
+    ``amb[1]`` and ``tdb[0]`` of the shipped machine, which are those stations."""
+    named = with_machine_parameters(BASE, {"amb.de.proportional_gain": 15000.0,
+                                           "tdb.nde-tdb.clearance": 2e-4})
+    numbered = with_machine_parameters(BASE, {"amb[1].proportional_gain": 15000.0,
+                                              "tdb[0].clearance": 2e-4})
+    assert named.machine == numbered.machine
+    assert named.machine.ambs[1].proportional_gain == 15000.0
+    assert named.machine.tdbs[0].clearance == 2e-4
 
 
 def _write_study(folder, space: str) -> None:

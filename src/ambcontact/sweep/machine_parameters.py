@@ -11,6 +11,9 @@ name it:
 * ``STATION[k].KEY`` for the ``k``-th (from 0) ``[[amb]]``, ``[[tdb]]`` or
   ``[[unbalance]]``: ``amb[0].proportional_gain``, ``tdb[1].clearance``,
   ``unbalance[1].phase_deg``;
+* ``STATION.NAME.KEY`` for the ``[[amb]]`` or ``[[tdb]]`` named ``NAME``:
+  ``amb.nde.proportional_gain``, ``tdb.de-tdb.clearance`` (the same key as
+  ``amb[0]...``, ``tdb[1]...`` of ``rigid-body``; unbalances have no names);
 * ``PAIR[i]`` for one component (0: x, 1: y) of a pair:
   ``initial.rotor_velocity[1]``, ``initial.tilt[0]``;
 * the derived names of the disk (:data:`~ambcontact.sweep.parameters.DERIVED`):
@@ -37,6 +40,14 @@ the key, which a study records as an ``invalid`` case.
 ...                                       "kick.direction_deg": 90.0})
 >>> case.machine.tdbs[1].clearance, [round(v, 12) for v in case.run.initial.rotor_velocity]
 (0.0002, [0.0, 0.1])
+>>> named = with_machine_parameters(base, {"amb.de.proportional_gain": 1.5e4})
+>>> named.machine.ambs[1].name, named.machine.ambs[1].proportional_gain
+('de', 15000.0)
+>>> check_machine_names(base, ["tdb.de.clearance"])  # doctest: +ELLIPSIS
+Traceback (most recent call last):
+...
+ambcontact.errors.ParameterError: tdb.de.clearance = None: must be the name of a [[tdb]] \
+of the machine: nde-tdb, de-tdb...
 >>> check_machine_names(base, ["tdb[2].clearance"])  # doctest: +ELLIPSIS
 Traceback (most recent call last):
 ...
@@ -69,8 +80,11 @@ FIXED = {"name": "station and machine names label the outcomes",
 
 _PATH = re.compile(r"(?P<table>[A-Za-z_]+)(?:\[(?P<index>\d+)\])?\.(?P<key>[A-Za-z_]+)"
                    r"(?:\[(?P<part>\d+)\])?")
+#: A station by its name: ``amb.nde.proportional_gain``.
+_NAMED = re.compile(r"(?P<table>amb|tdb)\.(?P<station>[A-Za-z][A-Za-z0-9_-]*)"
+                    r"\.(?P<key>[A-Za-z_]+)(?:\[(?P<part>\d+)\])?")
 _EXAMPLES = ("a key of the machine file such as 'machine.speed', 'tdb[0].clearance', "
-             "'unbalance[1].phase_deg', 'amb_force.amplitude' or "
+             "'tdb.de-tdb.clearance', 'unbalance[1].phase_deg', 'amb_force.amplitude' or "
              "'initial.rotor_velocity[1]', or one of " + ", ".join(DERIVED))
 
 
@@ -82,6 +96,7 @@ class KeyPath:
     index: int | None
     key: str
     part: int | None
+    station: str | None = None      # a station named, for its index to be found
 
     def container(self, tables: Mapping[str, Any]) -> Any:
         """The table (a dict) that holds :attr:`key`."""
@@ -93,20 +108,34 @@ def _parse(name: Any) -> KeyPath:
     if not isinstance(name, str):
         raise ParameterError("parameter", name, _EXAMPLES)
     match = _PATH.fullmatch(name)
-    if match is None:
+    named = _NAMED.fullmatch(name) if match is None else None
+    if match is None and named is None:
         raise ParameterError(name, None, _EXAMPLES)
-    index, part = match.group("index"), match.group("part")
-    return KeyPath(match.group("table"), None if index is None else int(index),
-                   match.group("key"), None if part is None else int(part))
+    found = match or named
+    index, part = (match.group("index") if match else None), found.group("part")
+    return KeyPath(found.group("table"), None if index is None else int(index),
+                   found.group("key"), None if part is None else int(part),
+                   named.group("station") if named else None)
+
+
+def _by_name(name: str, path: KeyPath, tables: Mapping[str, Any]) -> KeyPath:
+    """``path`` with the index of the station it names."""
+    names = [entry.get("name") for entry in tables.get(path.table, [])]
+    if path.station not in names:
+        raise ParameterError(name, None, f"the name of a [[{path.table}]] of the machine: "
+                             + (", ".join(map(str, names)) if names else "it has none"))
+    return KeyPath(path.table, names.index(path.station), path.key, path.part)
 
 
 def _check_table(name: str, path: KeyPath, tables: Mapping[str, Any]) -> None:
     if path.table in STATIONS:
         count = len(tables.get(path.table, []))
         if path.index is None:
+            by_name = (f" or by its name, {path.table}.NAME.{path.key}"
+                       if path.table != "unbalance" else "")
             raise ParameterError(name, None, f"a station numbered from 0: write "
-                                 f"{path.table}[0].{path.key}, ... (the machine has {count} "
-                                 f"[[{path.table}]])")
+                                 f"{path.table}[0].{path.key}, ...{by_name} (the machine has "
+                                 f"{count} [[{path.table}]])")
         if path.index >= count:
             have = f" ({path.table}[0] to {path.table}[{count - 1}])" if count else ""
             raise ParameterError(name, None, f"a station of the machine: it has {count} "
@@ -161,6 +190,8 @@ def _locate(tables: Mapping[str, Any], name: str) -> KeyPath | None:
     if name in DERIVED:
         return None
     path = _parse(name)
+    if path.station is not None:
+        path = _by_name(name, path, tables)
     _check_table(name, path, tables)
     _check_key(name, path, path.container(tables))
     return path
