@@ -41,7 +41,7 @@ from .detector import ContactDetector
 from .estimator import MachineModel
 from .policies import RecoveryPolicy
 from .sensors import Sensors
-from .supervisor import Command, Supervisor
+from .supervisor import Supervisor, commanded_inputs
 
 log = logging.getLogger(__name__)
 
@@ -72,16 +72,6 @@ class SupervisedRun:
     timeline: xr.Dataset
     events: tuple[tuple[float, str], ...]
     summary: dict
-
-
-def _apply(p: np.ndarray, cmd: Command) -> None:
-    """Commands into the packed inputs (stepped, on from the segment start)."""
-    p[L.P_AMBF_AMP] = cmd.amb_amplitude
-    a = math.radians(cmd.amb_phase_deg)
-    p[L.P_AMBF_COS], p[L.P_AMBF_SIN] = math.cos(a), math.sin(a)
-    p[L.P_WHIRL_RADIUS] = cmd.tdb_radius
-    a = math.radians(cmd.tdb_phase_deg)
-    p[L.P_WHIRL_COS], p[L.P_WHIRL_SIN] = math.cos(a), math.sin(a)
 
 
 def _check(scenario: Scenario) -> None:
@@ -172,8 +162,7 @@ def simulate_supervised(scenario: Scenario, policy: RecoveryPolicy, sensors: Sen
 def _loop(scenario: Scenario, packed: Packed, sensors: Sensors, supervisor: Supervisor,
           progress: Callable[[float], None] | None = None) -> tuple[RunState, dict]:
     p = packed.p.copy()
-    p[L.P_AMBF_START] = p[L.P_AMBF_TIME] = p[L.P_WHIRL_START] = p[L.P_WHIRL_TIME] = 0.0
-    _apply(p, Command())
+    commanded_inputs(packed, p)
     ip = packed.ip
     t_end = scenario.solver.t_end
     t_out = output_times(scenario)
@@ -200,7 +189,7 @@ def _loop(scenario: Scenario, packed: Packed, sensors: Sensors, supervisor: Supe
         m = sensors.measure(t, y[L.X], y[L.Y], (at_sample[L.D_AMB_FX], at_sample[L.D_AMB_FY]),
                             speed, currents)
         cmd = supervisor.step(m)
-        _apply(p, cmd)
+        cmd.apply_to(packed, p)
         for name, value in (("t", t), ("state", int(supervisor.detector.state)),
                             ("mode", int(supervisor.mode)), ("amplitude", supervisor.amplitude),
                             ("phase", supervisor.phase_deg),

@@ -60,7 +60,7 @@ from .machine_estimator import (
 )
 from .policies import RecoveryPolicy
 from .sensors import Measurement, Sensors
-from .supervisor import Command, Supervisor
+from .supervisor import Supervisor, commanded_inputs
 
 log = logging.getLogger(__name__)
 
@@ -254,16 +254,6 @@ def acting_at(packed: PackedMachine, machine: Machine, model: PlaneModel) -> Pac
     return dataclasses.replace(packed, ip=ip)
 
 
-def apply_command(p: np.ndarray, cmd: Command) -> None:
-    """Commands into a machine's packed inputs (stepped, on from the segment start)."""
-    p[ML.P_AMBF_AMP] = cmd.amb_amplitude
-    a = math.radians(cmd.amb_phase_deg)
-    p[ML.P_AMBF_COS], p[ML.P_AMBF_SIN] = math.cos(a), math.sin(a)
-    p[ML.P_WHIRL_RADIUS] = cmd.tdb_radius
-    a = math.radians(cmd.tdb_phase_deg)
-    p[ML.P_WHIRL_COS], p[ML.P_WHIRL_SIN] = math.cos(a), math.sin(a)
-
-
 class _Probe:
     """What the sensors see of a state: the rotor at the watched plane, the nearest AMB's force."""
 
@@ -307,8 +297,7 @@ def _loop(machine: Machine, run: MachineRun, packed: PackedMachine, sensors: Sen
           supervisor: Supervisor, progress: Callable[[float], None] | None
           ) -> tuple[RunState, dict]:
     p = packed.p.copy()
-    p[ML.P_AMBF_START] = p[ML.P_AMBF_TIME] = p[ML.P_WHIRL_START] = p[ML.P_WHIRL_TIME] = 0.0
-    apply_command(p, Command())
+    commanded_inputs(packed, p)
     t_end = run.solver.t_end
     t_out = output_times(machine, run)
     n = max(1, math.ceil(t_end / sensors.interval - 1e-9))
@@ -327,7 +316,7 @@ def _loop(machine: Machine, run: MachineRun, packed: PackedMachine, sensors: Sen
         lo = hi
         if seg.status != integrator.ST_SUCCESS:
             break
-        apply_command(p, supervisor.step(probe.measure(sensors, p, seg.t, seg.y)))
+        supervisor.step(probe.measure(sensors, p, seg.t, seg.y)).apply_to(packed, p)
         _record(columns, k, seg.t, supervisor)
         if progress is not None and ((k + 1) % tick_every == 0 or k + 1 == n):
             progress((k + 1) / n)

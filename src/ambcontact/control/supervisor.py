@@ -25,6 +25,9 @@ from __future__ import annotations
 import enum
 import math
 from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
 
 from .detector import ContactDetector, ContactState
 from .estimator import MachineModel, best_phases_deg, contact_force, unbalance
@@ -43,6 +46,18 @@ class Mode(enum.IntEnum):
     STOPPED = 5
 
 
+#: The inputs' ramps, zero while a supervisor commands them: each command is a step, on
+#: from the segment start and held until the next sample.
+STEPPED = ("amb_force.ramp_start", "amb_force.ramp_time", "tdb_whirl.ramp_start",
+           "tdb_whirl.ramp_time")
+
+
+class PackedInputs(Protocol):
+    """A packed model's named inputs (:mod:`ambcontact.engine.inputs`)."""
+
+    def set_input(self, p: np.ndarray, name: str, value: float) -> None: ...
+
+
 @dataclass(frozen=True)
 class Command:
     """Supervisor outputs, held until the next sample (phases from the key mark, deg)."""
@@ -51,6 +66,21 @@ class Command:
     amb_phase_deg: float = 0.0
     tdb_radius: float = 0.0
     tdb_phase_deg: float = 0.0
+
+    def apply_to(self, packed: PackedInputs, p: np.ndarray) -> None:
+        """The command into ``p``, the packed model's inputs, by name."""
+        for name, value in (("amb_force.amplitude", self.amb_amplitude),
+                            ("amb_force.phase_deg", self.amb_phase_deg),
+                            ("tdb_whirl.radius", self.tdb_radius),
+                            ("tdb_whirl.phase_deg", self.tdb_phase_deg)):
+            packed.set_input(p, name, value)
+
+
+def commanded_inputs(packed: PackedInputs, p: np.ndarray) -> None:
+    """``p`` as a supervisor starts it: every ramp a step (:data:`STEPPED`), no command."""
+    for name in STEPPED:
+        packed.set_input(p, name, 0.0)
+    Command().apply_to(packed, p)
 
 
 class Supervisor:

@@ -9,6 +9,7 @@ import numpy as np
 
 from ..physics import layout as L
 from ..physics.models import Model, disk_model
+from .inputs import set_input
 from .integrator import DENSE_LIMIT, SCHEME_DOP853, SCHEMES, Tolerances
 from .model import NonlinearAMB, Scenario
 from .state_layout import Block, StateLayout
@@ -37,6 +38,11 @@ class Packed:
     def model(self, p: np.ndarray | None = None) -> Model:
         """The model the integrator evaluates, ``p`` a working copy if given."""
         return disk_model(self.p if p is None else p, self.ip)
+
+    def set_input(self, p: np.ndarray, name: str, value: float) -> None:
+        """Input ``name`` (:data:`ambcontact.engine.inputs.INPUTS`) into ``p``, a copy of
+        :attr:`p`."""
+        set_input(p, L, name, value)
 
     @property
     def frame(self) -> tuple[float, bool, int]:

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..engine import integrator
+from ..engine.inputs import set_input
 from ..errors import ParameterError
 from ..physics import layout as L
 from ..physics import machine_layout as ML
@@ -76,6 +77,11 @@ class PackedMachine:
     @property
     def n_contacts(self) -> int:
         return int(self.ip[ML.IP_N_TDB])
+
+    def set_input(self, p: np.ndarray, name: str, value: float) -> None:
+        """Input ``name`` (:data:`ambcontact.engine.inputs.INPUTS`) into ``p``, a copy of
+        :attr:`p`."""
+        set_input(p, ML, name, value)
 
     def model(self, p: np.ndarray | None = None) -> Model:
         """The model the integrator evaluates, ``p`` a working copy if given."""
