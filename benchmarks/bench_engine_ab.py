@@ -28,6 +28,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import platform
 import resource
 import statistics
 import subprocess
@@ -197,8 +198,9 @@ def main(argv: list[str] | None = None) -> int:
         report = {"benchmark": "bench_engine_ab", "date": time.strftime("%Y-%m-%d"),
                   "command": "python benchmarks/" + " ".join([Path(__file__).name,
                                                              *(argv or sys.argv[1:])]),
-                  "cpu": cpu_model(),
-                  "cores": os.cpu_count(), "baseline": base, "current": head}
+                  "machine": {"cpu": cpu_model(), "cpus": os.cpu_count(),
+                              "python": platform.python_version()},
+                  "baseline": base, "current": head}
         if args.cold:
             report["cold_compile"] = cold_compile(versions, scratch)
         caches = {name: scratch / f"warm-cache-{name}" for name in versions}

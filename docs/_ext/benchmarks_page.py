@@ -108,6 +108,9 @@ def _met(verdict: dict) -> str:
 
 def _machine(data: dict) -> str:
     machine = data.get("machine")
+    if not isinstance(machine, dict) and "cpu" in data:
+        # the engine A/B files of 2026-12-24 and -25 kept the host at the top level
+        machine = {"cpu": data["cpu"], "cpus": data.get("cores")}
     if not isinstance(machine, dict):
         return f"CPU and cores {NOT_RECORDED}"
     cpu = machine.get("processor") or machine.get("cpu") or f"CPU {NOT_RECORDED}"

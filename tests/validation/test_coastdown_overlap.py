@@ -53,7 +53,12 @@ def test_the_averaged_run_matches_the_full_transient_to_one_percent(overlap):
     a, f = averaged.records[-1], full.records[-1]
     assert a.t == pytest.approx(60.0) and f.t == pytest.approx(60.0)
     assert a.speed == pytest.approx(f.speed, rel=0.01)
-    # the changes over the 60 s, not only the values: the speed lost, each rise
+    _agree_to_one_percent(a, f)
+
+
+def _agree_to_one_percent(a, f):
+    """The changes over the overlap, not only the values: the speed lost, each race's speed,
+    each node's rise and each TDB's heat, within 1 %."""
     assert 1000.0 - a.speed == pytest.approx(1000.0 - f.speed, rel=0.01)
     for ta, tf in zip(a.tdbs, f.tdbs, strict=True):
         assert ta.race_speed == pytest.approx(tf.race_speed, rel=0.01)
@@ -83,12 +88,7 @@ def test_a_persistent_forward_whirl_is_averaged_and_matches_the_full_transient(w
     assert all(t.whirl == "forward rub" for r in full.records[2:] for t in r.tdbs)
     a, f = averaged.records[-1], full.records[-1]
     assert [t.whirl for t in a.tdbs] == ["forward rub"] * 2      # still whirling after steps
-    assert 1000.0 - a.speed == pytest.approx(1000.0 - f.speed, rel=0.01)
-    for ta, tf in zip(a.tdbs, f.tdbs, strict=True):
-        assert ta.race_speed == pytest.approx(tf.race_speed, rel=0.01)
-        np.testing.assert_allclose(ta.temperature - 293.15, tf.temperature - 293.15,
-                                   rtol=0.01)
-        assert ta.heat_in == pytest.approx(tf.heat_in, rel=0.01)
+    _agree_to_one_percent(a, f)
 
 
 def test_an_averaged_step_carries_a_synchronous_whirl_where_the_full_transient_takes_it():
