@@ -11,6 +11,7 @@ from ambcontact.cli.coastdown import OUT_FILES
 from ambcontact.cli.commands import main
 from ambcontact.files.machine_file import default_run, machine_to_toml
 from ambcontact.presets import machine
+from ambcontact.report.coastdown_figures import coastdown_overview
 
 
 def test_coastdown_writes_its_files_and_a_summary_per_tdb(tmp_path, capsys):
@@ -74,14 +75,19 @@ def test_the_flywheel_coasts_down_in_vacuum(tmp_path, capsys):
                                                rel=1e-10)
 
 
-def test_a_coast_down_stops_at_the_temperature_limit_when_asked(capsys):
+def test_a_coast_down_stops_at_the_temperature_limit_when_asked(capsys, tmp_path):
     """3 K over the ambient (293.15 K) is reached within seconds of the drop; with
     ``--stop-at-limit`` the run ends at the window that passed it, within one averaged
     step's temperature bound (0.5 K) plus that window's rise of the limit; without, it is
     an event and the run goes on."""
     argv = ["coastdown", "--t-end", "5", "--temperature-limit", "296.15", "--json", "-q"]
-    assert main([*argv, "--stop-at-limit"]) == 0
+    assert main([*argv, "--stop-at-limit", "--out", str(tmp_path)]) == 0
     stopped = json.loads(capsys.readouterr().out)
+    with xr.open_dataset(tmp_path / "coastdown.nc") as ds:
+        assert ds.attrs["ambient_temperature_K"] == 293.15
+        assert ds.attrs["temperature_limit_K"] == 296.15
+        labels = [line.get_label() for line in coastdown_overview(ds).axes[1].lines]
+    assert "temperature limit (296.15 K)" in labels       # drawn: the rises reach it
     assert stopped["status"] == "over_temperature"
     assert stopped["detail"].startswith(("nde-tdb", "de-tdb"))
     first = min(e["over_temperature"] for e in stopped["events"].values()

@@ -240,8 +240,8 @@ def _verdict(stand: Stand, speed: float, stop_speed: float, settings: CoastDown,
         if (settings.stop_at_temperature_limit
                 and heat.temperature[hottest] > settings.temperature_limit):
             return (CoastDownStatus.OVER_TEMPERATURE,
-                    f"{heat.name} ({heat.nodes[hottest]}, "
-                    f"{heat.temperature[hottest]:.1f} K)")
+                    f"{heat.name}: {heat.nodes[hottest]} at "
+                    f"{heat.temperature[hottest]:.1f} K")
     if abs(speed) <= stop_speed:
         rest = settings.until_speed == 0.0
         return (CoastDownStatus.AT_REST if rest else CoastDownStatus.AT_SPEED), ""

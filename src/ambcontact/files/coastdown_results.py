@@ -98,6 +98,8 @@ def to_dataset(result: CoastDownResult) -> xr.Dataset:
     ds.attrs.update({"ambcontact_version": __version__, "kind": "coastdown",
                      "machine": result.machine.name, "status": result.status.name.lower(),
                      "status_message": result.status.value,
+                     "ambient_temperature_K": result.run.thermal.ambient_temperature,
+                     "temperature_limit_K": result.run.coastdown.temperature_limit,
                      "conventions": "; ".join(f"{k}: {v}" for k, v in CONVENTIONS.items())})
     return ds
 

@@ -22,12 +22,26 @@ def _shade_averaged(ax, ds: xr.Dataset) -> None:
             ax.axvspan(end - span, end, color="0.9", lw=0)
 
 
+def _temperature_limit(ax, ds: xr.Dataset, ambient: float) -> None:
+    """The temperature limit's rise over the ambient, where the rises come near it (within
+    two thirds of it): drawn farther off, it would flatten every curve."""
+    limit = ds.attrs.get("temperature_limit_K")
+    if limit is None or ds["temperature"].size == 0:
+        return
+    rise, peak = float(limit) - ambient, float(np.nanmax(ds["temperature"].values)) - ambient
+    if peak >= 2.0 / 3.0 * rise:
+        ax.axhline(rise, color="tab:red", lw=1.2, ls=":",
+                   label=f"temperature limit ({float(limit):g} K)")
+
+
 def coastdown_overview(ds: xr.Dataset) -> Figure:
     """The four panels of a coast-down (module docstring)."""
     fig = Figure(figsize=(8.0, 9.0), layout="constrained")
     axes = fig.subplots(4, 1, sharex=True)
     t = ds["t"].values
-    ambient = float(np.nanmin(ds["temperature"].values[0])) if t.size else 0.0
+    # files written before the ambient was kept: the coolest node at the first record
+    ambient = float(ds.attrs.get("ambient_temperature_K", np.nanmin(ds["temperature"].values[0])
+                                 if t.size else 0.0))
     axes[0].plot(t, ds["speed"].values, color="k", label="spin")
     for tdb in ds["tdb"].values:
         sel = ds.sel(tdb=tdb)
@@ -45,6 +59,7 @@ def coastdown_overview(ds: xr.Dataset) -> Figure:
         axes[3].plot(t, sel["friction_power"].values, lw=1, label=f"{tdb} journal friction")
         axes[3].plot(t, sel["bearing_power"].values, lw=1, ls="--",
                      label=f"{tdb} bearing loss")
+    _temperature_limit(axes[1], ds, ambient)
     labels = ("speed (rad/s)", "rise over ambient (K)", "clearance (um)", "heat power (W)")
     for ax, label in zip(axes, labels, strict=True):
         _shade_averaged(ax, ds)
