@@ -33,6 +33,7 @@ from ..engine.result import ContactEpisode, SolverStats, Status
 from ..engine.runs import RunState, episodes, in_segments, start_state, steps_left
 from ..errors import Interrupted, ParameterError
 from ..physics import machine_layout as ML
+from .checkpoint import MachineCheckpoint, continued_run, input_starts
 from .layout import StateLayout
 from .machine import Machine
 from .modes import check_levitation
@@ -195,13 +196,16 @@ def output_times(machine: Machine, run: MachineRun) -> np.ndarray:
 
 
 def _integrate(packed: PackedMachine, p: np.ndarray, run: MachineRun, t_out: np.ndarray,
-               progress: Callable[[float], None] | None, machine: Machine) -> RunState:
+               progress: Callable[[float], None] | None, machine: Machine,
+               begun: RunState | None = None) -> RunState:
     """Integrate in parts split where the run acts on the state: at a failure that holds a
     value (a frozen controller, a stuck sensor), at a restart. ``p`` is the working copy of
-    the inputs (the held values are written into it)."""
+    the inputs (the held values are written into it); ``begun``, the run so far (a
+    checkpoint's, :mod:`.checkpoint`), to continue instead of starting at ``t = 0``."""
     solver = run.solver
-    state = start_state(packed.y0, packed.model(), packed.frame, packed.n_contacts,
-                        solver.rtol, packed.atol, packed.max_step)
+    state = begun if begun is not None else start_state(
+        packed.y0, packed.model(), packed.frame, packed.n_contacts, solver.rtol, packed.atol,
+        packed.max_step)
 
     def step(now: RunState, t: float, out: np.ndarray, tick) -> integration.Segment:
         return advance(packed, p, now, t, run, out, tick)
@@ -309,7 +313,7 @@ def _checked_start(start, packed: PackedMachine) -> np.ndarray:
 
 def simulate_machine(machine: Machine, run: MachineRun | None = None, *,
                      progress: Callable[[float], None] | None = None,
-                     start: np.ndarray | None = None) -> MachineResult:
+                     start: np.ndarray | MachineCheckpoint | None = None) -> MachineResult:
     """Simulate ``machine`` as ``run`` says (default: 0.5 s from the centre, at rest).
 
     Refuses, with a :class:`~ambcontact.errors.ParameterError`, a run that
@@ -318,26 +322,45 @@ def simulate_machine(machine: Machine, run: MachineRun | None = None, *,
     given, is called with the fraction done, at most 200 times. ``start``,
     if given, is the whole state at ``t = 0`` (fixed frame, the order of
     :func:`~ambcontact.machine.layout.state_layout`) in place of
-    ``run.initial``: e.g. a steady rub of the theory, to run from it.
+    ``run.initial``: e.g. a steady rub of the theory, to run from it; or a
+    :class:`~.checkpoint.MachineCheckpoint` of the run's own history, to
+    continue from (the same result as the whole run, to the bit).
     """
     run = MachineRun() if run is None else run
     if not isinstance(machine, Machine):
         raise TypeError(f"simulate_machine() takes a Machine, not {type(machine).__name__}")
     check_levitation(machine)
     packed = pack_machine(machine, run)
-    if start is not None:
+    begun = None
+    if isinstance(start, MachineCheckpoint):
+        begun = continued_run(machine, run, start)
+    elif start is not None:
         packed = replace(packed, y0=_checked_start(start, packed))
     t_out = output_times(machine, run)
     core.prepare("machine")  # before the clock: a first run's compile is not the run's time
     wall = time.perf_counter()
     p = packed.p.copy()
     try:
-        state = _integrate(packed, p, run, t_out, progress, machine)
+        state = _integrate(packed, p, run, t_out, progress, machine, begun)
     except Interrupted as stop:
         # the run so far, as a result whose status says it was interrupted
         raise stop.carrying(_collected(machine, run, packed, p, t_out, stop.partial,
                                        time.perf_counter() - wall)) from None
     return _collected(machine, run, packed, p, t_out, state, time.perf_counter() - wall)
+
+
+def checkpoint(machine: Machine, history: MachineRun) -> MachineCheckpoint:
+    """Run ``history`` (from :func:`.checkpoint.history_of`) of ``machine`` and keep where it
+    ended, for ``simulate_machine(..., start=...)`` to continue from."""
+    if input_starts(history):
+        raise ParameterError("history", "a run with an AMB force or TDB whirl",
+                             "a history without them (see history_of)")
+    check_levitation(machine)
+    packed = pack_machine(machine, history)
+    core.prepare("machine")
+    state = _integrate(packed, packed.p.copy(), history, output_times(machine, history), None,
+                       machine)
+    return MachineCheckpoint(machine=machine, history=history, run=state)
 
 
 def _collected(machine: Machine, run: MachineRun, packed: PackedMachine, p: np.ndarray,

@@ -7,7 +7,11 @@ machine: its base is a :class:`MachineCase` (the
 :class:`~ambcontact.machine.MachineRun`), its parameters are the machine
 file's own paths (:mod:`.machine_parameters`), each case runs with
 :func:`~ambcontact.machine.simulate_machine` (:func:`run_machine_case`) and
-keeps the outcomes of every TDB plane (:mod:`.machine_outcomes`).
+keeps the outcomes of every TDB plane (:mod:`.machine_outcomes`). Cases
+whose AMB force or TDB whirl starts after ``t = 0`` share the run up to
+that moment: each process keeps the last few checkpoints of their
+histories and continues every case from its own
+(:mod:`ambcontact.machine.checkpoint`: the same outcomes to the bit).
 
 >>> from ambcontact.presets import machine
 >>> from ambcontact.files.machine_file import default_run
@@ -18,6 +22,7 @@ keeps the outcomes of every TDB plane (:mod:`.machine_outcomes`).
 
 from __future__ import annotations
 
+import functools
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -34,6 +39,8 @@ from ..files.machine_file import (
 )
 from ..files.tables import parse_toml, read_text, to_table
 from ..machine import Machine, MachineRun, simulate_machine
+from ..machine.checkpoint import MachineCheckpoint, history_of
+from ..machine.transient import checkpoint
 from .machine_outcomes import machine_case_outcomes
 
 #: Tables of a machine file that ``[base]`` of a study may override (station arrays excepted).
@@ -159,7 +166,24 @@ def run_machine_case(case: MachineCase, values: Mapping[str, Any]) -> dict[str, 
     ``values`` (the case's parameters) are already in ``case``; a run that
     fails ends with its status, as the disk's do.
     """
-    return machine_case_outcomes(simulate_machine(case.machine, case.run))
+    return machine_case_outcomes(simulate_machine(case.machine, case.run,
+                                                  start=_start_for(case.machine, case.run)))
+
+
+def _start_for(machine: Machine, run: MachineRun) -> MachineCheckpoint | None:
+    """The checkpoint of ``run``'s history, computed once a process for the last few."""
+    history = history_of(run)
+    if history is None:
+        return None
+    try:
+        return _shared_checkpoint(machine, history)
+    except TypeError:      # a machine that holds arrays cannot be a cache key: run it whole
+        return None
+
+
+@functools.lru_cache(maxsize=8)
+def _shared_checkpoint(machine: Machine, history: MachineRun) -> MachineCheckpoint:
+    return checkpoint(machine, history)
 
 
 _warm = False
