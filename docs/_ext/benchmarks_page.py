@@ -541,6 +541,16 @@ def _rows_coastdown_study(data: dict) -> list[Row]:
              f"{_num(rise['median'])})")]
 
 
+def _rows_machine_recovery(data: dict) -> list[Row]:
+    """bench_machine_recovery: a machine study's shared histories against whole runs."""
+    same = "the same dataset" if data.get("identical") else "the datasets DIFFER"
+    return [(f"machine recovery study, {data['cases']} cases in one process: each continued "
+             f"from its {_num(data['history_s'])} s history",
+             f"{_seconds(data['shared_histories_s'])} ({_ratio(data['speed_up'])} faster; "
+             f"{same})",
+             f"every case run whole: {_seconds(data['whole_runs_s'])}")]
+
+
 SUMMARIES: dict[str, Callable[[dict], list[Row]]] = {
     "bench_fig4": _rows_vs_solve_ivp,
     "bench_machine": _rows_vs_solve_ivp,
@@ -558,6 +568,7 @@ SUMMARIES: dict[str, Callable[[dict], list[Row]]] = {
     "bench_cli_startup": _rows_cli_startup,
     "bench_coastdown": _rows_coastdown,
     "bench_coastdown_study": _rows_coastdown_study,
+    "bench_machine_recovery": _rows_machine_recovery,
 }
 
 
