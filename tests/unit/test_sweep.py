@@ -190,3 +190,18 @@ t_end = 0.1
                         "low < high"), ("[grid", "TOML")]:
         with pytest.raises(ParameterError, match=match):
             study_from_toml(bad)
+
+
+def peak_ring_excursion(result):
+    """An extra outcome of a disk study: the TDB ring's largest excursion (m)."""
+    return {"ring_excursion_m": float(np.max(np.abs(result.tdb_position)))}
+
+
+def test_a_disk_study_keeps_its_extra_outcomes_per_case():
+    cases = CaseList([{"amb_force.amplitude": 0.0}, {"amb_force.amplitude": 500.0}])
+    ds = run_study(Study("extras", BASE, cases, extra_outcomes=peak_ring_excursion),
+                   executor=InProcess()).dataset
+    for k, amplitude in enumerate([0.0, 500.0]):
+        case = with_parameters(BASE, {"amb_force.amplitude": amplitude})
+        expected = peak_ring_excursion(simulate(case))["ring_excursion_m"]
+        assert float(ds["ring_excursion_m"].values[k]) == expected

@@ -233,3 +233,25 @@ def test_command_line_refuses_an_unknown_machine_parameter(tmp_path, capsys):
                  str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "tdb[0].clearence" in err[0] and "tdb[0].clearance" in err[0]
+
+
+def largest_excursion(result):
+    """An extra outcome of a machine study: the de-tdb plane's largest excursion (m)."""
+    return {"de_excursion_m": float(np.max(np.abs(result.tdb("de-tdb").position)))}
+
+
+def test_a_machine_study_keeps_its_extra_outcomes_per_case():
+    study = Study("extras", BASE, Grid({"kick.speed": [0.0, 0.3]}),
+                  extra_outcomes=largest_excursion)
+    ds = run_study(study, executor=InProcess()).dataset
+    for k, kick in enumerate([0.0, 0.3]):
+        case = with_machine_parameters(BASE, {"kick.speed": kick})
+        expected = largest_excursion(simulate_machine(case.machine, case.run))["de_excursion_m"]
+        assert float(ds["de_excursion_m"].values[k]) == expected
+    assert ds["de_excursion_m"].values[1] > ds["de_excursion_m"].values[0]   # the kick shows
+
+
+def test_extra_outcomes_beside_a_runner_of_ones_own_are_refused():
+    with pytest.raises(ParameterError, match=r"^extra_outcomes"):
+        Study("extras", BASE, Grid({"kick.speed": [0.0]}), extra_outcomes=largest_excursion,
+              runner=failing_runner)

@@ -32,7 +32,7 @@ from ..engine.result import Status
 from ..errors import ParameterError
 from ..machine import Machine
 from .machine_outcomes import plane_outcome_table, with_planes
-from .outcomes import OUTCOMES, Outcome
+from .outcomes import OUTCOMES, Outcome, with_extra
 
 #: Run-wide outcomes of a coast-down case, in dataset order.
 RUN_OUTCOMES: dict[str, Outcome] = {
@@ -127,8 +127,10 @@ def coastdown_case_outcomes(result: CoastDownResult) -> dict[str, Any]:
     return with_planes(out, planes)
 
 
-def run_coastdown_case(case, values) -> dict[str, Any]:
-    """The outcomes of one case of a coast-down study (the study's runner)."""
+def run_coastdown_case(case, values, *, extra=None) -> dict[str, Any]:
+    """The outcomes of one case of a coast-down study (the study's runner), with the study's
+    ``extra`` outcomes of its :class:`~ambcontact.coastdown.result.CoastDownResult`."""
     if case.command != "coastdown":
         raise ParameterError("base.command", case.command, '"coastdown" for this runner')
-    return coastdown_case_outcomes(coast_down(case.machine, case.run))
+    result = coast_down(case.machine, case.run)
+    return with_extra(coastdown_case_outcomes(result), extra, result)

@@ -42,6 +42,7 @@ from ..machine import Machine, MachineRun, simulate_machine
 from ..machine.checkpoint import MachineCheckpoint, history_of
 from ..machine.transient import checkpoint
 from .machine_outcomes import machine_case_outcomes
+from .outcomes import ExtraOutcomes, with_extra
 
 #: Tables of a machine file that ``[base]`` of a study may override (station arrays excepted).
 BASE_TABLES = ("machine", "rotor", *RUN_TABLES)
@@ -160,14 +161,16 @@ def load_machine_case(path: str | os.PathLike,
     return case_from_dict(tables, command)
 
 
-def run_machine_case(case: MachineCase, values: Mapping[str, Any]) -> dict[str, Any]:
-    """The outcomes of one case of a machine study (the study's runner).
+def run_machine_case(case: MachineCase, values: Mapping[str, Any], *,
+                     extra: ExtraOutcomes | None = None) -> dict[str, Any]:
+    """The outcomes of one case of a machine study (the study's runner), with the study's
+    ``extra`` outcomes of its :class:`~ambcontact.machine.MachineResult` if given.
 
     ``values`` (the case's parameters) are already in ``case``; a run that
     fails ends with its status, as the disk's do.
     """
-    return machine_case_outcomes(simulate_machine(case.machine, case.run,
-                                                  start=_start_for(case.machine, case.run)))
+    result = simulate_machine(case.machine, case.run, start=_start_for(case.machine, case.run))
+    return with_extra(machine_case_outcomes(result), extra, result)
 
 
 def _start_for(machine: Machine, run: MachineRun) -> MachineCheckpoint | None:

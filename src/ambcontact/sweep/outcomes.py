@@ -24,7 +24,7 @@ start of its ramp.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -153,3 +153,16 @@ def failed_outcomes(status: str, message: str,
     out = {name: o.missing for name, o in (OUTCOMES if table is None else table).items()}
     out["status"], out["message"] = status, message
     return out
+
+
+#: Extra outcomes of a study: a run's result -> {name: number}.
+ExtraOutcomes = Callable[[Any], Mapping[str, float]]
+
+
+def with_extra(record: dict[str, Any], extra: ExtraOutcomes | None,
+               result: Any) -> dict[str, Any]:
+    """``record`` with a study's extra outcomes of ``result`` (``extra(result) -> {name:
+    number}``) added as floats; ``record`` as it is when there are none."""
+    if extra is not None:
+        record.update({k: float(v) for k, v in extra(result).items()})
+    return record

@@ -98,7 +98,9 @@ class Study:
         Must be a module-level function (it is sent to worker processes).
     extra_outcomes : callable, optional
         ``extra_outcomes(result) -> {name: number}``: more variables per
-        case (module-level function; not for a machine).
+        case, from its :class:`~ambcontact.engine.result.Result`, a machine's
+        :class:`~ambcontact.machine.MachineResult` or a coast-down's result
+        (module-level function; not beside a ``runner`` of one's own).
     runner : callable, optional
         ``runner(scenario, values) -> {outcome: value}`` in place of
         :func:`~ambcontact.engine.simulate.simulate` and the standard outcomes (e.g. a
@@ -119,6 +121,11 @@ class Study:
 
     def __post_init__(self) -> None:
         check_name(self.name)
+        if self.extra_outcomes is not None and self.runner is not None:
+            # a runner of one's own makes every outcome: extras would go unasked for
+            raise ParameterError("extra_outcomes", _qualname(self.extra_outcomes),
+                                 "None beside a runner of the study's own (the runner "
+                                 "returns every outcome it keeps)")
         if not isinstance(self.space, (Grid, CaseList, RandomSample)):
             raise ParameterError("space", type(self.space).__name__,
                                  "a Grid, CaseList or RandomSample")
@@ -131,9 +138,6 @@ class Study:
 
     def _machine_defaults(self) -> None:
         """A machine study's own builder and runner, unless others are given."""
-        if self.extra_outcomes is not None:
-            raise ParameterError("extra_outcomes", _qualname(self.extra_outcomes),
-                                 "None for a machine study (give a runner instead)")
         if self.builder is with_parameters:
             object.__setattr__(self, "builder", with_machine_parameters)
         if self.runner is None:

@@ -22,14 +22,20 @@ from ..engine.checkpoint import Checkpoint, checkpoint, history_of
 from ..engine.model import Scenario
 from ..engine.simulate import simulate
 from ..errors import ParameterError
-from .outcomes import STATUS_ERROR, STATUS_INVALID, Outcome, case_outcomes, failed_outcomes
+from .outcomes import (
+    STATUS_ERROR,
+    STATUS_INVALID,
+    ExtraOutcomes,
+    Outcome,
+    case_outcomes,
+    failed_outcomes,
+    with_extra,
+)
 from .parameters import with_parameters
 
 #: Scenario builder: (base, parameter values) -> the case's scenario (a
 #: :class:`~ambcontact.sweep.machines.MachineCase` in a machine study).
 Builder = Callable[[Any, Mapping[str, Any]], Any]
-#: Extra outcomes of a custom study: Result -> {name: float}.
-ExtraOutcomes = Callable[[Any], Mapping[str, float]]
 #: A study's own way to run a case: (scenario, parameter values) -> outcomes.
 Runner = Callable[[Any, Mapping[str, Any]], Mapping[str, Any]]
 
@@ -90,13 +96,13 @@ def run_case(task: BatchTask, values: Mapping[str, Any]) -> dict:
         return failed_outcomes(STATUS_ERROR, _describe(exc), task.outcomes)
     try:
         if task.runner is not None:
-            return dict(task.runner(scenario, values))
+            if task.extra is None:
+                return dict(task.runner(scenario, values))
+            # a machine study's runner (Study refuses extras beside a runner of one's own)
+            return dict(task.runner(scenario, values, extra=task.extra))
         start = _start_for(scenario) if task.share_history else None
         result = simulate(scenario, start=start)
-        record = case_outcomes(result)
-        if task.extra is not None:
-            record.update({k: float(v) for k, v in task.extra(result).items()})
-        return record
+        return with_extra(case_outcomes(result), task.extra, result)
     except Exception as exc:  # a failing case is recorded, never allowed to stop the study
         return failed_outcomes(STATUS_ERROR, _describe(exc), task.outcomes)
 
