@@ -52,7 +52,9 @@ class Checkpoint:
 
 
 def input_starts(scenario: Scenario) -> list[float]:
-    """Ramp starts of the control inputs in use (AMB force, TDB whirl), in s."""
+    """Ramp starts of the control inputs in use (AMB force, TDB whirl), in s; of a scenario,
+    or of a machine's run (:mod:`ambcontact.machine.checkpoint`), whose inputs have the same
+    fields."""
     return [inp.ramp_start for inp, size in ((scenario.amb_force, scenario.amb_force.amplitude),
                                               (scenario.tdb_whirl, scenario.tdb_whirl.radius))
             if size > 0.0]

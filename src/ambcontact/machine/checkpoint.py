@@ -31,6 +31,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ..engine.checkpoint import input_starts
 from ..engine.runs import RunState
 from ..errors import ParameterError
 from .machine import Machine
@@ -59,13 +60,6 @@ class MachineCheckpoint:
     def t(self) -> float:
         """Time the checkpoint was taken (s)."""
         return float(self.run.t_final)
-
-
-def input_starts(run: MachineRun) -> list[float]:
-    """Ramp starts of the synchronous AMB force and TDB whirl in use, in s."""
-    return [inp.ramp_start for inp, size in ((run.amb_force, run.amb_force.amplitude),
-                                              (run.tdb_whirl, run.tdb_whirl.radius))
-            if size > 0.0]
 
 
 def history_of(run: MachineRun) -> MachineRun | None:

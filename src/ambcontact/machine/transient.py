@@ -29,11 +29,12 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..engine import core, integration, integrator
+from ..engine.checkpoint import input_starts
 from ..engine.result import ContactEpisode, SolverStats, Status
 from ..engine.runs import RunState, episodes, in_segments, start_state, steps_left
 from ..errors import Interrupted, ParameterError
 from ..physics import machine_layout as ML
-from .checkpoint import MachineCheckpoint, continued_run, input_starts
+from .checkpoint import MachineCheckpoint, continued_run
 from .layout import StateLayout
 from .machine import Machine
 from .modes import check_levitation
