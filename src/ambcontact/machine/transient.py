@@ -202,7 +202,8 @@ def _integrate(packed: PackedMachine, p: np.ndarray, run: MachineRun, t_out: np.
     """Integrate in parts split where the run acts on the state: at a failure that holds a
     value (a frozen controller, a stuck sensor), at a restart. ``p`` is the working copy of
     the inputs (the held values are written into it); ``begun``, the run so far (a
-    checkpoint's, :mod:`.checkpoint`), to continue instead of starting at ``t = 0``."""
+    checkpoint's, :mod:`ambcontact.machine.checkpoint`), to continue instead of starting
+    at ``t = 0``."""
     solver = run.solver
     state = begun if begun is not None else start_state(
         packed.y0, packed.model(), packed.frame, packed.n_contacts, solver.rtol, packed.atol,
@@ -324,7 +325,7 @@ def simulate_machine(machine: Machine, run: MachineRun | None = None, *,
     if given, is the whole state at ``t = 0`` (fixed frame, the order of
     :func:`~ambcontact.machine.layout.state_layout`) in place of
     ``run.initial``: e.g. a steady rub of the theory, to run from it; or a
-    :class:`~.checkpoint.MachineCheckpoint` of the run's own history, to
+    :class:`~ambcontact.machine.checkpoint.MachineCheckpoint` of the run's own history, to
     continue from (the same result as the whole run, to the bit).
     """
     run = MachineRun() if run is None else run
@@ -351,8 +352,9 @@ def simulate_machine(machine: Machine, run: MachineRun | None = None, *,
 
 
 def checkpoint(machine: Machine, history: MachineRun) -> MachineCheckpoint:
-    """Run ``history`` (from :func:`.checkpoint.history_of`) of ``machine`` and keep where it
-    ended, for ``simulate_machine(..., start=...)`` to continue from."""
+    """Run ``history`` (from :func:`ambcontact.machine.checkpoint.history_of`) of
+    ``machine`` and keep where it ended, for ``simulate_machine(..., start=...)`` to
+    continue from."""
     if input_starts(history):
         raise ParameterError("history", "a run with an AMB force or TDB whirl",
                              "a history without them (see history_of)")
