@@ -194,7 +194,7 @@ STEEL_POISSON_RATIO = 0.3
 STATIC_RATING_PRESSURE = 4200e6
 #: ISO 76's most heavily loaded ball for the static rating:
 #: ``Q_max = 5 F_r / (i Z cos alpha)`` (Stribeck's 4.37 for zero clearance,
-#: rounded up to allow for clearance [1]_).
+#: rounded up to allow for clearance [1]).
 STATIC_LOAD_FACTOR = 5.0
 
 # ln(kappa) bracket for the ellipticity: at 1e-10, F ~ 3 m / 8 ~ 1e-10 is
@@ -399,7 +399,7 @@ def contact_ellipse(load: float, curvature_sum: float, curvature_difference: flo
     second kind ``E`` of parameter ``m = 1 - 1/kappa^2`` (SciPy's
     :func:`~scipy.special.ellipe` takes ``m = k^2``), Harris's dimensionless
     semi-axes ``a* = (2 kappa^2 E / pi)^(1/3)`` and ``b* = (2 E / (pi kappa))^(1/3)``
-    give [1]_ (*Contact stress and deformation*)::
+    give [1] (*Contact stress and deformation*)::
 
         a = a* c,  b = b* c,  c = (3 Q / (2 Sigma rho) * 2 (1 - nu^2) / E_young)^(1/3)
         p_max = 3 Q / (2 pi a b)
@@ -753,7 +753,7 @@ _DW_MAX_281 = 25.4e-3
 def dynamic_load_rating(balls: int, ball_diameter: float, pitch_diameter: float) -> float:
     """Basic dynamic radial load rating ``C_r`` of a single-row deep-groove ball bearing (N).
 
-    ISO 281 for radial ball bearings with ``D_w <= 25.4 mm`` [3]_::
+    ISO 281 for radial ball bearings with ``D_w <= 25.4 mm`` [3]::
 
         C_r = b_m f_c (i cos alpha)^0.7 Z^(2/3) D_w^1.8      (D_w in mm, C_r in N)
 
@@ -949,7 +949,7 @@ class BallSet:
 
         The radial load that produces :data:`STATIC_RATING_PRESSURE` at the
         centre of the most heavily loaded ball/raceway contact, with ISO 76's
-        load distribution ``Q_max = 5 F_r / Z`` [2]_: ``C_0r = Z Q_0 / 5``
+        load distribution ``Q_max = 5 F_r / Z`` [2]: ``C_0r = Z Q_0 / 5``
         (:attr:`static_ball_load`). The clearance does not enter, as in the
         standard; :meth:`static_load_limit` solves the set's own equilibrium.
         """
@@ -1088,7 +1088,7 @@ def journal_contact_load(delta: float | np.ndarray, journal_radius: float, clear
     modulus ``1/E* = h_1 + h_2`` and the relative radius ``R* = R_1 R_2 /
     c``, the Hertz half-width of the contact is ``b^2 = 4 P R* / (pi E*)``
     and each body's centre approaches the contact by ``P h_i / pi (2
-    ln(4 R_i / b) - 1)`` [4]_, so
+    ln(4 R_i / b) - 1)`` [4], so
 
     .. math:: \delta = \sum_i \frac{P h_i}{\pi}
               \left(2 \ln\frac{4 R_i}{b} - 1\right)
@@ -1096,7 +1096,7 @@ def journal_contact_load(delta: float | np.ndarray, journal_radius: float, clear
 
     with ``A`` from the radii and the elastic constants; for equal elastic
     constants ``A = 4 pi E* c`` and this is the Johnson model of Pereira et
-    al. [5]_, ``delta = F / (pi L E*) (ln(4 pi L E* c / F) - 1)``, in which
+    al. [5], ``delta = F / (pi L E*) (ln(4 pi L E* c / F) - 1)``, in which
     the journal's radius drops out (it sets only ``b``). It is inverted in
     closed form: ``P = -A s / W_{-1}(-e s)``, ``s = pi E* delta / A``
     (Lambert's ``W`` on its lower branch, the one on which the load grows

@@ -329,7 +329,7 @@ def raceway_pressures(balls: BallSet, ball_load: float | np.ndarray
 
     :meth:`~ambcontact.machine.ball_bearing.BallSet.contact` at unit load,
     times ``Q^(1/3)``: a Hertz contact's ellipticity does not change with its
-    load, and its ``p_max`` grows as ``Q^(1/3)`` [1]_, so one ellipse serves a
+    load, and its ``p_max`` grows as ``Q^(1/3)`` [1], so one ellipse serves a
     whole history.
 
     Examples
