@@ -197,10 +197,12 @@ def coast_down(machine: Machine, run: MachineRun, *, progress: Progress | None =
                                    [p.race_speed for p in m.planes]))
             if progress is not None:
                 progress(stand.state.t_final, speed, "full")
-            # no step past a stop the window reached (a limit, a seizure, the end)
-            if (settings.averaging and steady(before, m, settings.rate_agreement)
-                    and _verdict(stand, speed, stop_speed, settings, stand.state.t_final)
-                    is None):
+            # a stop the window reached ends the run here: no averaged step past it
+            verdict = _verdict(stand, speed, stop_speed, settings, stand.state.t_final)
+            if verdict is not None:
+                status, detail = verdict
+                break
+            if settings.averaging and steady(before, m, settings.rate_agreement):
                 _average(machine, stand, recent_rates(before, m), settings, records,
                          (spin, races, stop_speed, criticals), progress)
             before = m

@@ -57,6 +57,7 @@ from ..machine.disk_scenario import disk_machine
 from ..machine.reduction import ReducedRotor
 from ..machine.ross_import import shaft_from_ross_file
 from ..machine.shaft import ShaftRotor
+from .serialize import scenario_from_dict
 from .tables import (
     CommentedToml,
     build,
@@ -351,7 +352,7 @@ def load_machine(path: str | os.PathLike) -> Machine:
     p = Path(path)
     data = parse_toml(read_text(p, MachineFileError, "machine"), str(p), MachineFileError)
     if is_scenario_document(data):
-        return load_machine_run(p)[0]
+        return disk_machine(scenario_from_dict(data))[0]
     machine = machine_from_dict(data, p.parent)
     _check_has_rotor(data, str(p))
     return machine
@@ -391,9 +392,7 @@ def load_machine_run(path: str | os.PathLike) -> tuple[Machine, MachineRun]:
     p = Path(path)
     data = parse_toml(read_text(p, MachineFileError, "machine"), str(p), MachineFileError)
     if is_scenario_document(data):
-        from .scenario_file import from_toml
-
-        return disk_machine(from_toml(read_text(p, MachineFileError, "machine"), str(p)))
+        return disk_machine(scenario_from_dict(data))
     machine, run = machine_from_dict(data, p.parent), run_from_dict(data)
     _check_has_rotor(data, str(p))
     run.check_against(machine)
