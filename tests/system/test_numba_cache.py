@@ -37,14 +37,25 @@ def test_kernels_use_the_stamping_locator():
         assert locator.get_source_stamp()[1] == _numba_cache.kernel_sources_hash()
 
 
+#: The Fig 1 disk pressed 1 % of its clearance into its TDB: the tangential acceleration
+#: (the friction's, the only force along y there), from the right-hand side's own cached
+#: kernel (``physics/rhs.py``), which calls the friction law in ``physics/friction.py``.
 _RUB = """
-from ambcontact import presets, simulate
-r = simulate(presets.paper("fig1").with_solver(t_end=0.3))
-print(r.normal_force[-64:].mean())
+import numpy as np
+from ambcontact import presets
+from ambcontact.engine.packing import pack
+from ambcontact.physics import layout as L
+from ambcontact.physics.rhs import rhs
+packed = pack(presets.paper("fig1"))
+y = packed.y0.copy()
+y[L.X] = 1.01 * packed.p[L.P_CLEARANCE]
+dydt = np.empty_like(y)
+rhs(0.0, y, packed.p, packed.ip, dydt)
+print(dydt[L.VY])
 """
 
 
-def _rub_force(src: Path) -> float:
+def _friction_acceleration(src: Path) -> float:
     env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
     env["PYTHONPATH"] = str(src)
     done = subprocess.run([sys.executable, "-c", _RUB], capture_output=True, text=True,
@@ -53,24 +64,26 @@ def _rub_force(src: Path) -> float:
     return float(done.stdout.split()[-1])
 
 
-@pytest.mark.slow
 def test_an_edited_kernel_is_recompiled(tmp_path):
     """Double the friction force in a copy of the package: the next run must see it.
 
-    Reference: the same case before the edit, in the same copy. The copy
-    takes the package's cache along (its files' times kept), so that run
-    loads what the earlier tests compiled rather than compile it again (or
-    fills the cache itself, run alone): either way the copy holds the
-    kernels compiled before the edit. Doubling mu moves the Fig 1 rub by
-    about 4 %.
+    Reference: the same evaluation before the edit, in the same copy. The
+    copy takes the package's cache along (its files' times kept), so that
+    run loads what the earlier tests compiled rather than compile it again
+    (or fills the cache itself, run alone): either way the copy holds the
+    kernels compiled before the edit. The kernel is the right-hand side's
+    (a few seconds to compile), not the integrator's: every kernel carries
+    the same stamp of every kernel source (the test above), so one kernel
+    file's cache following an edit of another is the whole check. Doubling
+    mu doubles the friction's acceleration.
     """
     copy = tmp_path / "src"
     shutil.copytree(PACKAGE, copy / "ambcontact")
-    before = _rub_force(copy)
+    before = _friction_acceleration(copy)
     law = copy / "ambcontact" / "physics" / "friction.py"
     text = law.read_text()
     old = "return -mu * normal * slip"
     assert old in text
     law.write_text(text.replace(old, "return -2.0 * mu * normal * slip"))
-    after = _rub_force(copy)
-    assert abs(after - before) > 0.01 * abs(before)
+    after = _friction_acceleration(copy)
+    assert before != 0.0 and after == pytest.approx(2.0 * before, rel=1e-6)
