@@ -50,12 +50,11 @@ def _effective_mass(rotor, tdb) -> float:
     return 1.0 / (b @ np.linalg.inv(rotor.mass_matrix()) @ b)
 
 
-def _ball_set_support(tdb, balls, rotor, ring: np.ndarray, housing: np.ndarray,
+def _ball_set_support(tdb, balls, alpha: float, ring: np.ndarray, housing: np.ndarray,
                       cage: float) -> np.ndarray:
-    """The damped ball set's force on the race (N, ``x, y``)."""
+    """The ball set's force on the race (N, ``x, y``), each ball damped by ``alpha`` (s/m)."""
     return ball_set_force(ring[:2] - housing[:2], cage, balls.stiffness_constant, tdb.balls,
-                          tdb.bearing_clearance, ring[2:] - housing[2:],
-                          ball_damping(tdb, _effective_mass(rotor, tdb)))
+                          tdb.bearing_clearance, ring[2:] - housing[2:], alpha)
 
 
 def _palmgren(tdb, balls, speed: float, load: float) -> float:
@@ -179,6 +178,15 @@ def reference_machine_rhs(machine: Machine, run: MachineRun,
     whirl = run.tdb_whirl
     weight = _gravity(machine, run)
     k_spin = layout.offset("spin")
+    ball_constants: dict[str, tuple] = {}
+
+    def ball_set(tdb) -> tuple:
+        """A ball TDB's ball set and its balls' damping: constants of the run, found once
+        (the damping from the restitution takes two quadratures)."""
+        if tdb.name not in ball_constants:
+            ball_constants[tdb.name] = (tdb.ball_set(),
+                                        ball_damping(tdb, _effective_mass(rotor, tdb)))
+        return ball_constants[tdb.name]
 
     def base(name: str, t: float, omega: float, angle: float) -> np.ndarray:
         """The TDB base's position and velocity: the whirl at full radius after its ramp."""
@@ -277,9 +285,9 @@ def reference_machine_rhs(machine: Machine, run: MachineRun,
             if race >= 0:
                 ft = f_c @ np.array([-d[1], d[0]]) / r if r > tdb.clearance else 0.0
                 eps = tdb.slip_regularisation / tdb.race_radius
-                balls = tdb.ball_set()
+                balls, alpha = ball_set(tdb)
                 if tdb.race_drag_model == "palmgren":
-                    load = np.hypot(*_ball_set_support(tdb, balls, rotor, ring, housing,
+                    load = np.hypot(*_ball_set_support(tdb, balls, alpha, ring, housing,
                                                        y[race + 1]))
                     drag = (_palmgren(tdb, balls, race_speed, load) * race_speed
                             / math.hypot(race_speed, eps))
@@ -295,7 +303,7 @@ def reference_machine_rhs(machine: Machine, run: MachineRun,
                     moving = ring[2:] - housing[2:]
                     elastic = ball_set_force(offset, y[race + 1], balls.stiffness_constant,
                                              tdb.balls, tdb.bearing_clearance)
-                    support = _ball_set_support(tdb, balls, rotor, ring, housing, y[race + 1])
+                    support = _ball_set_support(tdb, balls, alpha, ring, housing, y[race + 1])
                     power["damping_loss"] -= (support - elastic) @ moving
                     # the strain energy's change as the cage turns, by a central difference
                     h = 1e-6
