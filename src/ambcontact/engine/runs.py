@@ -88,9 +88,23 @@ class RunState:
 
 def output_times(scenario: Scenario) -> np.ndarray:
     """Uniform output grid from 0 to ``t_end`` (inclusive where it falls on the grid)."""
-    dt = 2.0 * math.pi / scenario.system.rotor.speed / scenario.solver.samples_per_revolution
-    n = math.floor(scenario.solver.t_end / dt * (1 + 1e-12)) + 1
-    return np.arange(n) * dt
+    return uniform_grid(scenario.system.rotor.speed, scenario.solver.samples_per_revolution,
+                        scenario.solver.t_end)
+
+
+def uniform_grid(speed: float, samples_per_revolution: int, t_end: float) -> np.ndarray:
+    """``samples_per_revolution`` times a revolution at ``speed`` (rad/s) from 0 to ``t_end``
+    (s), ``t_end`` included where it falls on the grid to rounding.
+
+    >>> t = uniform_grid(1000.0, 4, 50 * 2e-3 * math.pi + 100 * 2e-3 * math.pi)
+    >>> t.size, bool(t[-1] == 50 * 2e-3 * math.pi + 100 * 2e-3 * math.pi)
+    (601, True)
+    """
+    dt = 2.0 * math.pi / speed / samples_per_revolution
+    n = math.floor(t_end / dt * (1 + 1e-12)) + 1
+    # a last point within rounding above t_end is t_end itself: past the run's end it would
+    # never be sampled and stay NaN
+    return np.minimum(np.arange(n) * dt, t_end)
 
 
 def start_state(y0: np.ndarray, model: tuple, frame: tuple[float, bool, int], n_contacts: int,

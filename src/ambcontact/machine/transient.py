@@ -31,7 +31,7 @@ import numpy as np
 from ..engine import core, integration, integrator
 from ..engine.checkpoint import input_starts
 from ..engine.result import ContactEpisode, SolverStats, Status
-from ..engine.runs import RunState, episodes, in_segments, start_state, steps_left
+from ..engine.runs import RunState, episodes, in_segments, start_state, steps_left, uniform_grid
 from ..errors import Interrupted, ParameterError
 from ..physics import machine_layout as ML
 from .checkpoint import MachineCheckpoint, continued_run
@@ -191,9 +191,7 @@ def advance(packed: PackedMachine, p: np.ndarray, now: RunState, t_end: float,
 
 def output_times(machine: Machine, run: MachineRun) -> np.ndarray:
     """Uniform output grid from 0 to ``t_end``, ``samples_per_revolution`` a revolution."""
-    dt = 2.0 * math.pi / machine.speed / run.solver.samples_per_revolution
-    n = math.floor(run.solver.t_end / dt * (1 + 1e-12)) + 1
-    return np.arange(n) * dt
+    return uniform_grid(machine.speed, run.solver.samples_per_revolution, run.solver.t_end)
 
 
 def _integrate(packed: PackedMachine, p: np.ndarray, run: MachineRun, t_out: np.ndarray,
