@@ -246,3 +246,20 @@ def test_cli_refuses_machine_options_and_scenario_files_for_the_disk(tmp_path, c
     scenario.write_text(capsys.readouterr().out)
     assert main(["supervise", "run", str(scenario)]) == 2
     assert "not a scenario of the disk" in capsys.readouterr().err
+
+
+def test_cli_detector_watches_a_machine_files_plane(machine_file, tmp_path, capsys):
+    """The kicked machine's rub at nde-tdb is declared persistent after a few revolutions;
+    its contact-free runs at 0.42 c raise no alarm (the detector's table, one row a run)."""
+    assert main(["supervise", "detector", str(machine_file), "--watch", WATCH,
+                 "--revolutions", "20", "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    delay = info["detection"]["rigid-body"]
+    assert info["watch"] == WATCH and 1.0 < delay["detection_delay_revs"] < 20.0
+    assert len(info["false_alarms"]) == 12
+    assert all(row["false_onsets"] == 0 for row in info["false_alarms"][:3])
+    assert main(["supervise", "detector", str(machine_file), "--revolutions", "10"]) == 0
+    text = capsys.readouterr().out
+    assert text.startswith(f"watching {WATCH}\n") and "persistent contact declared" in text
+    assert main(["supervise", "detector", "--watch", WATCH]) == 2
+    assert "machine file only" in capsys.readouterr().err

@@ -77,6 +77,13 @@ def add_supervise(p: argparse.ArgumentParser) -> None:
     run.add_argument("--json", action="store_true", help="print the summary as JSON")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
     det = cmds.add_parser("detector", help="detection delay and false-alarm table")
+    det.add_argument("machine", nargs="?", metavar="MACHINE.toml",
+                     help="a machine file (or a scenario file, read as its one-disk machine): "
+                          "the detector watches one of its TDB planes (--watch); without one, "
+                          "the paper's disk")
+    det.add_argument("--watch", metavar="TDB",
+                     help="machine files only: the TDB whose plane the sensors watch (default "
+                          "the file's first)")
     det.add_argument("--revolutions", type=int, default=300,
                      help="length of each contact-free run (default 300)")
     det.add_argument("--json", action="store_true")
@@ -309,22 +316,46 @@ def _evaluate(args: argparse.Namespace) -> int:
 
 
 def _detector(args: argparse.Namespace) -> int:
-    from ..control.rates import report
+    from ..control.rates import machine_report, report
 
     if args.revolutions < 10:
         raise ParameterError("--revolutions", args.revolutions, "a whole number >= 10")
-    info = report(revolutions=args.revolutions)
+    if args.machine:
+        from ..files.machine_file import load_machine_run
+
+        machine, run = load_machine_run(args.machine)  # a scenario file: its one-disk machine
+        info = machine_report(machine, run, args.watch, revolutions=args.revolutions)
+    elif args.watch is not None:
+        raise ParameterError("--watch", args.watch, "given with a machine file only (the disk "
+                             "has one TDB)")
+    else:
+        info = report(revolutions=args.revolutions)
     if args.json:
         print(to_json(info))
         return 0
+    _print_detector(info)
+    return 0
+
+
+def _print_detector(info: dict) -> None:
+    """The detector's report as text: a line per rub, a row per contact-free run."""
+    if "watch" in info:
+        print(f"watching {info['watch']}")
     for case, d in info["detection"].items():
+        if d["detection_delay_ms"] is None:
+            print(f"{case}: no persistent contact in its run (nothing to detect)")
+            continue
         print(f"{case}: persistent contact declared {d['detection_delay_ms']:.1f} ms "
               f"({d['detection_delay_revs']:.1f} revolutions) after the rub began")
     print("orbit (mm)  noise (um)  false onsets / 1000 revs  false persistent")
     for row in info["false_alarms"]:
+        if row["false_onsets_per_1000_revs"] is None:
+            n = row["true_contacts"]
+            print(f"{row['orbit_radius_mm']:9.3f}  {row['noise_um']:10.1f}  in contact for real "
+                  f"({n} contact{'s' * (n != 1)} while counted)")
+            continue
         print(f"{row['orbit_radius_mm']:9.3f}  {row['noise_um']:10.1f}  "
               f"{row['false_onsets_per_1000_revs']:24.1f}  {row['false_persistent']:16d}")
-    return 0
 
 
 def run_supervise(args: argparse.Namespace) -> int:
