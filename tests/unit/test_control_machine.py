@@ -263,3 +263,61 @@ def test_cli_detector_watches_a_machine_files_plane(machine_file, tmp_path, caps
     assert text.startswith(f"watching {WATCH}\n") and "persistent contact declared" in text
     assert main(["supervise", "detector", "--watch", WATCH]) == 2
     assert "machine file only" in capsys.readouterr().err
+
+
+def test_a_machine_campaigns_case_is_its_draw_run_in_closed_loop(machine):
+    """The draw's unbalance scale and turn, speed ratio and kick land on the machine and its
+    run; the case's outcomes are those of the same closed loop run directly (reference:
+    ``simulate_supervised_machine`` with the seeded sensors)."""
+    from ambcontact.control.campaign import (
+        machine_campaign_case,
+        machine_campaign_study,
+        supervised_machine_case,
+    )
+    from ambcontact.sweep.machines import MachineCase
+
+    base = MachineCase(machine, _run(0.6))
+    values = {"unbalance.scale": 1.5, "unbalance.turn_deg": 30.0, "speed.ratio": 1.05,
+              "kick.direction_deg": 90.0, "kick_speed_m_s": 0.05, "draw": 3, "noise_m": 1e-6,
+              "watch": WATCH, "station": "", "limit_N": LIMIT, "policy": "amb"}
+    case = machine_campaign_case(base, values)
+    (u,), (u0,) = case.machine.unbalances, machine.unbalances
+    assert (u.magnitude, u.phase_deg) == pytest.approx((1.5 * u0.magnitude, u0.phase_deg + 30))
+    assert case.machine.speed == pytest.approx(1.05 * machine.speed)
+    assert case.run.initial.rotor_velocity == pytest.approx((0.0, 0.05), abs=1e-15)
+    mine = supervised_machine_case(case, values)
+    direct = simulate_supervised_machine(case.machine, amb_phase_choosing(LIMIT),
+                                         Sensors(noise_m=1e-6, seed=3), watch=WATCH,
+                                         run=case.run).summary
+    assert direct["rubbed"]                                   # a case with something to do
+    for key in ("rubbed", "recovered", "detection_delay_s", "time_to_recover_s",
+                "withdrawals", "peak_contact_force_during_recovery_N"):
+        expected = math.nan if direct[key] is None else direct[key]
+        assert mine[key] == expected or (math.isnan(mine[key]) and math.isnan(expected)), key
+    assert mine["status"] == "success"
+    study = machine_campaign_study(base, draws=2, policies=("amb", "tdb"), limit=LIMIT)
+    assert study.n_cases == 4 and {study.space.case(i)["policy"] for i in range(4)} == {
+        "amb", "tdb"}
+    with pytest.raises(ParameterError, match="--kick-speed"):
+        machine_campaign_study(base, kick_speed=-1.0)
+    with pytest.raises(ParameterError, match="--station"):
+        machine_campaign_study(base, station="nde-tdb")
+
+
+def test_cli_evaluates_the_policies_on_a_machine_file(machine_file, tmp_path, capsys):
+    out = tmp_path / "ev"
+    argv = ["supervise", "evaluate", str(machine_file), "--draws", "2", "--policies", "amb,tdb",
+            "--t-end", "0.3", "--kick-speed", "0.05", "--limit", str(LIMIT), "--out", str(out),
+            "--workers", "1", "--quiet"]
+    assert main([*argv, "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    assert (info["machine"], info["watch"], info["run"]["cases"]) == ("rigid-body", WATCH, 4)
+    assert set(info["policies"]) == {"amb", "tdb"}
+    assert all(p["failed_runs"] == 0 for p in info["policies"].values())
+    assert (out / "campaign.png").stat().st_size > 10_000
+    assert main([*argv, "--resume"]) == 0
+    assert "recovered" in capsys.readouterr().out
+    assert main(["supervise", "evaluate", "--watch", WATCH, "--out", str(tmp_path / "x")]) == 2
+    assert "machine file only" in capsys.readouterr().err
+    assert main([*argv[:3], "--limit", "-5", "--out", str(tmp_path / "y")]) == 2
+    assert "--limit" in capsys.readouterr().err

@@ -88,6 +88,11 @@ def add_supervise(p: argparse.ArgumentParser) -> None:
                      help="length of each contact-free run (default 300)")
     det.add_argument("--json", action="store_true")
     ev = cmds.add_parser("evaluate", help="Monte Carlo success rates of the policies")
+    ev.add_argument("machine", nargs="?", metavar="MACHINE.toml",
+                    help="a machine file (or a scenario file, read as its one-disk machine): "
+                         "each draw scales and turns its unbalances together, sets its speed "
+                         "within 10 %% and kicks it in a random direction; without one, the "
+                         "paper's Fig 4 disk")
     ev.add_argument("--draws", type=int, default=60, help="random machine states (default 60)")
     ev.add_argument("--seed", type=int, default=0)
     ev.add_argument("--policies", default=",".join(POLICIES), metavar="NAME,...",
@@ -95,6 +100,18 @@ def add_supervise(p: argparse.ArgumentParser) -> None:
                          "counts once)")
     ev.add_argument("--noise", type=float, default=1e-6, metavar="M")
     ev.add_argument("--t-end", type=float, default=0.7, metavar="S")
+    ev.add_argument("--watch", metavar="TDB",
+                    help="machine files only: the TDB whose plane the sensors watch (default "
+                         "the file's first)")
+    ev.add_argument("--station", metavar="NAME",
+                    help="machine files only: the AMB the AMB policies act at (default the one "
+                         "moving the watched plane most)")
+    ev.add_argument("--kick-speed", type=float, metavar="M_S",
+                    help="machine files only: speed of each draw's kick (default 1.25 times "
+                         "the watched clearance times the speed: the disk's 0.5 m/s)")
+    ev.add_argument("--limit", type=float, metavar="N",
+                    help="machine files only: largest force of the AMB policies (default "
+                         "theirs, 600 N)")
     ev.add_argument("--out", default="supervise-evaluate", metavar="DIR")
     ev.add_argument("--store", metavar="DIR", help="store of finished batches (default OUT/store)")
     ev.add_argument("--resume", action="store_true")
@@ -279,8 +296,36 @@ def _print_run(events, s: dict, header: str | None = None) -> None:
           f"hand-back: {s['recontacts_after_handback']}")
 
 
+#: ``supervise evaluate``'s options for a machine file only.
+MACHINE_EVALUATE_OPTIONS = (("--watch", "watch"), ("--station", "station"),
+                            ("--kick-speed", "kick_speed"), ("--limit", "limit"))
+
+
+def _campaign(args: argparse.Namespace, policies: list[str]):
+    """The campaign's study: of the paper's disk, or of the machine file given."""
+    from ..control.campaign import campaign_study, machine_campaign_study
+
+    if not args.machine:
+        for option, attribute in MACHINE_EVALUATE_OPTIONS:
+            if getattr(args, attribute) is not None:
+                raise ParameterError(option, getattr(args, attribute), "given with a machine "
+                                     "file only (the disk's campaign is the paper's)")
+        return campaign_study(draws=args.draws, seed=args.seed, policies=policies,
+                              noise_m=args.noise, t_end=args.t_end)
+    from ..files.machine_file import load_machine_run
+    from ..sweep.machines import MachineCase
+
+    machine, run = load_machine_run(args.machine)  # a scenario file: its one-disk machine
+    if not (math.isfinite(args.t_end) and args.t_end > 0.0):
+        raise ParameterError("--t-end", args.t_end, "a finite number > 0 (s)")
+    base = MachineCase(machine, run.replace(solver=run.solver.replace(t_end=args.t_end)))
+    return machine_campaign_study(base, draws=args.draws, seed=args.seed, policies=policies,
+                                  noise_m=args.noise, watch=args.watch, station=args.station,
+                                  kick_speed=args.kick_speed, limit=args.limit)
+
+
 def _evaluate(args: argparse.Namespace) -> int:
-    from ..control.campaign import campaign_study, policy_report
+    from ..control.campaign import policy_report
     from ..files.result_set import result_set
     from ..files.results import save_dataset
     from ..report.control_figures import campaign_figure
@@ -291,17 +336,20 @@ def _evaluate(args: argparse.Namespace) -> int:
         raise ParameterError("--noise", args.noise, "a finite number >= 0 (m)")
     # a policy named twice is run once: its draws must not count twice
     policies = list(dict.fromkeys(p.strip() for p in args.policies.split(",") if p.strip()))
+    study = _campaign(args, policies)
     out = check_output_folder(args.out, "--out", EVALUATE_FILES)
     check_output_folder(store_of(args, out), "--store" if args.store else "--out")
-    study = campaign_study(draws=args.draws, seed=args.seed, policies=policies,
-                           noise_m=args.noise, t_end=args.t_end)
     run = run_cli_study(study, args, out)
     report = policy_report(run.dataset)
     info = {"policies": report, "run": run.summary(), "draws": args.draws, "seed": args.seed,
+            **({"machine": study.attrs["machine"], "watch": study.attrs["watch"]}
+               if args.machine else {}),
             "files": list(EVALUATE_FILES)}
     with result_set(out, EVALUATE_FILES, "the campaign's results") as staging:
         save_dataset(run.dataset, staging / "campaign.nc", "the campaign dataset")
-        save(campaign_figure(run.dataset, report), staging / "campaign.png")
+        title = (f"{info['machine']}, watched at {info['watch']}: recovery policies, Monte Carlo "
+                 "over unbalance, speed and kick" if args.machine else None)
+        save(campaign_figure(run.dataset, report, title), staging / "campaign.png")
         write_text(staging / "summary.json", to_json(info), "the summary")
     if args.json:
         print(to_json(info))

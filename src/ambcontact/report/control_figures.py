@@ -69,6 +69,16 @@ def timeline_figure(run: SupervisedRun, title: str | None = None) -> Figure:
     return fig
 
 
+def _draw_axes(ds: xr.Dataset) -> tuple[tuple[str, str], tuple[str, str]]:
+    """The campaign's drawn variables to plot each case at, with their labels: the disk's
+    unbalance phase and force, or a machine's turn and scale of its unbalances."""
+    if "unbalance.turn_deg" in ds:
+        return (("unbalance.turn_deg", "turn of every unbalance on the rotor, from the file's "
+                 "phases (deg)"), ("unbalance.scale", "factor on every unbalance of the file"))
+    return (("rotor.unbalance_phase_deg", "unbalance phase on the rotor, from the key mark "
+             "(deg)"), ("rotor.unbalance_force", "unbalance force f_u (N)"))
+
+
 def campaign_figure(ds: xr.Dataset, report: dict, title: str | None = None) -> Figure:
     """Success rate per policy, where each policy succeeds, and how long recovery takes."""
     names = list(report)
@@ -90,13 +100,14 @@ def campaign_figure(ds: xr.Dataset, report: dict, title: str | None = None) -> F
     for i, name in enumerate(names):
         ax = fig.add_subplot(grid[:, i + 1])
         mine = (policy == name) & ds["rubbed"].values.astype(bool)
-        phase = ds["rotor.unbalance_phase_deg"].values[mine]
-        force = ds["rotor.unbalance_force"].values[mine]
+        (x_name, x_label), (y_name, y_label) = _draw_axes(ds)
+        phase = ds[x_name].values[mine]
+        force = ds[y_name].values[mine]
         good = ds["recovered"].values.astype(bool)[mine]
         ax.scatter(phase[good], force[good], marker="o", color="C2", label="recovered")
         ax.scatter(phase[~good], force[~good], marker="x", color="C3", label="not recovered")
-        ax.set_xlabel("unbalance phase on the rotor, from the key mark (deg)")
-        ax.set_ylabel("unbalance force f_u (N)")
+        ax.set_xlabel(x_label)
+        ax.set_ylabel(y_label)
         ax.set_title(f"{name}: {report[name]['recovered']} of "
                      f"{report[name]['draws_with_persistent_rub']}")
         ax.legend(loc="upper right", fontsize="small")
