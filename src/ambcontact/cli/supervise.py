@@ -35,6 +35,13 @@ MACHINE_REFUSED: tuple[tuple[str, str, str], ...] = (
 EVALUATE_FILES = ("campaign.nc", "campaign.png", "summary.json")
 
 
+def _add_watch(parser: argparse.ArgumentParser) -> None:
+    """``--watch TDB``: which plane of a machine file the sensors watch."""
+    parser.add_argument("--watch", metavar="TDB",
+                        help="machine files only: the TDB whose plane the sensors watch "
+                             "(default the file's first)")
+
+
 def add_supervise(p: argparse.ArgumentParser) -> None:
     """The subcommands of ``supervise``: ``run``, ``detector`` and ``evaluate``."""
     from ..control.policies import POLICIES
@@ -66,9 +73,7 @@ def add_supervise(p: argparse.ArgumentParser) -> None:
     run.add_argument("--limit", type=float, metavar="N_OR_M",
                      help="largest amplitude of the action (N, or m for the TDB whirl; default "
                           "the policy's, 600 N or 0.2 mm)")
-    run.add_argument("--watch", metavar="TDB",
-                     help="machine files only: the TDB whose plane the sensors watch (default "
-                          "the file's first)")
+    _add_watch(run)
     run.add_argument("--station", metavar="NAME",
                      help="machine files only: the AMB that acts (default the one moving the "
                           "watched plane most), or the watched TDB for --policy tdb")
@@ -81,9 +86,7 @@ def add_supervise(p: argparse.ArgumentParser) -> None:
                      help="a machine file (or a scenario file, read as its one-disk machine): "
                           "the detector watches one of its TDB planes (--watch); without one, "
                           "the paper's disk")
-    det.add_argument("--watch", metavar="TDB",
-                     help="machine files only: the TDB whose plane the sensors watch (default "
-                          "the file's first)")
+    _add_watch(det)
     det.add_argument("--revolutions", type=int, default=300,
                      help="length of each contact-free run (default 300)")
     det.add_argument("--json", action="store_true")
@@ -100,9 +103,7 @@ def add_supervise(p: argparse.ArgumentParser) -> None:
                          "counts once)")
     ev.add_argument("--noise", type=float, default=1e-6, metavar="M")
     ev.add_argument("--t-end", type=float, default=0.7, metavar="S")
-    ev.add_argument("--watch", metavar="TDB",
-                    help="machine files only: the TDB whose plane the sensors watch (default "
-                         "the file's first)")
+    _add_watch(ev)
     ev.add_argument("--station", metavar="NAME",
                     help="machine files only: the AMB the AMB policies act at (default the one "
                          "moving the watched plane most)")
