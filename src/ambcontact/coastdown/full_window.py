@@ -70,12 +70,10 @@ def _ball_gaps(heats: list[TDBHeat]) -> dict[str, float]:
 def _write_preloads(packed: PackedMachine, p: np.ndarray, heats: list[TDBHeat]) -> None:
     """A closed internal clearance into the ball set's gap: ``P_d / 2 < 0`` preloads every
     ball (the compiled ball set's ``K_n (d - P_d / 2)^1.5``)."""
-    start = int(packed.ip[ML.IP_TDB_START])
     for k, heat in enumerate(heats):
         internal = heat.internal_clearance()
         if heat.ball and internal < 0.0:
-            po = int(packed.ip[start + k * ML.IT_SIZE + ML.IT_P])
-            p[po + ML.T_BALL_GAP] = 0.5 * internal
+            packed.set_station(p, "tdb", k, "ball_gap", 0.5 * internal)
 
 
 @dataclass

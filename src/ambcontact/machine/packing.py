@@ -55,6 +55,14 @@ DENSE_LIMIT_45_FIXED = math.inf
 DENSE_EVENTS_45_FIXED = True
 
 _LAWS = {"linear": L.LAW_LINEAR, "hertz": L.LAW_HERTZ, "hunt-crossley": L.LAW_HUNT_CROSSLEY}
+#: The stations' fields that a run writes as it goes, by kind: each one's offset in its
+#: station's record of ``p`` (an AMB's values held at a failure; a ball TDB's gap, which a
+#: coast-down's thermal growth can close into a preload).
+STATION_FIELDS = {"amb": {"held_x": ML.A_HELD_X, "held_y": ML.A_HELD_Y},
+                  "tdb": {"ball_gap": ML.T_BALL_GAP}}
+#: Where each kind's records start in ``ip``, their size, and their ``p`` offset's place.
+_RECORDS = {"amb": (ML.IP_AMB_START, ML.IA_SIZE, ML.IA_P),
+            "tdb": (ML.IP_TDB_START, ML.IT_SIZE, ML.IT_P)}
 
 
 @dataclass(frozen=True, eq=False)
@@ -82,6 +90,28 @@ class PackedMachine:
         """Input ``name`` (:data:`ambcontact.engine.inputs.INPUTS`) into ``p``, a copy of
         :attr:`p`."""
         set_input(p, ML, name, value)
+
+    def set_station(self, p: np.ndarray, kind: str, k: int, field: str, value: float) -> None:
+        """Field ``field`` (:data:`STATION_FIELDS`) of the ``k``-th station of ``kind``
+        (``"amb"`` or ``"tdb"``, in the machine's order) into ``p``, a copy of :attr:`p`.
+
+        >>> from ambcontact import presets
+        >>> packed = pack_machine(presets.machine("rigid-body-ball"), MachineRun())
+        >>> p = packed.p.copy()
+        >>> packed.set_station(p, "tdb", 1, "ball_gap", -1e-6)
+        >>> changed = p != packed.p
+        >>> int(changed.sum()), float(p[changed][0])
+        (1, -1e-06)
+        """
+        fields = STATION_FIELDS.get(kind)
+        if fields is None or field not in fields:
+            raise ParameterError("station field", f"{kind}.{field}", "one of " + ", ".join(
+                f"{kind_}.{name}" for kind_, names in STATION_FIELDS.items() for name in names))
+        start, size, offset = _RECORDS[kind]
+        if not 0 <= k < int(self.ip[ML.IP_N_AMB if kind == "amb" else ML.IP_N_TDB]):
+            raise ParameterError(f"{kind} index", k, f"the index of one of the machine's "
+                                 f"{kind.upper()} stations")
+        p[int(self.ip[int(self.ip[start]) + k * size + offset]) + fields[field]] = value
 
     def model(self, p: np.ndarray | None = None) -> Model:
         """The model the integrator evaluates, ``p`` a working copy if given."""

@@ -240,11 +240,10 @@ def _hold_at_failure(packed: PackedMachine, p: np.ndarray, run: MachineRun,
     frozen = run.failure.mode == "controller-frozen"
     d0 = int(packed.ip[ML.IP_DIAG])
     for a in range(int(packed.ip[ML.IP_N_AMB])):
-        po = int(packed.ip[int(packed.ip[ML.IP_AMB_START]) + a * ML.IA_SIZE + ML.IA_P])
         d = d0 + a * ML.N_DA
         held = (ML.DA_IX, ML.DA_IY) if frozen else (ML.DA_SX, ML.DA_SY)
-        p[po + ML.A_HELD_X] = packed.scratch[d + held[0]]
-        p[po + ML.A_HELD_Y] = packed.scratch[d + held[1]]
+        packed.set_station(p, "amb", a, "held_x", packed.scratch[d + held[0]])
+        packed.set_station(p, "amb", a, "held_y", packed.scratch[d + held[1]])
     return y
 
 
