@@ -26,7 +26,7 @@ from .drop import AMBFailure, Gravity, Shock, Spin
 from .linear import LinearSystem, linear_system
 from .machine import Machine
 from .modes import Modes, campbell, check_levitation, modes
-from .rotors import RigidBodyRotor, RigidDiskRotor
+from .rotors import RigidBodyRotor, RigidDiskRotor, RotorModel
 from .run import MachineInitial, MachineRun, StationForce, StationWhirl
 from .shaft import ShaftDisk, ShaftRotor, ShaftSection
 from .stations import AMBStation, TDBStation, Unbalance
@@ -53,6 +53,7 @@ __all__ = [
     "Modes",
     "RigidBodyRotor",
     "RigidDiskRotor",
+    "RotorModel",
     "ShaftDisk",
     "ShaftRotor",
     "ShaftSection",

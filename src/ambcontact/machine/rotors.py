@@ -7,6 +7,10 @@ lateral displacement ``(x, y)`` there. Axial positions ``z`` are measured
 along the spin axis from the rotor's left end; the spin is positive about
 ``+z`` (from ``x`` towards ``y``), so forward whirl turns from ``x`` to ``y``.
 
+Every rotor model is a :class:`RotorModel`: the rigid disk and rigid body here,
+the finite-element shaft (:mod:`.shaft`, a ROSS rotor's too) and its
+reduction (:mod:`.reduction`).
+
 Coordinates of the rigid body (``docs/design.md#whole-machines``):
 ``q = (x, y, theta_x, theta_y)`` at the centre of mass, the tilts about
 the ``x`` and ``y`` axes (right-handed). A point at ``z`` moves by ``x +
@@ -16,6 +20,7 @@ the ``x`` and ``y`` axes (right-handed). A point at ``z`` moves by ``x +
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 
@@ -26,6 +31,53 @@ from ..errors import ParameterError
 #: (kg), from a gram to a thousand tonnes, and its moments of inertia (kg m^2).
 MASS_RANGE = (1e-3, 1e6)
 INERTIA_RANGE = (1e-9, 1e7)
+
+
+@runtime_checkable
+class RotorModel(Protocol):
+    """What a machine needs of its rotor model: matrices over ``q`` and maps to the stations.
+
+    The equations are ``M q'' + (C + Omega G) q' + K q = sum_s B_s^T f_s``
+    (``docs/design.md#whole-machines``), ``n = len(dofs)`` coordinates.
+
+    Attributes
+    ----------
+    dofs : tuple of str
+        Names of the generalised coordinates ``q``.
+    polar_inertia : float
+        Moment of inertia about the spin axis (kg m^2; 0: none, and no free spin).
+
+    Examples
+    --------
+    >>> isinstance(RigidBodyRotor(), RotorModel), isinstance("a rotor", RotorModel)
+    (True, False)
+    """
+
+    @property
+    def dofs(self) -> tuple[str, ...]: ...
+
+    @property
+    def polar_inertia(self) -> float: ...
+
+    def mass_matrix(self) -> np.ndarray:
+        """``M`` (n x n, symmetric, positive definite)."""
+        ...
+
+    def damping_matrix(self) -> np.ndarray:
+        """``C`` (n x n): the rotor's own damping (zero for a rigid rotor)."""
+        ...
+
+    def gyroscopic_matrix(self) -> np.ndarray:
+        """``G`` (n x n, skew) per unit spin speed."""
+        ...
+
+    def stiffness_matrix(self) -> np.ndarray:
+        """``K`` (n x n): the rotor's own stiffness (zero for a rigid rotor)."""
+        ...
+
+    def displacement_map(self, position: float) -> np.ndarray:
+        """``B(z)`` (2 x n): ``q`` to the lateral displacement ``(x, y)`` at ``z`` (m)."""
+        ...
 
 
 @dataclass(frozen=True)
@@ -141,5 +193,3 @@ class RigidBodyRotor(Validated):
         if not 0.0 <= position <= self.length:
             raise ParameterError(path, position, f"within the rotor, [0, {self.length}] m")
 
-
-Rotor = RigidDiskRotor | RigidBodyRotor  # and machine.shaft.ShaftRotor
