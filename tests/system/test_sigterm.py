@@ -98,6 +98,30 @@ def test_main_says_terminated_and_exits_143(monkeypatch):
     assert err.getvalue() == "ambcontact: terminated\n"
 
 
+def test_a_stop_while_an_extension_module_initialises_is_a_stop(monkeypatch):
+    # caught: SIGTERM inside the import of scipy's compiled HiGHS module came out as
+    # "ImportError: initialization failed", raised from Terminated, and a traceback
+    def importing(args):
+        try:
+            os.kill(os.getpid(), signal.SIGTERM)
+            time.sleep(5)
+        except Terminated as stop:
+            raise ImportError("initialization failed") from stop
+
+    monkeypatch.setattr(cli, "_run_preset", importing)
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err):
+        assert cli.main(["preset"]) == EXIT_TERMINATED
+    assert err.getvalue() == "ambcontact: terminated\n"
+
+    def broken(args):
+        raise ImportError("no module named nothing")
+
+    monkeypatch.setattr(cli, "_run_preset", broken)
+    with pytest.raises(ImportError, match="nothing"):      # no stop behind it: raised
+        cli.main(["preset"])
+
+
 @pytest.mark.parametrize("whom", ["process", "group"])
 def test_sigterm_stops_a_study_as_ctrl_c_does(tmp_path, whom):
     # caught: `kill PID` (or a process manager stopping the group) ended a study with exit

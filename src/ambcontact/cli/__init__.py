@@ -49,6 +49,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("ambcontact: interrupted", file=sys.stderr)
         return _EXIT_INTERRUPTED
+    except ImportError as err:
+        # Ctrl-C while an extension module initialised comes out as its ImportError
+        if not isinstance(err.__cause__ or err.__context__, KeyboardInterrupt):
+            raise
+        print("ambcontact: interrupted", file=sys.stderr)
+        return _EXIT_INTERRUPTED
     return run(argv)
 
 

@@ -680,6 +680,28 @@ def _silence_stdout() -> None:
         pass
 
 
+def stop_behind(err: BaseException) -> KeyboardInterrupt | None:
+    """The Ctrl-C or SIGTERM that ``err`` was raised from, if any (its causes and contexts).
+
+    >>> from ambcontact.cli.signals import Terminated
+    >>> try:
+    ...     try:
+    ...         raise Terminated()
+    ...     except Terminated as stop:
+    ...         raise ImportError("initialization failed") from stop
+    ... except ImportError as err:
+    ...     type(stop_behind(err)).__name__, stop_behind(ImportError("other"))
+    ('Terminated', None)
+    """
+    seen = set()
+    while err is not None and id(err) not in seen:
+        if isinstance(err, KeyboardInterrupt):
+            return err
+        seen.add(id(err))
+        err = err.__cause__ or err.__context__
+    return None
+
+
 def _stopped(stop: KeyboardInterrupt) -> int:
     """Say that Ctrl-C or SIGTERM stopped the command (and what it kept); the exit code."""
     if isinstance(stop, Interrupted) and isinstance(stop.cause, KeyboardInterrupt):
@@ -722,4 +744,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             _error("not enough memory for this request; make the run or study smaller")
             return EXIT_BAD_INPUT
         except KeyboardInterrupt as stop:  # Ctrl-C, or SIGTERM (signals.Terminated)
+            return _stopped(stop)
+        except ImportError as err:
+            # a stop while an extension module initialised comes out as its ImportError
+            stop = stop_behind(err)
+            if stop is None:
+                raise
             return _stopped(stop)
