@@ -551,6 +551,22 @@ def _rows_machine_recovery(data: dict) -> list[Row]:
              f"every case run whole: {_seconds(data['whole_runs_s'])}")]
 
 
+def _rows_one_engine(data: dict) -> list[Row]:
+    """bench_one_engine: each paper case on the machine engine against the disk's, one run."""
+    out = []
+    for row in data["cases"]:
+        disk, machine = row["disk"], row["machine"]
+        out.append((f"paper {row['case']} as the one-disk machine, time over the disk engine's "
+                    f"(target {_ratio(data.get('target_ratio'))})",
+                    f"{_ratio(row['ratio'])} ({_num(machine['ms'])} ms; "
+                    f"{_num(machine['evaluation_ns'])} ns an evaluation, "
+                    f"{_num(machine['evaluations_per_step'])} a step, {machine['states']} "
+                    "states)",
+                    f"disk engine {_num(disk['ms'])} ms; {_num(disk['evaluation_ns'])} ns, "
+                    f"{_num(disk['evaluations_per_step'])} a step, {disk['states']} states"))
+    return out
+
+
 SUMMARIES: dict[str, Callable[[dict], list[Row]]] = {
     "bench_fig4": _rows_vs_solve_ivp,
     "bench_machine": _rows_vs_solve_ivp,
@@ -569,6 +585,7 @@ SUMMARIES: dict[str, Callable[[dict], list[Row]]] = {
     "bench_coastdown": _rows_coastdown,
     "bench_coastdown_study": _rows_coastdown_study,
     "bench_machine_recovery": _rows_machine_recovery,
+    "bench_one_engine": _rows_one_engine,
 }
 
 

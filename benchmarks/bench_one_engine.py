@@ -1,0 +1,153 @@
+"""The paper's cases on the machine engine against the disk engine, in one run: the one-engine gap.
+
+Each paper case runs twice in this process, warm: ``simulate(case)`` on the
+disk's own engine, and ``simulate_machine`` of the same case read as the
+one-disk ``paper-disk`` machine (``machine/disk_scenario.py``), the two
+alternating for ``--rounds`` rounds, best of ``--repeats`` runs each. The
+figure is the machine's time over the disk's (the target of the one engine
+is at most 1.05). Beside it, for each engine: steps, right-hand-side
+evaluations per step, the number of states, and the cost of one evaluation
+(a compiled loop calling the model's evaluation by its address at the run's
+initial state, best of 5), so that the table says where a gap comes from.
+Both engines must agree on the final rotor position to 1e-6 of the
+clearance (their independent-reference tests ask more of each); the script
+checks it.
+
+``python benchmarks/bench_one_engine.py`` writes
+``benchmarks/results/bench_one_engine.json``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import json
+import os
+import platform
+import time
+from pathlib import Path
+
+import numpy as np
+from numba import njit
+
+from ambcontact import presets, simulate
+from ambcontact.engine.packing import pack
+from ambcontact.machine.disk_scenario import disk_machine
+from ambcontact.machine.packing import pack_machine
+from ambcontact.machine.transient import simulate_machine
+from ambcontact.physics.models import evaluation_at
+from host import cpu_model
+
+OUT = Path(__file__).parent / "results" / "bench_one_engine.json"
+CASES = ("fig1", "fig3", "fig4", "fig5", "fig8")
+#: How close the two engines' final rotor positions must be (fraction of the clearance).
+AGREEMENT = 1e-6
+
+
+@njit(cache=False)
+def _evaluations(address, t, y, p, ip, matrices, scratch, gap_size, count):
+    """``count`` evaluations of the model at ``address`` (the state nudged each time, so that
+    none is hoisted out of the loop); a sum of one rate, so that none is dropped."""
+    evaluate = evaluation_at(address)
+    dydt = np.zeros(y.size)
+    gap = np.zeros(gap_size)
+    total = 0.0
+    for _ in range(count):
+        y[0] += 1e-15
+        evaluate(t, 1.0, 0.0, y, p, ip, matrices, scratch, dydt, gap)
+        total += dydt[0]
+    return total
+
+
+def evaluation_ns(model, y0: np.ndarray, contacts: int, count: int = 200_000) -> float:
+    """Nanoseconds of one evaluation of ``model`` near ``y0``, best of 5."""
+    y = y0.copy()
+    args = (model.evaluation, 0.0, y, model.p, model.ip, model.matrices, model.scratch,
+            2 * contacts)
+    _evaluations(*args, 10)
+    best = np.inf
+    for _ in range(5):
+        start = time.perf_counter()
+        _evaluations(*args, count)
+        best = min(best, time.perf_counter() - start)
+    return 1e9 * best / count
+
+
+def _best(run, repeats: int) -> float:
+    best = np.inf
+    for _ in range(repeats):
+        start = time.perf_counter()
+        run()
+        best = min(best, time.perf_counter() - start)
+    return best
+
+
+def measure(case: str, rounds: int, repeats: int) -> dict:
+    """One case on both engines: times, work and the agreement of the final positions."""
+    scenario = presets.paper(case)
+    machine, run = disk_machine(scenario)
+    disk, whole = simulate(scenario), simulate_machine(machine, run)
+    clearance = scenario.system.tdb.clearance
+    gap = abs(disk.rotor_position[-1] - whole.tdbs[0].position[-1]) / clearance
+    ratios, disk_s, machine_s = [], [], []
+    for _ in range(rounds):
+        d = _best(lambda: simulate(scenario), repeats)
+        m = _best(lambda: simulate_machine(machine, run), repeats)
+        disk_s.append(d)
+        machine_s.append(m)
+        ratios.append(m / d)
+    packed_disk, packed_machine = pack(scenario), pack_machine(machine, run)
+    quiet = packed_machine.integration_model(packed_machine.p)
+
+    def engine(result, seconds, states, ns) -> dict:
+        stats = result.stats
+        return {"ms": 1e3 * min(seconds), "steps": stats.steps,
+                "evaluations": stats.rhs_evaluations,
+                "evaluations_per_step": stats.rhs_evaluations / stats.steps,
+                "states": states, "evaluation_ns": ns}
+
+    return {
+        "case": case,
+        "ratio": float(np.median(ratios)),
+        "ratios": ratios,
+        "disk": engine(disk, disk_s, packed_disk.n_states,
+                       evaluation_ns(packed_disk.model(), packed_disk.y0, 1)),
+        "machine": engine(whole, machine_s, packed_machine.y0.size,
+                          evaluation_ns(quiet, packed_machine.y0, packed_machine.n_contacts)),
+        "final_position_gap_over_clearance": float(gap),
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--rounds", type=int, default=5)
+    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--cases", nargs="+", default=list(CASES), choices=CASES)
+    parser.add_argument("--out", type=Path, default=OUT)
+    args = parser.parse_args()
+    rows = []
+    for case in args.cases:
+        rows.append(measure(case, args.rounds, args.repeats))
+        row = rows[-1]
+        print(f"{case}: machine/disk {row['ratio']:.2f}x ({row['machine']['ms']:.1f} ms against "
+              f"{row['disk']['ms']:.1f} ms); evaluations {row['machine']['evaluation_ns']:.0f} "
+              f"against {row['disk']['evaluation_ns']:.0f} ns, "
+              f"{row['machine']['evaluations_per_step']:.1f} against "
+              f"{row['disk']['evaluations_per_step']:.1f} a step", flush=True)
+    record = {
+        "date": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
+        "command": "python benchmarks/bench_one_engine.py",
+        "machine": {"cpu": cpu_model(), "cpus": os.cpu_count(),
+                    "python": platform.python_version()},
+        "rounds": args.rounds, "repeats": args.repeats, "target_ratio": 1.05,
+        "cases": rows,
+    }
+    args.out.write_text(json.dumps(record, indent=2) + "\n")
+    apart = [r["case"] for r in rows if r["final_position_gap_over_clearance"] > AGREEMENT]
+    if apart:
+        raise SystemExit(f"the engines' final positions differ by more than {AGREEMENT} of "
+                         f"the clearance: {', '.join(apart)}")
+
+
+if __name__ == "__main__":
+    main()
