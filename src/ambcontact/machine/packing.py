@@ -42,6 +42,13 @@ from .run_checks import check_run_cost, check_start
 #: as with no dense output at all (4.6e-9, 6.3e-10, 3.4e-11, 5.6e-13 at rtol 1e-9 to
 #: 1e-12), for 1.3 % more evaluations on the shipped machine's 0.5 s run.
 DENSE_LIMIT = 0.1
+#: The blocks of states whose stiffness Hairer's estimate misjudges (above): a machine with
+#: none samples by the dense output up to the disk's ``engine.integrator.DENSE_LIMIT``.
+#: The paper's disk read as a machine (no derivative filter) then takes the disk's
+#: evaluations: Fig 3 4,096 against 27,721 at DENSE_LIMIT, Fig 4 224,896 against
+#: 266,437, its samples within 8e-8 of the clearance of the disk engine's
+#: (benchmarks/bench_one_engine.py).
+MISJUDGED_STATES = ("filter", "controller")
 #: DOPRI5 in the fixed frame (a drop) samples every step by its free dense output: over
 #: 0.1 s of the rigid-body-ball drop at rtol 1e-6 its samples were within 0.17 rtol of
 #: stepped ones in the rotor's states and 89 in the races' velocities (of their natural
@@ -157,11 +164,23 @@ class PackedMachine:
 
     @property
     def dense_limit(self) -> float:
-        """The largest ``|h lambda|`` of a step sampled by its dense output: :data:`DENSE_LIMIT`,
-        or none for DOPRI5 in the fixed frame (:data:`DENSE_LIMIT_45_FIXED`)."""
+        """The largest ``|h lambda|`` of a step sampled by its dense output: none for DOPRI5
+        in the fixed frame (:data:`DENSE_LIMIT_45_FIXED`); else :data:`DENSE_LIMIT` for a
+        machine with derivative filters or general controllers (:data:`MISJUDGED_STATES`),
+        the disk's ``engine.integrator.DENSE_LIMIT`` for one without.
+
+        >>> from ambcontact import presets
+        >>> pack_machine(presets.machine("rigid-body"), MachineRun()).dense_limit  # filters
+        0.1
+        >>> disk, run = presets.paper_machine("fig3")
+        >>> pack_machine(disk, run).dense_limit
+        2.0
+        """
         if self.scheme == integrator.SCHEME_DOPRI5 and not self.rotating:
             return DENSE_LIMIT_45_FIXED
-        return DENSE_LIMIT
+        if any(block.kind in MISJUDGED_STATES for block in self.layout.blocks):
+            return DENSE_LIMIT
+        return integrator.DENSE_LIMIT
 
 
 def _station_rows(machine: Machine) -> tuple[np.ndarray, dict[tuple[str, int], int]]:
