@@ -160,13 +160,30 @@ def test_library_is_silent_and_verbose_logs():
     assert "ambcontact: reached the end time" in proc.stderr
 
 
+def test_a_paper_case_written_as_a_machine_runs_as_the_disk_does(tmp_path, capsys):
+    """``preset paper-disk --case fig1`` writes the one-disk machine; simulating it on the
+    machine engine gives the Fig 1 rub of ``simulate --case fig1`` (reference: the disk
+    engine; the two agree to 1e-9 of the clearance, tests/validation/test_machine_transient.py)."""
+    assert cli.main(["preset", "paper-disk", "--case", "fig1"]) == 0
+    path = tmp_path / "fig1.toml"
+    path.write_text(capsys.readouterr().out)
+    assert "[[amb]]" in path.read_text() and 'kind = "disk"' in path.read_text()
+    assert cli.main(["simulate", str(path), "--quiet", "--json"]) == 0
+    (plane,) = json.loads(capsys.readouterr().out)["tdbs"]
+    assert cli.main(["simulate", "--case", "fig1", "--quiet", "--json"]) == 0
+    disk = json.loads(capsys.readouterr().out)
+    assert plane["mean_contact_force_last_10_revs_N"] == pytest.approx(
+        disk["mean_contact_force_last_10_revs_N"], rel=1e-7)
+    assert plane["contact_episodes"] == disk["contact_episodes"]
+
+
 def test_preset_list_names_every_shipped_machine_with_its_tdbs(capsys):
     from ambcontact import presets
 
     assert cli.main(["preset", "--list"]) == 0
     lines = capsys.readouterr().out.splitlines()
     named = {line.split()[0]: line for line in lines}
-    assert set(named) == {"paper", *presets.MACHINES}
+    assert set(named) == {"paper", "paper-disk", *presets.MACHINES}
     assert "ball TDBs" in named["rigid-body-ball"] and "bushing TDBs" in named["ross-rig"]
     # one column for the descriptions, however long the names
     starts = {len(line) - len(line[len(name):].lstrip()) for name, line in named.items()}

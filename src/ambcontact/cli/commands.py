@@ -110,14 +110,19 @@ def _add_simulate(p: argparse.ArgumentParser) -> None:
     p.add_argument("--verbose", action="store_true", help="log the run's solver statistics")
 
 
+#: ``ambcontact preset``'s name for a paper case written as a whole machine's file.
+PAPER_DISK = "paper-disk"
+
+
 def _add_preset(p: argparse.ArgumentParser) -> None:
     from .. import presets
 
     p.add_argument("name", nargs="?", default="paper",
-                   choices=sorted([*presets.PRESETS, *presets.MACHINES]),
-                   help="paper (a scenario of the paper's disk) or a whole machine")
+                   choices=sorted([*presets.PRESETS, PAPER_DISK, *presets.MACHINES]),
+                   help="paper (a scenario of the paper's disk), paper-disk (the same case as "
+                        "a whole machine's file) or a whole machine")
     p.add_argument("--case", default="fig4", choices=sorted(presets.PAPER_CASES),
-                   help="case of the paper preset (default: fig4)")
+                   help="case of the paper and paper-disk presets (default: fig4)")
     p.add_argument("--list", action="store_true", help="name the shipped cases and machines")
 
 
@@ -125,14 +130,21 @@ def _run_preset(args: argparse.Namespace) -> int:
     from .. import presets
 
     if args.list:
-        width = max(len(name) for name in ("paper", *presets.MACHINES))
+        width = max(len(name) for name in ("paper", PAPER_DISK, *presets.MACHINES))
         print(f"{'paper':{width}s}  the paper's rigid disk in one AMB and one TDB (scenarios: "
               + ", ".join(sorted(presets.PAPER_CASES)) + ")")
+        print(f"{PAPER_DISK:{width}s}  the same cases (--case) as one-disk machines (machine "
+              "file)")
         for name, make in sorted(presets.MACHINES.items()):
             m = make()
             kinds = "/".join(sorted({t.kind for t in m.tdbs})) or "no"
             print(f"{name:{width}s}  {m.rotor.kind} rotor, {len(m.ambs)} AMBs, {len(m.tdbs)} "
                   f"{kinds} TDBs, {m.speed:g} rad/s (machine file)")
+        return EXIT_OK
+    if args.name == PAPER_DISK:
+        from ..files.machine_file import machine_to_toml
+
+        sys.stdout.write(machine_to_toml(*presets.paper_machine(args.case)))
         return EXIT_OK
     if args.name in presets.MACHINES:
         from ..files.machine_file import default_run, machine_to_toml

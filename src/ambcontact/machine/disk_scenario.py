@@ -37,6 +37,9 @@ from .stations import AMBStation, TDBStation, Unbalance
 #: The station names the adapter gives.
 AMB_NAME, TDB_NAME = "amb", "tdb"
 
+#: The name of a scenario's machine: the paper's disk, as ``ambcontact preset`` calls it.
+MACHINE_NAME = "paper-disk"
+
 
 def _amb(scenario: Scenario) -> AMBStation:
     """The disk's AMB as a station: the equivalent spring-damper ``k = m wn^2``, ``c = 2 zeta
@@ -91,7 +94,7 @@ def disk_machine(scenario: Scenario) -> tuple[Machine, MachineRun]:
     rotor = scenario.system.rotor
     unbalance = Unbalance(magnitude=rotor.unbalance_force / rotor.speed**2,
                           phase_deg=rotor.unbalance_phase_deg)
-    machine = Machine(name="paper-disk", rotor=RigidDiskRotor(mass=rotor.mass),
+    machine = Machine(name=MACHINE_NAME, rotor=RigidDiskRotor(mass=rotor.mass),
                       ambs=(_amb(scenario),), tdbs=(_tdb(scenario),), unbalances=(unbalance,),
                       speed=rotor.speed, max_speed=rotor.speed)
     f, w = scenario.amb_force, scenario.tdb_whirl
