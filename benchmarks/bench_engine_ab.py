@@ -50,6 +50,7 @@ CASES = {
     "fig1": "paper Fig 1 (linearised AMB, kick into rub, 0.5 s)",
     "drop": "rigid-body-ball: every AMB fails at t = 0, gravity, free spin, 1 s, rtol 1e-5",
     "machine": "rigid-body: the shipped run (0.5 s from the centre, held speed)",
+    "fig4-machine": "paper Fig 4 as the one-disk machine (presets.paper_machine), 0.5 s",
 }
 
 #: The child process: runs one case ``repeats`` times, prints one JSON line.
@@ -66,6 +67,9 @@ def run():
     from ambcontact.machine import simulate_machine
     from ambcontact.machine import AMBFailure, Gravity, MachineRun, Spin
     from ambcontact.engine.model import Solver
+    if case == "fig4-machine":
+        r = simulate_machine(*presets.paper_machine("fig4"))
+        return r.stats.steps, r.stats.rhs_evaluations, r.final_state
     if case == "drop":
         run = MachineRun(solver=Solver(t_end=1.0, rtol=1e-5, frame="fixed", max_steps=10**8),
                          failure=AMBFailure(stations="all", time=0.0),
