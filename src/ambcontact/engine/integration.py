@@ -29,6 +29,7 @@ from .integrator import (
     ST_EVENTS_FULL,
     ST_INTERRUPTED,
     ST_PAUSED,
+    WorkArrays,
     evaluate_fixed,
     initial_step,
     march,
@@ -156,10 +157,11 @@ def integrate(t0, t_end, y0, h, in_contact, peak, model, frame, tolerances, max_
                                max_step, max_steps, t_out, breakpoints, progress))
 
 
-def _work_arrays(n: int, n_c: int) -> tuple:
-    """The stepping loop's scratch: ``(K, F, y_new, ystage, kbuf, yfix, gap, gap_new)``."""
-    return (np.empty((N_EXT, n)), np.empty((N_DENSE, n)), np.empty(n), np.empty(n),
-            np.empty(n), np.empty(n), np.empty(2 * n_c), np.empty(2 * n_c))
+def _work_arrays(n: int, n_c: int) -> WorkArrays:
+    """The stepping loop's scratch (:class:`~.integrator.WorkArrays`) for ``n`` states and
+    ``n_c`` contact planes."""
+    return WorkArrays(np.empty((N_EXT, n)), np.empty((N_DENSE, n)), np.empty(n), np.empty(n),
+                      np.empty(n), np.empty(n), np.empty(2 * n_c), np.empty(2 * n_c))
 
 
 def _peak_arrays(n: int, n_c: int, address: int) -> tuple:
@@ -195,7 +197,7 @@ class Loop(NamedTuple):
     out: tuple
     events: tuple
     cursor: np.ndarray
-    work: tuple
+    work: WorkArrays
     counters: np.ndarray
     peaks: tuple
     control: np.ndarray
@@ -245,7 +247,7 @@ def _integrate(t0, t_end, y0, h, in_contact, peak, model, frame, tolerances, max
     """
     loop = loop_at(t0, y0, h, in_contact, peak, t_out, breakpoints, max_step)
     model.p[model.segment_slot] = t0
-    restart(t0, loop.y, loop.f, model, frame, loop.work[5], loop.contacts[2])
+    restart(t0, loop.y, loop.f, model, frame, loop.work.yfix, loop.contacts[2])
     loop.counters[2] += 1
     status = ST_PAUSED
     try:

@@ -89,6 +89,34 @@ SCHEME_DOPRI5 = 1
 SCHEMES = {"DOP853": SCHEME_DOP853, "DOPRI5": SCHEME_DOPRI5}
 
 
+class WorkArrays(NamedTuple):
+    """The stepping loop's scratch arrays (made once a run, written in place).
+
+    Attributes
+    ----------
+    K : ndarray
+        The Runge-Kutta stages, ``(N_EXT, n)`` (DOP853's 12 and its dense output's 4).
+    F : ndarray
+        The dense output's coefficients, ``(N_DENSE, n)``; a sample's step start kept
+        there while the samples are stepped to.
+    y_new, ystage, kbuf, yfix : ndarray
+        A step's end, a stage's argument, a stage's rate and a state turned to the fixed
+        frame, ``(n,)``.
+    gap, gap_new : ndarray
+        The contacts (penetrations, then normal forces) at a step's start and end,
+        ``(2 n_c,)``.
+    """
+
+    K: np.ndarray
+    F: np.ndarray
+    y_new: np.ndarray
+    ystage: np.ndarray
+    kbuf: np.ndarray
+    yfix: np.ndarray
+    gap: np.ndarray
+    gap_new: np.ndarray
+
+
 class Tolerances(NamedTuple):
     """How closely a run is integrated, and how its events are handled.
 
@@ -500,8 +528,8 @@ def _sample_by_steps(t, t_new, y, f, model, frame, work, in_contact, t_out, i_ou
     rows, free here) holds the accepted step's end state and derivative,
     which ``K`` and ``y_new`` carry again on return.
     """
-    K, keep, y_new, ystage, kbuf, yfix, gap = work[0], work[1], work[2], work[3], work[4], \
-        work[5], work[6]
+    K, keep, y_new, ystage = work.K, work.F, work.y_new, work.ystage
+    kbuf, yfix, gap = work.kbuf, work.yfix, work.gap
     n = y.size
     n_st = n_stages(scheme)
     for j in range(n):
@@ -565,7 +593,7 @@ def _dense_crossing(t, y, h, q_start, q_end, event_tol, model, frame, work, in_c
     :func:`_locate_event`'s safeguarded iteration, each trial the interpolated
     state and one evaluation instead of a Runge-Kutta step.
     """
-    K, F, kbuf, yfix, gap = work[0], work[1], work[4], work[5], work[6]
+    K, F, kbuf, yfix, gap = work.K, work.F, work.kbuf, work.yfix, work.gap
     _dense_coefficients_45(K, F, h)
     a, qa, b, qb = 0.0, q_start, h, q_end
     # the bracket's own q (Illinois halves the values it iterates on)
@@ -616,7 +644,8 @@ def _locate_event(t, y, f, h, model, frame, work, in_contact, q_start, q_end, ev
     from ``t``, to the same tolerance: on the drop above, 1.7 such trials
     and 5.2 evaluations on the interpolant per event.
     """
-    K, y_new, ystage, kbuf, yfix, gap = work[0], work[2], work[3], work[4], work[5], work[6]
+    K, y_new, ystage = work.K, work.y_new, work.ystage
+    kbuf, yfix, gap = work.kbuf, work.yfix, work.gap
     a, qa = 0.0, q_start
     b, qb = h, q_end
     side = 0
@@ -763,8 +792,8 @@ def _accept_step(t, t_stop, y, f, h, in_contact, q_start, min_step, model, frame
     and the proposal for the next step. ``control[0]`` is DOPRI5's
     ``err_old``, updated at acceptance (unused by DOP853).
     """
-    K, y_new, ystage, kbuf, yfix, gap, gap_new = work[0], work[2], work[3], work[4], \
-        work[5], work[6], work[7]
+    K, y_new, ystage = work.K, work.y_new, work.ystage
+    kbuf, yfix, gap, gap_new = work.kbuf, work.yfix, work.gap, work.gap_new
     n_st = n_stages(scheme)
     exponent = ERROR_EXPONENT_45 if scheme == SCHEME_DOPRI5 else ERROR_EXPONENT
     status = ST_SUCCESS
@@ -868,8 +897,8 @@ def _sample_step(t, t_new, h_try, h_lambda, dense_limit, y, f, model, frame, in_
     mode's remnant on long steps.
     """
     t_out, y_out = out
-    K, F, y_new, ystage, kbuf, yfix, gap = work[0], work[1], work[2], work[3], work[4], \
-        work[5], work[6]
+    K, F, y_new, ystage = work.K, work.F, work.y_new, work.ystage
+    kbuf, yfix, gap = work.kbuf, work.yfix, work.gap
     if i_out < t_out.size and t_out[i_out] <= t_new:
         if h_lambda > dense_limit:
             i_out = _sample_by_steps(t, t_new, y, f, model, frame, work, in_contact, t_out,
@@ -1227,7 +1256,7 @@ def march(clock, t_end, y, f, contacts, model, frame, tolerances, max_step, max_
     dense_peaks = scheme == SCHEME_DOPRI5 and not dense_limit < np.inf
     # and, if asked, the events located on it first
     dense_location = dense_events and careful and scheme == SCHEME_DOPRI5
-    K, y_new, yfix, gap, gap_new = work[0], work[2], work[5], work[6], work[7]
+    K, y_new, yfix, gap, gap_new = work.K, work.y_new, work.yfix, work.gap, work.gap_new
     i_out, i_bp, n_events = cursor[0], cursor[1], cursor[2]
     t, h = clock[0], clock[1]
     status = ST_SUCCESS
