@@ -238,14 +238,25 @@ def test_cli_refuses_bad_machine_options_with_one_line(machine_file, capsys, ext
     assert len(err) == 1 and err[0].startswith("ambcontact: error:") and says in err[0]
 
 
-def test_cli_refuses_machine_options_and_scenario_files_for_the_disk(tmp_path, capsys):
+def test_cli_refuses_machine_options_for_the_disk_and_runs_a_scenario_as_its_machine(
+        tmp_path, capsys):
+    """A scenario file is read as its one-disk machine (``paper-disk``), as the other machine
+    commands read it; its watched plane is the disk's TDB. Reference: the disk supervisor's
+    own run of the same case, ``supervise run --case fig4`` (the same detection)."""
     assert main(["supervise", "run", "--watch", "tdb"]) == 2
     assert "machine file only" in capsys.readouterr().err
     scenario = tmp_path / "disk.toml"
     assert main(["preset", "paper"]) == 0
     scenario.write_text(capsys.readouterr().out)
-    assert main(["supervise", "run", str(scenario)]) == 2
-    assert "not a scenario of the disk" in capsys.readouterr().err
+    assert main(["supervise", "run", str(scenario), "--t-end", "0.2", "--json", "--quiet"]) == 0
+    mine = json.loads(capsys.readouterr().out)
+    assert (mine["watch"], mine["station"]) == ("tdb", "amb")
+    assert main(["supervise", "run", "--t-end", "0.2", "--json", "--quiet"]) == 0
+    disk = json.loads(capsys.readouterr().out)
+    assert mine["persistent_contact_detected_s"] == pytest.approx(
+        disk["persistent_contact_detected_s"], rel=1e-9)
+    assert main(["supervise", "run", str(scenario), "--case", "fig1"]) == 2
+    assert "--case" in capsys.readouterr().err
 
 
 def test_cli_detector_watches_a_machine_files_plane(machine_file, tmp_path, capsys):

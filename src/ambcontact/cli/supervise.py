@@ -50,9 +50,9 @@ def add_supervise(p: argparse.ArgumentParser) -> None:
     cmds = p.add_subparsers(dest="supervise", required=True, parser_class=type(p))
     run = cmds.add_parser("run", help="one closed-loop case with plots")
     run.add_argument("machine", nargs="?", metavar="MACHINE.toml",
-                     help="a machine file (ambcontact preset rigid-body): the supervisor watches "
-                          "one TDB plane of the whole machine (--watch) and acts at one station "
-                          "(--station)")
+                     help="a machine file (ambcontact preset rigid-body; a scenario file is read "
+                          "as its one-disk machine): the supervisor watches one TDB plane of the "
+                          "whole machine (--watch) and acts at one station (--station)")
     run.add_argument("--case", choices=sorted(PAPER_CASES),
                      help="paper case to start from, without its inputs (default fig4)")
     run.add_argument("--amb", choices=["linear", "nonlinear"], help="AMB model")
@@ -199,37 +199,19 @@ def _run(args: argparse.Namespace) -> int:
 
 def _machine_and_run(args: argparse.Namespace):
     """The machine file's machine and run, with ``--speed``, ``--t-end`` and ``--kick``."""
-    from ..files.machine_file import is_machine_file, load_machine_run
+    from ..files.machine_file import load_machine_run
     from .machine_simulate import machine_of_args
 
     for option, attribute, why in MACHINE_REFUSED:
         if getattr(args, attribute) is not None:
             raise ParameterError(option, getattr(args, attribute),
                                  f"left out with a machine file ({why})")
-    if not is_machine_file(args.machine):
-        _refuse_other_file(args.machine)
-    machine, run = load_machine_run(args.machine)
+    machine, run = load_machine_run(args.machine)  # a scenario file: its one-disk machine
     machine = machine_of_args(machine, args)
     initial = run.initial
     if args.kick is not None:
         initial = initial.replace(rotor_velocity=tuple(args.kick))
     return machine, run.replace(solver=run.solver.replace(t_end=args.t_end), initial=initial)
-
-
-def _refuse_other_file(path: str) -> None:
-    """Raise what is wrong with ``path``, which is no machine file."""
-    from ..errors import AmbContactError
-    from ..files.machine_file import load_machine
-    from ..files.scenario_file import load_scenario
-
-    try:
-        load_scenario(path)
-    except (AmbContactError, OSError):
-        load_machine(path)  # says what is wrong with a file it cannot read as a machine
-        raise
-    raise ParameterError("MACHINE.toml", path, "a machine file (ambcontact preset rigid-body > "
-                         "m.toml), not a scenario of the disk: supervise run starts the disk "
-                         "from a paper case (--case)")
 
 
 def _run_machine(args: argparse.Namespace) -> int:
