@@ -1235,8 +1235,8 @@ def march(clock, t_end, y, f, contacts, model, frame, tolerances, max_step, max_
     output times and rows, ``events = (ev_time, ev_kind, ev_peak, ev_plane)`` the
     event arrays, ``cursor = [i_out, i_bp, n_events]`` the next output
     row, next breakpoint and number of events (updated in place), ``work``
-    the scratch arrays ``(K, F, y_new, ystage, kbuf, yfix, gap, gap_new)``
-    and ``counters`` accumulates ``[steps, rejected, rhs evaluations]``;
+    the scratch arrays (a :class:`WorkArrays`) and ``counters`` accumulates
+    ``[steps, rejected, rhs evaluations]``;
     ``peaks`` holds what :func:`refine_peaks` keeps between steps, used when
     ``careful_events``; ``control`` the step control's memory (DOPRI5's
     ``err_old``, reset at each breakpoint). Returns the status;
