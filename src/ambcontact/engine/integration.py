@@ -29,6 +29,7 @@ from .integrator import (
     ST_EVENTS_FULL,
     ST_INTERRUPTED,
     ST_PAUSED,
+    PeakScratch,
     WorkArrays,
     evaluate_fixed,
     initial_step,
@@ -170,9 +171,9 @@ def _peak_arrays(n: int, n_c: int, address: int) -> tuple:
     state) and its address (:func:`.integrator.refine_peaks`)."""
     return ((np.empty(n), np.empty(n), np.zeros(n_c), np.zeros(2),
              np.empty((N_STAGES_45 + 1, n))),
-            (np.empty((N_STAGES + 1, n)), np.empty(n), np.empty(n), np.empty(n), np.empty(n),
-             np.empty(2 * n_c), np.empty((N_DENSE_45, n)), np.empty((N_DENSE_45, n)),
-             np.empty((1, n))),
+            PeakScratch(np.empty((N_STAGES + 1, n)), np.empty(n), np.empty(n), np.empty(n),
+                        np.empty(n), np.empty(2 * n_c), np.empty((N_DENSE_45, n)),
+                        np.empty((N_DENSE_45, n)), np.empty((1, n))),
             address)
 
 

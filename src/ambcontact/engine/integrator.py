@@ -117,6 +117,36 @@ class WorkArrays(NamedTuple):
     gap_new: np.ndarray
 
 
+class PeakScratch(NamedTuple):
+    """The peak search's own scratch arrays (:func:`refine_peaks`).
+
+    Attributes
+    ----------
+    K : ndarray
+        A Runge-Kutta step's stages, ``(N_STAGES + 1, n)``.
+    y_new, ystage, kbuf, yfix : ndarray
+        That step's end, a stage's argument, a stage's rate and a state turned to the
+        fixed frame, ``(n,)``.
+    gap : ndarray
+        The contacts at a trial, ``(2 n_c,)``.
+    dense_a, dense_b : ndarray
+        DOPRI5's dense outputs of the step before and of the step just taken,
+        ``(N_DENSE_45, n)``.
+    state : ndarray
+        The state interpolated at a trial, ``(1, n)``.
+    """
+
+    K: np.ndarray
+    y_new: np.ndarray
+    ystage: np.ndarray
+    kbuf: np.ndarray
+    yfix: np.ndarray
+    gap: np.ndarray
+    dense_a: np.ndarray
+    dense_b: np.ndarray
+    state: np.ndarray
+
+
 class Tolerances(NamedTuple):
     """How closely a run is integrated, and how its events are handled.
 
@@ -970,8 +1000,8 @@ PEAK_SEARCH_SHARE = 0.8
 @njit(**_INNER)
 def _force_after(t0, y0, f0, s, k, model, frame, search, in_contact, counters, scheme):
     """The normal force at plane ``k`` a Runge-Kutta step ``s`` after ``(t0, y0, f0)``."""
-    K, y_new, ystage, kbuf, yfix, gap = search[0], search[1], search[2], search[3], \
-        search[4], search[5]
+    K, y_new, ystage = search.K, search.y_new, search.ystage
+    kbuf, yfix, gap = search.kbuf, search.yfix, search.gap
     _rk_step(t0, y0, f0, s, model, frame, K, y_new, ystage, kbuf, yfix, gap, in_contact,
                   scheme)
     counters[2] += n_stages(scheme)
@@ -982,10 +1012,11 @@ def _force_after(t0, y0, f0, s, k, model, frame, search, in_contact, counters, s
 def _dense_force(x, t_a, y_a, t_b, y_b, t_c, k, model, frame, search, in_contact, counters,
                  scheme):
     """The normal force at plane ``k`` at ``t_a + x`` from the dense output of the step
-    around it (``search[6]`` for ``(t_a, t_b]``, ``search[7]`` for ``(t_b, t_c]``) and one
+    around it (``search.dense_a`` for ``(t_a, t_b]``, ``search.dense_b`` for ``(t_b, t_c]``)
+    and one
     evaluation."""
-    kbuf, yfix, gap, dense_a, dense_b, state = search[3], search[4], search[5], search[6], \
-        search[7], search[8]
+    kbuf, yfix, gap = search.kbuf, search.yfix, search.gap
+    dense_a, dense_b, state = search.dense_a, search.dense_b, search.state
     t = t_a + x
     if t_b > t_a and t <= t_b:
         _evaluate_interpolated(dense_a, y_a, x / (t_b - t_a), t, state, 0, model, frame, kbuf,
@@ -1134,8 +1165,8 @@ def refine_peaks(t, t_new, y, f, gap_now, gap_new, in_contact, peak, event, to_s
                 and now > PEAK_SEARCH_SHARE * peak[k]):
             if dense and not prepared:
                 # the dense outputs of the step before and of the step just taken
-                _dense_coefficients_45(k_back, search[6], t - marks[0])
-                _dense_coefficients_45(K, search[7], t_new - t)
+                _dense_coefficients_45(k_back, search.dense_a, t - marks[0])
+                _dense_coefficients_45(K, search.dense_b, t_new - t)
                 prepared = True
             found = _searched_peak(marks[0], y_back, f_back, t, y, f, t_new, k,
                                    (force_back[k], now, new), model, frame, search, in_contact,
@@ -1144,7 +1175,7 @@ def refine_peaks(t, t_new, y, f, gap_now, gap_new, in_contact, peak, event, to_s
         elif marks[1] <= 0.0 and event and gap_new[k] < 0.0:
             # a contact that ends with the step it began with (a loss ends this step)
             if dense and not prepared:
-                _dense_coefficients_45(K, search[7], t_new - t)
+                _dense_coefficients_45(K, search.dense_b, t_new - t)
                 prepared = True
             found = _searched_peak(t, y, f, t, y, f, t_new, k, (0.0, 0.0, 0.0), model, frame,
                                    search, in_contact, rtol, counters, scheme, dense)
@@ -1176,7 +1207,7 @@ PEAK_SEARCH = types.void(
     types.NamedTuple((types.int64, types.int64, _F1, types.int64[::1], _F2, _F1), Model),
     types.Tuple((types.float64, types.boolean, types.int64)), types.float64,
     types.Tuple((_F1, _F1, _F1, _F1, _F2)),
-    types.Tuple((_F2, _F1, _F1, _F1, _F1, _F1, _F2, _F2, _F2)),
+    types.NamedTuple((_F2, _F1, _F1, _F1, _F1, _F1, _F2, _F2, _F2), PeakScratch),
     types.int64[::1], types.int64, _F2, types.boolean)
 _PEAK_SEARCH_FUNCTION = types.FunctionType(PEAK_SEARCH)
 _PEAK_SEARCH_ADDRESS: list[int] = []
