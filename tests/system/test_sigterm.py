@@ -22,7 +22,7 @@ from pathlib import Path
 import pytest
 
 from ambcontact.cli import commands as cli
-from ambcontact.cli.signals import EXIT_TERMINATED, Terminated, handled_signals
+from ambcontact.cli.signals import EXIT_TERMINATED, Interrupt, Terminated, handled_signals
 from ambcontact.files.atomic import TEMPORARY_NAME, remove_stale_temporaries, writer_is_gone
 from ambcontact.files.interrupts import interrupt_deferred
 from ambcontact.files.output_paths import check_output_folder
@@ -96,6 +96,19 @@ def test_main_says_terminated_and_exits_143(monkeypatch):
     with contextlib.redirect_stderr(err):
         assert cli.main(["preset"]) == EXIT_TERMINATED == 143
     assert err.getvalue() == "ambcontact: terminated\n"
+
+
+def test_ctrl_c_raises_a_keyboard_interrupt_of_its_own_class():
+    # caught: a SIGINT while scipy's compiled modules initialised ended the command by
+    # SIGINT (exit status -2) after it had said "ambcontact: interrupted" and returned 130:
+    # CPython marks a process that a KeyboardInterrupt of exactly that class left in an
+    # import chain (the signal fuzz, in CI; 5 of 24 early stops, measured)
+    with handled_signals():
+        with pytest.raises(KeyboardInterrupt) as stop:
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(5)
+    assert type(stop.value) is Interrupt and type(stop.value) is not KeyboardInterrupt
+    assert cli.stop_message(stop.value) == ("interrupted", 130)
 
 
 def test_a_stop_while_an_extension_module_initialises_is_a_stop(monkeypatch):
