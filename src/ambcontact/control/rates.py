@@ -207,19 +207,19 @@ def _alarm_rows(machine: Machine, watch: str, orbit_fraction: float, noises, rev
     result = simulate_machine(unbalanced, run)
     trace = result.tdb(watch)
     counted = result.t >= settled - 1e-9 * period
-    z = trace.position[counted]
+    t, z = result.t[counted], trace.position[counted]
     contacts = sum(e.end is None or e.end >= settled for e in trace.episodes)
+    run_row = {"orbit_radius_mm": float(np.mean(np.abs(z))) * 1e3,
+               "linear_orbit_radius_mm": orbit_fraction * tdb.clearance * 1e3}
     rows = []
     for noise_m in noises:
         onsets = persistent = touched = None
         if not contacts:
-            onsets, persistent, touched = _count_alarms(result.t[counted], z, noise_m, seed,
-                                                        tdb.clearance, machine.speed)
+            onsets, persistent, touched = _count_alarms(t, z, noise_m, seed, tdb.clearance,
+                                                        machine.speed)
         rows.append({
-            "orbit_radius_mm": float(np.mean(np.abs(z))) * 1e3,
-            "linear_orbit_radius_mm": orbit_fraction * tdb.clearance * 1e3,
-            "noise_um": noise_m * 1e6, "revolutions": revolutions, "true_contacts": contacts,
-            "false_onsets": onsets, "false_persistent": persistent,
+            **run_row, "noise_um": noise_m * 1e6, "revolutions": revolutions,
+            "true_contacts": contacts, "false_onsets": onsets, "false_persistent": persistent,
             "revolutions_with_a_touching_sample": touched,
             "false_onsets_per_1000_revs": None if contacts else 1000.0 * onsets / revolutions})
     return rows

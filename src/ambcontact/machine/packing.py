@@ -67,9 +67,10 @@ _LAWS = {"linear": L.LAW_LINEAR, "hertz": L.LAW_HERTZ, "hunt-crossley": L.LAW_HU
 #: coast-down's thermal growth can close into a preload).
 STATION_FIELDS = {"amb": {"held_x": ML.A_HELD_X, "held_y": ML.A_HELD_Y},
                   "tdb": {"ball_gap": ML.T_BALL_GAP}}
-#: Where each kind's records start in ``ip``, their size, and their ``p`` offset's place.
-_RECORDS = {"amb": (ML.IP_AMB_START, ML.IA_SIZE, ML.IA_P),
-            "tdb": (ML.IP_TDB_START, ML.IT_SIZE, ML.IT_P)}
+#: Where each kind's count and first record are in ``ip``, a record's size, and the place
+#: of its ``p`` offset in it.
+_RECORDS = {"amb": (ML.IP_N_AMB, ML.IP_AMB_START, ML.IA_SIZE, ML.IA_P),
+            "tdb": (ML.IP_N_TDB, ML.IP_TDB_START, ML.IT_SIZE, ML.IT_P)}
 
 
 @dataclass(frozen=True, eq=False)
@@ -114,8 +115,8 @@ class PackedMachine:
         if fields is None or field not in fields:
             raise ParameterError("station field", f"{kind}.{field}", "one of " + ", ".join(
                 f"{kind_}.{name}" for kind_, names in STATION_FIELDS.items() for name in names))
-        start, size, offset = _RECORDS[kind]
-        if not 0 <= k < int(self.ip[ML.IP_N_AMB if kind == "amb" else ML.IP_N_TDB]):
+        count, start, size, offset = _RECORDS[kind]
+        if not 0 <= k < int(self.ip[count]):
             raise ParameterError(f"{kind} index", k, f"the index of one of the machine's "
                                  f"{kind.upper()} stations")
         p[int(self.ip[int(self.ip[start]) + k * size + offset]) + fields[field]] = value
