@@ -29,8 +29,9 @@ into the model's own ``scratch`` array.
 """
 
 import math
+from typing import NamedTuple
 
-from numba import njit
+from numba import njit, types
 
 from . import layout as L
 from . import machine_layout as ML
@@ -39,16 +40,48 @@ from .amb import axis_force, coil_currents
 from .contact import normal_force, penetration
 from .drag import palmgren_moment, spin_drag
 from .friction import friction_force, slip_velocity
+from .views import address, matrix, vector
 
 # One part a kind of station (the AMBs, the TDBs, the inputs, the free spin), compiled and
 # cached on its own: inlined by numba, the whole machine was one body that took most of a
 # minute to compile. Each part's helpers, called once or twice each, are inlined into it:
 # a call between separately compiled functions passes each array as its seven words, and
-# the helpers' calls had cost about a fifth of an evaluation. Only compiled code calls
+# the helpers' calls had cost about a fifth of an evaluation. The parts themselves take
+# their arrays by address (:class:`Addresses`), and the evaluation that calls them is
+# inlined into the model's entry point (``models.evaluate_whole_machine``): another
+# quarter of an evaluation on the paper's disk as a machine. Only compiled code calls
 # them: no entry points for Python.
 _PART = {"cache": True, "error_model": "numpy", "_nrt": False, "no_cpython_wrapper": True,
          "no_cfunc_wrapper": True}
 _INLINE = {**_PART, "inline": "always"}
+
+
+class Addresses(NamedTuple):
+    """The evaluation's arrays as the parts take them: their data's addresses
+    (:mod:`.views`; a part's call passes each as one word, not seven), and the
+    rotor matrices' row length."""
+
+    y: types.CPointer
+    p: types.CPointer
+    ip: types.CPointer
+    matrices: types.CPointer
+    columns: int
+    scratch: types.CPointer
+    dydt: types.CPointer
+    gap: types.CPointer
+
+
+@njit(**_INLINE)
+def _addresses(y, p, ip, mat, scratch, dydt, gap):
+    return Addresses(address(y), address(p), address(ip), address(mat), mat.shape[1],
+                     address(scratch), address(dydt), address(gap))
+
+
+@njit(**_INLINE)
+def _arrays(at):
+    """The arrays behind :class:`Addresses`: ``y, p, ip, mat, scratch, dydt, gap``."""
+    return (vector(at.y), vector(at.p), vector(at.ip), matrix(at.matrices, at.columns),
+            vector(at.scratch), vector(at.dydt), vector(at.gap))
 
 
 @njit(**_INLINE)
@@ -272,9 +305,11 @@ def _pid(y, p, ip, mat, diag, fault, dydt, a, n):
 
 
 @njit(**_PART)
-def _ambs(t, y, p, ip, mat, forces, diag, dydt, n, record):
+def _ambs(t, at, n, record):
     """Every AMB's force on the rotor and its controller states' rates (and their work); its
     force and currents into the diagnostics if ``record``."""
+    y, p, ip, mat, scratch, dydt, _ = _arrays(at)
+    forces = diag = scratch
     k_audit = ip[ML.IP_AUDIT]
     start = ip[ML.IP_AMB_START]
     d0 = ip[ML.IP_DIAG]
@@ -392,13 +427,16 @@ def _race(race_speed, ft, load, p, po, dydt, k):
 
 
 @njit(**_PART)
-def _tdbs(t, c, s, speed, shock, y, p, ip, mat, forces, diag, dydt, gap, n, record):
+def _tdbs(t, c, s, speed, shock_x, shock_y, at, n, record):
     """Every TDB's contact force on the rotor and ring, and the contacts into ``gap``.
 
-    A rigid ring moves with its base; a ring on a mount is pulled towards it.
-    Returns the friction torque on the spin, ``sum_k R_k F_t,k``. The contact's
-    diagnostics into ``diag`` if ``record``.
+    A rigid ring moves with its base; a ring on a mount is pulled towards it;
+    ``(shock_x, shock_y)`` is the base's acceleration. Returns the friction
+    torque on the spin, ``sum_k R_k F_t,k``. The contact's diagnostics into
+    ``diag`` if ``record``.
     """
+    y, p, ip, mat, scratch, dydt, gap = _arrays(at)
+    forces = diag = scratch
     start = ip[ML.IP_TDB_START]
     n_tdb = ip[ML.IP_N_TDB]
     d0 = ip[ML.IP_DIAG] + ip[ML.IP_N_AMB] * ML.N_DA
@@ -455,11 +493,11 @@ def _tdbs(t, c, s, speed, shock, y, p, ip, mat, forces, diag, dydt, gap, n, reco
             inv_mb = p[po + ML.T_INV_RING_MASS]
             dydt[k_ring] = vxb
             dydt[k_ring + 1] = vyb
-            dydt[k_ring + 2] = (sx - cb * (vxb - bvx) - cfx) * inv_mb - shock[0]
-            dydt[k_ring + 3] = (sy - cb * (vyb - bvy) - cfy) * inv_mb - shock[1]
+            dydt[k_ring + 2] = (sx - cb * (vxb - bvx) - cfx) * inv_mb - shock_x
+            dydt[k_ring + 3] = (sy - cb * (vyb - bvy) - cfy) * inv_mb - shock_y
             if k_audit >= 0 and inv_mb > 0.0:
                 # the ring's inertial force in the base's frame, -m a, on its velocity
-                dydt[k_audit + ML.AU_SHOCK] -= (shock[0] * vxb + shock[1] * vyb) / inv_mb
+                dydt[k_audit + ML.AU_SHOCK] -= (shock_x * vxb + shock_y * vyb) / inv_mb
             if k_audit >= 0:
                 dydt[k_audit + ML.AU_DAMPING] += cb * ((vxb - bvx) ** 2 + (vyb - bvy) ** 2)
         power = -ft * slip  # >= 0: friction opposes the slip
@@ -488,7 +526,7 @@ def _tdbs(t, c, s, speed, shock, y, p, ip, mat, forces, diag, dydt, gap, n, reco
 
 
 @njit(**_PART)
-def _inputs(t, c, s, speed, free, y, p, ip, mat, forces, dydt, n):
+def _inputs(t, c, s, speed, free, at, n):
     """The unbalances, the synchronous AMB force and gravity.
 
     ``c, s = cos, sin`` of the key mark's angle (``Omega t``, or the free
@@ -496,6 +534,7 @@ def _inputs(t, c, s, speed, free, y, p, ip, mat, forces, dydt, n):
     (``docs/design.md#whole-machines``); a step of the AMB force switches
     on the segment start.
     """
+    y, p, ip, mat, forces, dydt, _ = _arrays(at)
     start = ip[ML.IP_UNB_START]
     for u in range(ip[ML.IP_N_UNB]):
         rec = start + u * ML.IU_SIZE
@@ -555,10 +594,11 @@ def _unbalance_work(fx, fy, row, y, ip, mat, dydt, n):
 
 
 @njit(**_PART)
-def _spin(t, c, s, speed, friction_torque, y, p, ip, mat, forces, dydt, n):
+def _spin(t, c, s, speed, friction_torque, at, n):
     """A free spin's rates, ``phi' = Omega`` and ``I_p Omega' = T_drive - T_drag(Omega) +
     friction`` (:func:`.drag.spin_drag`), and the unbalances' tangential pull ``m e Omega'``
     that its acceleration adds."""
+    y, p, ip, mat, forces, dydt, _ = _arrays(at)
     k = ip[ML.IP_SPIN]
     drive = p[ML.P_DRIVE_TORQUE] if p[ML.P_SEGMENT_START] < p[ML.P_DRIVE_OFF] else 0.0
     drag = spin_drag(speed, p[ML.P_DRAG_CONSTANT], p[ML.P_DRAG_SMOOTHING], p[ML.P_DRAG],
@@ -581,7 +621,7 @@ def _spin(t, c, s, speed, friction_torque, y, p, ip, mat, forces, dydt, n):
         dydt[k_audit + ML.AU_DRAG] += drag * speed
 
 
-@njit(**_PART)
+@njit(**_INLINE)
 def evaluate_machine(t, c, s, y, p, ip, mat, scratch, dydt, gap):
     """Write ``dy/dt`` of the machine into ``dydt``, its contacts into ``gap``.
 
@@ -604,18 +644,18 @@ def evaluate_machine(t, c, s, y, p, ip, mat, scratch, dydt, gap):
     if k_audit >= 0:
         for j in range(ML.N_AUDIT):
             dydt[k_audit + j] = 0.0
-    _inputs(t, c, s, speed, free, y, p, ip, mat, scratch, dydt, n)
-    shock = (0.0, 0.0)
+    at = _addresses(y, p, ip, mat, scratch, dydt, gap)
+    _inputs(t, c, s, speed, free, at, n)
+    shock_x = shock_y = 0.0
     if ip[ML.IP_SHOCK] >= 0:
-        shock = _shock(t, p)
-        _shock_forces(shock[0], shock[1], y, p, ip, scratch, dydt, n)
+        shock_x, shock_y = _shock(t, p)
+        _shock_forces(shock_x, shock_y, y, p, ip, scratch, dydt, n)
     # the output's diagnostics; the integration's stages skip them (2.4 % of a drop's time)
     record = p[ML.P_DIAGNOSTICS] != 0.0
-    _ambs(t, y, p, ip, mat, scratch, scratch, dydt, n, record)
-    torque = _tdbs(t, c, s, speed, shock, y, p, ip, mat, scratch, scratch, dydt, gap, n,
-                   record)
+    _ambs(t, at, n, record)
+    torque = _tdbs(t, c, s, speed, shock_x, shock_y, at, n, record)
     if free:
-        _spin(t, c, s, speed, torque, y, p, ip, mat, scratch, dydt, n)
+        _spin(t, c, s, speed, torque, at, n)
     elif k_audit >= 0:
         # a held speed: whatever holds it balances the friction torque
         dydt[k_audit + ML.AU_DRIVE] -= torque * speed

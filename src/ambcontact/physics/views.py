@@ -1,0 +1,82 @@
+"""Arrays handed between compiled parts by their data's address: one word each.
+
+A call between separately compiled numba functions passes each array as
+seven words (its memory record, parent, size, item size, data, shape and
+strides). The parts of a machine's evaluation (:mod:`.machine_rhs`) take
+seven arrays each, and on a small machine those calls had cost a quarter of
+an evaluation: the paper's disk as a machine, 102 ns an evaluation against
+88 ns with its parts taking addresses (``benchmarks/bench_one_engine.py``
+measures the evaluation). A part takes :func:`address` of each array and
+rebuilds it with :func:`vector` or :func:`matrix`, which cost nothing at run
+time: no allocation, no reference count, the same loads and stores as on
+the array itself.
+
+A view has no length of its own (:data:`UNSIZED`): code that takes one
+indexes it, and never asks its size, iterates over it or counts from its
+end. For compiled code only.
+"""
+
+from __future__ import annotations
+
+from numba import types
+from numba.core import cgutils
+from numba.extending import intrinsic
+from numba.np.arrayobj import make_array, populate_array
+
+#: The length a view reports: far beyond any array, so that it is never taken for one.
+UNSIZED = 1 << 62
+
+
+@intrinsic
+def address(typingctx, array):
+    """The address of a C-contiguous array's first element, typed by its elements."""
+    if not isinstance(array, types.Array) or array.layout != "C":
+        return None
+
+    def codegen(context, builder, signature, args):
+        return cgutils.create_struct_proxy(signature.args[0])(context, builder,
+                                                              value=args[0]).data
+
+    return types.CPointer(array.dtype)(array), codegen
+
+
+def _view(context, builder, array_type, data, shape):
+    """An array over ``data`` (no memory record: nothing owns it here)."""
+    item = context.get_abi_sizeof(context.get_data_type(array_type.dtype))
+    itemsize = context.get_constant(types.intp, item)
+    strides = [itemsize]
+    if len(shape) == 2:
+        strides = [builder.mul(shape[1], itemsize), itemsize]
+    view = make_array(array_type)(context, builder)
+    populate_array(view, data=data, shape=shape, strides=strides, itemsize=itemsize,
+                   meminfo=None)
+    return view._getvalue()
+
+
+@intrinsic
+def vector(typingctx, pointer):
+    """The 1-D array at ``pointer`` (from :func:`address`), :data:`UNSIZED` long."""
+    if not isinstance(pointer, types.CPointer):
+        return None
+    array_type = types.Array(pointer.dtype, 1, "C")
+
+    def codegen(context, builder, signature, args):
+        length = context.get_constant(types.intp, UNSIZED)
+        return _view(context, builder, array_type, args[0], [length])
+
+    return array_type(pointer), codegen
+
+
+@intrinsic
+def matrix(typingctx, pointer, columns):
+    """The C-ordered 2-D array of ``columns`` columns at ``pointer``, :data:`UNSIZED` rows."""
+    if not isinstance(pointer, types.CPointer) or not isinstance(columns, types.Integer):
+        return None
+    array_type = types.Array(pointer.dtype, 2, "C")
+
+    def codegen(context, builder, signature, args):
+        rows = context.get_constant(types.intp, UNSIZED)
+        width = context.cast(builder, args[1], signature.args[1], types.intp)
+        return _view(context, builder, array_type, args[0], [rows, width])
+
+    return array_type(pointer, columns), codegen
