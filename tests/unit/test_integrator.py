@@ -340,10 +340,10 @@ def test_the_peak_search_is_compiled_for_the_types_the_loop_calls_it_with():
     loop = integration.loop_at(0.0, np.zeros(n), 1e-3, np.zeros(n_c, dtype=np.bool_),
                                np.zeros(n_c), np.zeros(3), np.zeros(0), 1.0, peak_search=0)
     args = I.PEAK_SEARCH.args
-    assert args[2] == typeof(loop.y) and args[4] == typeof(loop.contacts[2])
-    assert args[5] == typeof(loop.work[7]) and args[6] == typeof(loop.contacts[0])
-    assert args[7] == typeof(loop.contacts[1]) and args[17] == typeof(loop.work[0])
-    assert args[13] == typeof(loop.peaks[0]) and args[14] == typeof(loop.peaks[1])
+    assert args[2] == typeof(loop.y) and args[4] == typeof(loop.contacts.gap)
+    assert args[5] == typeof(loop.work.gap_new) and args[6] == typeof(loop.contacts.in_contact)
+    assert args[7] == typeof(loop.contacts.peak) and args[17] == typeof(loop.work.K)
+    assert args[13] == typeof(loop.peaks.history) and args[14] == typeof(loop.peaks.scratch)
     assert args[15] == typeof(loop.counters)
     assert args[10] == typeof(packed.model()) and args[11] == typeof(packed.frame)
     assert I.peak_search_address() > 0

@@ -145,7 +145,7 @@ def run_full_window(machine: Machine, run: MachineRun, stand: Stand, length: flo
                   for t in machine.tdbs}
     # the contacts as the window's inputs find them: a window may end between a contact's
     # loss and its location, and its clearances differ from the last window's
-    gap = integration.evaluate_fixed(t0, y, packed.model(p), packed.frame[0],
+    gap = integration.evaluate_fixed(t0, y, packed.model(p), packed.frame.speed,
                                      packed.n_contacts)[1][:packed.n_contacts]
     touching = gap > 0.0
     start = replace(stand.state, y_out=np.empty((0, y.size)), ev_time=np.empty(0),

@@ -59,7 +59,7 @@ def _integrator_signatures(kind: str) -> list[tuple[object, tuple]]:
     n, n_c = 4, 1
     y, t_out = np.zeros(n), np.zeros(2)
     model = _dummy_model(kind)
-    frame = (0.0, False, 0)
+    frame = I.Frame(0.0, False, 0)
     tolerances = I.Tolerances(1e-6, np.ones(n), 1e-8, 1.0, False, I.SCHEME_DOP853, False)
     loop = integration.loop_at(0.0, y, 1e-3, np.zeros(n_c, dtype=np.bool_), np.zeros(n_c), t_out,
                                np.zeros(0), 1.0, peak_search=0)

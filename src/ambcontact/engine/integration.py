@@ -29,7 +29,13 @@ from .integrator import (
     ST_EVENTS_FULL,
     ST_INTERRUPTED,
     ST_PAUSED,
+    Contacts,
+    Events,
+    Frame,
+    Output,
+    PeakHistory,
     PeakScratch,
+    PeakSearch,
     WorkArrays,
     evaluate_fixed,
     initial_step,
@@ -114,11 +120,11 @@ def integrate(t0, t_end, y0, h, in_contact, peak, model, frame, tolerances, max_
     model : tuple
         The packed model (:mod:`ambcontact.physics.models`); its segment
         start is written here.
-    frame : tuple
-        ``(Omega, rotating, n_turned)``: the spin speed (rad/s), whether to
-        integrate in the frame turning with it
-        (``docs/design.md#rotating-frame``), and how many leading states are
-        ``(x, y)`` pairs the frame turns (the rest are scalars).
+    frame : Frame
+        The spin speed (rad/s), whether to integrate in the frame turning
+        with it (``docs/design.md#rotating-frame``), and how many leading
+        states are ``(x, y)`` pairs the frame turns (the rest are scalars):
+        a :class:`~ambcontact.engine.integrator.Frame`, or any triple of those.
     tolerances : Tolerances
         The run's tolerances and event handling
         (:class:`~ambcontact.engine.integrator.Tolerances`). The disk keeps,
@@ -154,7 +160,7 @@ def integrate(t0, t_end, y0, h, in_contact, peak, model, frame, tolerances, max_
                          f"{np.size(y0)}")
     return Segment(*_integrate(t0, t_end, y0, h, np.asarray(in_contact, dtype=np.bool_),
                                np.asarray(peak, dtype=float), model,
-                               (float(omega), bool(rotating), int(n_turned)), tolerances,
+                               Frame(float(omega), bool(rotating), int(n_turned)), tolerances,
                                max_step, max_steps, t_out, breakpoints, progress))
 
 
@@ -165,26 +171,27 @@ def _work_arrays(n: int, n_c: int) -> WorkArrays:
                       np.empty(n), np.empty(n), np.empty(2 * n_c), np.empty(2 * n_c))
 
 
-def _peak_arrays(n: int, n_c: int, address: int) -> tuple:
+def _peak_arrays(n: int, n_c: int, address: int) -> PeakSearch:
     """What the peak search keeps between steps (the previous step, with DOPRI5's stages), its
     own scratch (a Runge-Kutta step's, the two steps' dense outputs and the interpolated
     state) and its address (:func:`.integrator.refine_peaks`)."""
-    return ((np.empty(n), np.empty(n), np.zeros(n_c), np.zeros(2),
-             np.empty((N_STAGES_45 + 1, n))),
-            PeakScratch(np.empty((N_STAGES + 1, n)), np.empty(n), np.empty(n), np.empty(n),
-                        np.empty(n), np.empty(2 * n_c), np.empty((N_DENSE_45, n)),
-                        np.empty((N_DENSE_45, n)), np.empty((1, n))),
-            address)
+    return PeakSearch(
+        PeakHistory(np.empty(n), np.empty(n), np.zeros(n_c), np.zeros(2),
+                    np.empty((N_STAGES_45 + 1, n))),
+        PeakScratch(np.empty((N_STAGES + 1, n)), np.empty(n), np.empty(n), np.empty(n),
+                    np.empty(n), np.empty(2 * n_c), np.empty((N_DENSE_45, n)),
+                    np.empty((N_DENSE_45, n)), np.empty((1, n))),
+        address)
 
 
-def _grown(events: tuple) -> tuple:
+def _grown(events: Events) -> Events:
     """The event arrays at twice their length, the events so far kept."""
     out = []
     for arr in events:
         grown = np.empty(2 * arr.size, dtype=arr.dtype)
         grown[:arr.size] = arr
         out.append(grown)
-    return tuple(out)
+    return Events(*out)
 
 
 class Loop(NamedTuple):
@@ -194,13 +201,13 @@ class Loop(NamedTuple):
     clock: np.ndarray
     y: np.ndarray
     f: np.ndarray
-    contacts: tuple
-    out: tuple
-    events: tuple
+    contacts: Contacts
+    out: Output
+    events: Events
     cursor: np.ndarray
     work: WorkArrays
     counters: np.ndarray
-    peaks: tuple
+    peaks: PeakSearch
     control: np.ndarray
 
 
@@ -218,10 +225,11 @@ def loop_at(t0, y0, h, in_contact, peak, t_out, breakpoints, max_step,
     y_out[:i_out] = y0
     i_bp = int(np.searchsorted(breakpoints, t0, side="right"))
     return Loop(clock=np.array([t0, min(h, max_step)]), y=np.array(y0, dtype=float),
-                 f=np.empty(n), contacts=(in_contact.copy(), peak.copy(), np.empty(2 * n_c)),
-                 out=(t_out, y_out),
-                 events=(np.empty(64), np.empty(64, dtype=np.int64), np.empty(64),
-                         np.empty(64, dtype=np.int64)),
+                 f=np.empty(n),
+                 contacts=Contacts(in_contact.copy(), peak.copy(), np.empty(2 * n_c)),
+                 out=Output(t_out, y_out),
+                 events=Events(np.empty(64), np.empty(64, dtype=np.int64), np.empty(64),
+                               np.empty(64, dtype=np.int64)),
                  cursor=np.array([i_out, i_bp, 0], dtype=np.int64), work=_work_arrays(n, n_c),
                  counters=np.zeros(3, dtype=np.int64),
                  peaks=_peak_arrays(n, n_c, peak_search_address() if peak_search is None
@@ -248,7 +256,7 @@ def _integrate(t0, t_end, y0, h, in_contact, peak, model, frame, tolerances, max
     """
     loop = loop_at(t0, y0, h, in_contact, peak, t_out, breakpoints, max_step)
     model.p[model.segment_slot] = t0
-    restart(t0, loop.y, loop.f, model, frame, loop.work.yfix, loop.contacts[2])
+    restart(t0, loop.y, loop.f, model, frame, loop.work.yfix, loop.contacts.gap)
     loop.counters[2] += 1
     status = ST_PAUSED
     try:
@@ -266,9 +274,10 @@ def _integrate(t0, t_end, y0, h, in_contact, peak, model, frame, tolerances, max
     to_fixed(t, loop.y, frame)
     n_ev = loop.cursor[2]
     events = loop.events
-    fields = (status, t, loop.y, h, loop.contacts[0], loop.contacts[1], loop.out[1],
-              loop.cursor[0], events[0][:n_ev], events[1][:n_ev], events[2][:n_ev],
-              events[3][:n_ev], loop.counters[0], loop.counters[1], loop.counters[2])
+    fields = (status, t, loop.y, h, loop.contacts.in_contact, loop.contacts.peak,
+              loop.out.states, loop.cursor[0], events.time[:n_ev], events.kind[:n_ev],
+              events.peak[:n_ev], events.plane[:n_ev], loop.counters[0], loop.counters[1],
+              loop.counters[2])
     if status == ST_INTERRUPTED:
         raise Interrupted(Segment(*fields), cause)
     return fields

@@ -147,6 +147,105 @@ class PeakScratch(NamedTuple):
     state: np.ndarray
 
 
+class Frame(NamedTuple):
+    """The frame the integrator works in.
+
+    Attributes
+    ----------
+    speed : float
+        The spin speed ``Omega`` (rad/s) the frame turns at, if it turns.
+    rotating : bool
+        Whether the integrator works in the frame turning with the spin.
+    turned : int
+        How many leading states are planar ``(x, y)`` pairs, which the frame
+        turns (the rest are scalars).
+    """
+
+    speed: float
+    rotating: bool
+    turned: int
+
+
+class Contacts(NamedTuple):
+    """Each contact plane's state, updated in place.
+
+    Attributes
+    ----------
+    in_contact : ndarray of bool
+        Whether the plane is in contact, ``(n_c,)``.
+    peak : ndarray
+        The peak normal force of its episode so far (N), ``(n_c,)``.
+    gap : ndarray
+        The contacts at the current time: penetrations, then normal forces,
+        ``(2 n_c,)``.
+    """
+
+    in_contact: np.ndarray
+    peak: np.ndarray
+    gap: np.ndarray
+
+
+class Output(NamedTuple):
+    """The output's sample times ``(m,)`` and the states sampled there ``(m, n)``."""
+
+    times: np.ndarray
+    states: np.ndarray
+
+
+class Events(NamedTuple):
+    """The located events, one row each, grown by the caller when full.
+
+    Attributes
+    ----------
+    time : ndarray
+        When (s).
+    kind : ndarray of int
+        ``EV_ONSET`` or ``EV_LOSS``.
+    peak : ndarray
+        At a loss, the episode's peak normal force (N).
+    plane : ndarray of int
+        The contact plane.
+    """
+
+    time: np.ndarray
+    kind: np.ndarray
+    peak: np.ndarray
+    plane: np.ndarray
+
+
+class PeakHistory(NamedTuple):
+    """What the peak search keeps of the step before (:func:`refine_peaks`).
+
+    Attributes
+    ----------
+    y, f : ndarray
+        Its start state and rate, ``(n,)``.
+    force : ndarray
+        Each plane's normal force at its start, ``(n_c,)``.
+    marks : ndarray
+        ``[t_back, smooth]``: its start, and 1 if it ended at neither an event
+        nor a breakpoint (else 0).
+    stages : ndarray
+        Its DOPRI5 stages, ``(N_STAGES_45 + 1, n)``, kept for a search on
+        the dense output.
+    """
+
+    y: np.ndarray
+    f: np.ndarray
+    force: np.ndarray
+    marks: np.ndarray
+    stages: np.ndarray
+
+
+class PeakSearch(NamedTuple):
+    """The peak search's memory (:class:`PeakHistory`), scratch (:class:`PeakScratch`) and
+    the address of its compiled code (:func:`peak_search_address`)."""
+
+    history: PeakHistory
+    scratch: PeakScratch
+    address: int
+
+
 class Tolerances(NamedTuple):
     """How closely a run is integrated, and how its events are handled.
 
@@ -267,21 +366,19 @@ def _rotate_pairs(v, c, s, n):
 def to_fixed(t, y, frame):
     """State ``y`` at time ``t`` from the integrator's frame to the fixed frame, in place.
 
-    ``frame = (omega, rotating, n_turned)``: the spin speed (rad/s), whether
-    the integrator works in the frame turning with it, and how many leading
-    states are planar pairs (the rest are scalars).
+    ``frame`` is a :class:`Frame`.
     """
-    if frame[1]:
-        angle = frame[0] * t
-        _rotate_pairs(y, math.cos(angle), math.sin(angle), frame[2])
+    if frame.rotating:
+        angle = frame.speed * t
+        _rotate_pairs(y, math.cos(angle), math.sin(angle), frame.turned)
 
 
 @njit(**_INNER)
 def _to_frame(t, y, frame):
     """State ``y`` at time ``t`` from the fixed frame to the integrator's frame, in place."""
-    if frame[1]:
-        angle = frame[0] * t
-        _rotate_pairs(y, math.cos(angle), -math.sin(angle), frame[2])
+    if frame.rotating:
+        angle = frame.speed * t
+        _rotate_pairs(y, math.cos(angle), -math.sin(angle), frame.turned)
 
 
 @njit(inline="always", **_INNER)
@@ -289,15 +386,15 @@ def _turned_to_fixed(y, yfix, c, s, frame):
     """``yfix``: the state ``y`` of the rotating frame in the fixed frame."""
     for j in range(y.size):
         yfix[j] = y[j]
-    _rotate_pairs(yfix, c, s, frame[2])
+    _rotate_pairs(yfix, c, s, frame.turned)
 
 
 @njit(inline="always", **_INNER)
 def _turned_back(dydt, y, c, s, frame):
     """The fixed frame's derivative ``dydt`` turned into the rotating frame's, in place."""
-    # scalar states (from frame[2] on) have the same derivative in every frame
-    w = frame[0]
-    for j in range(0, frame[2], 2):
+    # scalar states (from frame.turned on) have the same derivative in every frame
+    w = frame.speed
+    for j in range(0, frame.turned, 2):
         dx, dy = dydt[j], dydt[j + 1]
         dydt[j] = c * dx + s * dy + w * y[j + 1]
         dydt[j + 1] = c * dy - s * dx - w * y[j]
@@ -307,7 +404,7 @@ def _turned_back(dydt, y, c, s, frame):
 def _frame_evaluate(t, c, s, y, model, frame, dydt, yfix, gap):
     """Derivative of a state in the integrator's frame; the contacts into ``gap``.
 
-    ``c, s = cos, sin(Omega t)``, ``frame = (Omega, rotating, n_turned)``. In
+    ``c, s = cos, sin(Omega t)``, ``frame`` a :class:`Frame`. In
     the rotating frame ``Y = y e^{-i Omega t}`` pair by pair (the first
     ``n_turned`` states; scalars stay as they are), so ``dY/dt =
     e^{-i Omega t} f(t, y) - i Omega Y``: the state is turned to the fixed
@@ -317,7 +414,7 @@ def _frame_evaluate(t, c, s, y, model, frame, dydt, yfix, gap):
     ``y`` itself, with no copy and no turn.
     """
     evaluate = evaluation_at(model.evaluation)
-    if not frame[1]:
+    if not frame.rotating:
         # the fixed frame turns nothing: the model reads the state itself
         evaluate(t, c, s, y, model.p, model.ip, model.matrices, model.scratch, dydt, gap)
         return
@@ -359,7 +456,7 @@ def _stage(K, s, t, c0, s0, y, h, a, c, model, frame, ystage, kbuf, yfix, gap):
             ak = h * a[k]
             for j in range(n):
                 ystage[j] += ak * K[k, j]
-    cs, ss = spin_phasor(c0, s0, frame[0] * c * h)
+    cs, ss = spin_phasor(c0, s0, frame.speed * c * h)
     _frame_evaluate(t + c * h, cs, ss, ystage, model, frame, kbuf, yfix, gap)
     for j in range(n):
         K[s, j] = kbuf[j]
@@ -380,7 +477,7 @@ def _rk_stages(t, y, f, h, model, frame, K, y_new, ystage, kbuf, yfix, gap, in_c
     for j in range(n):
         K[0, j] = f[j]
     other_side = False
-    c0, s0 = math.cos(frame[0] * t), math.sin(frame[0] * t)
+    c0, s0 = math.cos(frame.speed * t), math.sin(frame.speed * t)
     for s in range(1, n_st):
         _stage(K, s, t, c0, s0, y, h, a_tab[s], c_tab[s], model, frame, ystage, kbuf, yfix,
                gap)
@@ -393,7 +490,7 @@ def _rk_stages(t, y, f, h, model, frame, K, y_new, ystage, kbuf, yfix, gap, in_c
             bk = h * b_tab[k]
             for j in range(n):
                 y_new[j] += bk * K[k, j]
-    cs, ss = spin_phasor(c0, s0, frame[0] * h)
+    cs, ss = spin_phasor(c0, s0, frame.speed * h)
     _frame_evaluate(t + h, cs, ss, y_new, model, frame, kbuf, yfix, gap)
     for j in range(n):
         K[n_st, j] = kbuf[j]
@@ -492,7 +589,7 @@ def _dense_coefficients(t, y, y_new, h, model, frame, K, F, ystage, kbuf, yfix, 
     if scheme == SCHEME_DOPRI5:
         _dense_coefficients_45(K, F, h)
         return
-    c0, s0 = math.cos(frame[0] * t), math.sin(frame[0] * t)
+    c0, s0 = math.cos(frame.speed * t), math.sin(frame.speed * t)
     for s in range(N_STAGES + 1, N_EXT):
         i = s - N_STAGES - 1
         _stage(K, s, t, c0, s0, y, h, A_EXTRA[i], C_EXTRA[i], model, frame, ystage, kbuf,
@@ -538,7 +635,7 @@ def _evaluate_interpolated(F, y, x, t, out, row, model, frame, kbuf, yfix, gap, 
     ``out[row]``, and the model evaluated there (the derivative into ``kbuf``, the contacts
     into ``gap``)."""
     _dense_eval(F, y, x, out, row, scheme)
-    angle = frame[0] * t
+    angle = frame.speed * t
     _frame_evaluate(t, math.cos(angle), math.sin(angle), out[row], model, frame, kbuf, yfix,
                     gap)
 
@@ -735,7 +832,7 @@ def evaluate_fixed(t, y, model, omega, n_contacts):
     angle = omega * t
     yfix = np.empty(y.size)
     # the fixed frame turns nothing (and a state may hold an odd number of scalars)
-    _frame_evaluate(t, math.cos(angle), math.sin(angle), y, model, (omega, False, 0), dydt,
+    _frame_evaluate(t, math.cos(angle), math.sin(angle), y, model, Frame(omega, False, 0), dydt,
                     yfix, gap)
     return dydt, gap
 
@@ -759,7 +856,7 @@ def scratch_samples(t, y, model, omega, n_contacts, start, count):
         model.p[model.segment_slot] = t[j]
         angle = omega * t[j]
         _frame_evaluate(t[j], math.cos(angle), math.sin(angle), y[j], model,
-                        (omega, False, 0), dydt, yfix, gap)
+                        Frame(omega, False, 0), dydt, yfix, gap)
         for k in range(count):
             out[j, k] = scratch[start + k]
     return out
@@ -802,7 +899,7 @@ def restart(t, y, f, model, frame, yfix, gap):
     writes its derivative into ``f``.
     """
     _to_frame(t, y, frame)
-    angle = frame[0] * t
+    angle = frame.speed * t
     _frame_evaluate(t, math.cos(angle), math.sin(angle), y, model, frame, f, yfix, gap)
 
 
@@ -926,7 +1023,7 @@ def _sample_step(t, t_new, h_try, h_lambda, dense_limit, y, f, model, frame, in_
     (:func:`_sample_by_steps`), as the interpolant amplifies a stiff
     mode's remnant on long steps.
     """
-    t_out, y_out = out
+    t_out, y_out = out.times, out.states
     K, F, y_new, ystage = work.K, work.F, work.y_new, work.ystage
     kbuf, yfix, gap = work.kbuf, work.yfix, work.gap
     if i_out < t_out.size and t_out[i_out] <= t_new:
@@ -959,7 +1056,8 @@ def _update_contacts(t, event, gap_now, in_contact, peak, events, n_events):
         if in_contact[k]:
             peak[k] = max(peak[k], gap_now[n_c + k])
     if event:
-        ev_time, ev_kind, ev_peak, ev_plane = events
+        ev_time, ev_kind, ev_peak, ev_plane = (events.time, events.kind, events.peak,
+                                                events.plane)
         for k in range(n_c):
             if (-1.0 if in_contact[k] else 1.0) * gap_now[k] > 0.0:
                 ev_time[n_events] = t
@@ -1146,12 +1244,11 @@ def refine_peaks(t, t_new, y, f, gap_now, gap_new, in_contact, peak, event, to_s
     (:func:`_peak_force`): from the steps' own start states by Runge-Kutta
     steps, or, if ``dense``, on their dense output (DOPRI5's, whose
     samples come from it too), one evaluation a trial. Then the step just
-    taken becomes the previous one: ``history = (y_back, f_back,
-    force_back, marks, k_back)``, ``marks = [t_back, smooth]``, smooth when
-    the step ended at neither an event nor a breakpoint, ``k_back`` its
-    stages if ``dense``. ``K`` holds the stages of the step just taken.
+    taken becomes the previous one (``history``, a :class:`PeakHistory`).
+    ``K`` holds the stages of the step just taken.
     """
-    y_back, f_back, force_back, marks, k_back = history
+    y_back, f_back, force_back = history.y, history.f, history.force
+    marks, k_back = history.marks, history.stages
     n_c = in_contact.size
     n = y.size
     # the dense outputs are made once a call: the two kinds of search below need
@@ -1205,8 +1302,8 @@ PEAK_SEARCH = types.void(
     types.float64, types.float64, _F1, _F1, _F1, _F1, types.boolean[::1], _F1, types.boolean,
     types.boolean,
     types.NamedTuple((types.int64, types.int64, _F1, types.int64[::1], _F2, _F1), Model),
-    types.Tuple((types.float64, types.boolean, types.int64)), types.float64,
-    types.Tuple((_F1, _F1, _F1, _F1, _F2)),
+    types.NamedTuple((types.float64, types.boolean, types.int64), Frame), types.float64,
+    types.NamedTuple((_F1, _F1, _F1, _F1, _F2), PeakHistory),
     types.NamedTuple((_F2, _F1, _F1, _F1, _F1, _F1, _F2, _F2, _F2), PeakScratch),
     types.int64[::1], types.int64, _F2, types.boolean)
 _PEAK_SEARCH_FUNCTION = types.FunctionType(PEAK_SEARCH)
@@ -1258,18 +1355,17 @@ def march(clock, t_end, y, f, contacts, model, frame, tolerances, max_step, max_
 
     Compiled without numba's reference counting (nothing here allocates),
     which keeps array views out of the hot loop. ``y`` and ``f`` are in
-    the integrator's frame (:func:`_to_frame`). ``contacts = (in_contact,
-    peak, gap_now)`` are each plane's contact state, its episode's peak
-    force and the contacts at ``t`` (updated in place); ``tolerances`` a
-    :class:`Tolerances`; ``out =
-    (t_out, y_out)`` the
-    output times and rows, ``events = (ev_time, ev_kind, ev_peak, ev_plane)`` the
-    event arrays, ``cursor = [i_out, i_bp, n_events]`` the next output
-    row, next breakpoint and number of events (updated in place), ``work``
-    the scratch arrays (a :class:`WorkArrays`) and ``counters`` accumulates
-    ``[steps, rejected, rhs evaluations]``;
-    ``peaks`` holds what :func:`refine_peaks` keeps between steps, used when
-    ``careful_events``; ``control`` the step control's memory (DOPRI5's
+    the integrator's ``frame`` (a :class:`Frame`; :func:`_to_frame`).
+    ``contacts`` (:class:`Contacts`) are each plane's contact state, its
+    episode's peak force and the contacts at ``t`` (updated in place);
+    ``tolerances`` a :class:`Tolerances`; ``out`` the output times and rows
+    (:class:`Output`), ``events`` the event arrays (:class:`Events`),
+    ``cursor = [i_out, i_bp, n_events]`` the next output row, next
+    breakpoint and number of events (updated in place), ``work`` the scratch
+    arrays (a :class:`WorkArrays`) and ``counters`` accumulates ``[steps,
+    rejected, rhs evaluations]``; ``peaks`` (a :class:`PeakSearch`) holds what
+    :func:`refine_peaks` keeps between steps, used when ``careful``;
+    ``control`` the step control's memory (DOPRI5's
     ``err_old``, reset at each breakpoint). Returns the status;
     ``ST_EVENTS_FULL`` asks the caller for larger event arrays, ``ST_PAUSED``
     says that ``pause_steps`` steps are done: called again with the same
@@ -1277,8 +1373,8 @@ def march(clock, t_end, y, f, contacts, model, frame, tolerances, max_step, max_
     bounds the steps tried, accepted or rejected, of the whole run.
     """
     n = y.size
-    in_contact, peak, gap_now = contacts
-    search_peaks = peak_search_at(peaks[2])
+    in_contact, peak, gap_now = contacts.in_contact, contacts.peak, contacts.gap
+    search_peaks = peak_search_at(peaks.address)
     rtol, atol, event_tol = tolerances.rtol, tolerances.atol, tolerances.event_tol
     dense_limit, careful, scheme = tolerances.dense_limit, tolerances.careful, tolerances.scheme
     dense_events = tolerances.dense_events
@@ -1299,7 +1395,7 @@ def march(clock, t_end, y, f, contacts, model, frame, tolerances, max_step, max_
         if counters[0] >= pause_at:
             status = ST_PAUSED
             break
-        if n_events + in_contact.size > events[0].size:
+        if n_events + in_contact.size > events.time.size:
             status = ST_EVENTS_FULL
             break
         t_stop = t_end
@@ -1318,7 +1414,7 @@ def march(clock, t_end, y, f, contacts, model, frame, tolerances, max_step, max_
                              in_contact, out, i_out, work, counters, scheme)
         if careful:
             search_peaks(t, t_new, y, f, gap_now, gap_new, in_contact, peak, event, to_stop,
-                         model, frame, rtol, peaks[0], peaks[1], counters, scheme,
+                         model, frame, rtol, peaks.history, peaks.scratch, counters, scheme,
                          K, dense_peaks)
         t = t_new
         for j in range(n):

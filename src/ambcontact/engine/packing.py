@@ -10,7 +10,7 @@ import numpy as np
 from ..physics import layout as L
 from ..physics.models import Model, disk_model
 from .inputs import set_input
-from .integrator import DENSE_LIMIT, SCHEME_DOP853, SCHEMES, Tolerances
+from .integrator import DENSE_LIMIT, SCHEME_DOP853, SCHEMES, Frame, Tolerances
 from .model import NonlinearAMB, Scenario
 from .state_layout import Block, StateLayout
 
@@ -45,9 +45,9 @@ class Packed:
         set_input(p, L, name, value)
 
     @property
-    def frame(self) -> tuple[float, bool, int]:
-        """``(Omega, rotating, n_turned)`` for the integrator: every state of the disk is planar."""
-        return (float(self.p[L.P_SPEED]), bool(self.ip[L.IP_FRAME] == L.FRAME_ROTATING),
+    def frame(self) -> Frame:
+        """The integrator's :class:`~.integrator.Frame`: every state of the disk is planar."""
+        return Frame(float(self.p[L.P_SPEED]), bool(self.ip[L.IP_FRAME] == L.FRAME_ROTATING),
                 self.n_states)
 
     def tolerances(self, rtol: float) -> Tolerances:

@@ -27,6 +27,7 @@ from ..errors import Interrupted
 from ..physics import layout as L
 from ..physics.rhs import diagnostics
 from . import integration, integrator
+from .integrator import Frame
 from .model import Scenario
 from .packing import Packed
 from .result import ContactEpisode, Result, SolverStats, Status
@@ -107,13 +108,13 @@ def uniform_grid(speed: float, samples_per_revolution: int, t_end: float) -> np.
     return np.minimum(np.arange(n) * dt, t_end)
 
 
-def start_state(y0: np.ndarray, model: tuple, frame: tuple[float, bool, int], n_contacts: int,
+def start_state(y0: np.ndarray, model: tuple, frame: Frame, n_contacts: int,
                 rtol: float, atol: np.ndarray, max_step: float) -> RunState:
     """The run of any model at ``t = 0``: its initial state, contacts and first trial step."""
     y = y0.copy()
-    gap = integration.evaluate_fixed(0.0, y, model, frame[0], n_contacts)[1]
+    gap = integration.evaluate_fixed(0.0, y, model, frame.speed, n_contacts)[1]
     in_contact = gap[:n_contacts] > 0.0
-    h = integration.initial_step(0.0, y, model, frame[0], n_contacts, rtol, atol, max_step)
+    h = integration.initial_step(0.0, y, model, frame.speed, n_contacts, rtol, atol, max_step)
     empty = np.empty(0)
     return RunState(status=integrator.ST_SUCCESS, t_final=0.0, y_final=y, step=h,
                     in_contact=in_contact, peak=np.zeros(n_contacts),

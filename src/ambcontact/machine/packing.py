@@ -141,9 +141,10 @@ class PackedMachine:
         return self.model(quiet)
 
     @property
-    def frame(self) -> tuple[float, bool, int]:
-        """``(Omega, rotating, n_turned)`` for the integrator (the scalars are not turned)."""
-        return float(self.p[ML.P_SPEED]), self.rotating, self.layout.turned
+    def frame(self) -> integrator.Frame:
+        """The integrator's :class:`~ambcontact.engine.integrator.Frame` (the scalars are not
+        turned)."""
+        return integrator.Frame(float(self.p[ML.P_SPEED]), self.rotating, self.layout.turned)
 
     def tolerances(self, rtol: float) -> integrator.Tolerances:
         """The run's :class:`~ambcontact.engine.integrator.Tolerances`: events to
