@@ -4,11 +4,19 @@ Each paper case runs twice in this process, warm: ``simulate(case)`` on the
 disk's own engine, and ``simulate_machine`` of the same case read as the
 one-disk ``paper-disk`` machine (``machine/disk_scenario.py``), the two
 alternating for ``--rounds`` rounds, best of ``--repeats`` runs each. The
-figure is the machine's time over the disk's (the target of the one engine
-is at most 1.05). Beside it, for each engine: steps, right-hand-side
+figure is the machine's time over the disk's, the median of the rounds'
+(the target of the one engine is at most 1.05). Beside it, for each engine: steps, right-hand-side
 evaluations per step, the number of states, and the cost of one evaluation
 (a compiled loop calling the model's evaluation by its address at the run's
-initial state, best of 5), so that the table says where a gap comes from.
+initial state, best of 5), and where each engine's time goes: its
+evaluations (their count times that cost), the rest of the compiled
+stepping loop (``integration.march``, timed around each call), and what
+runs outside it (packing, checks, the result). A third run times the disk
+engine with the event handling the machine engine uses (``careful``: each
+episode's peak force searched for between step ends, crossing trials
+error-tested before location), which the disk keeps only for its golden
+results: its time over the disk's is ``careful_events_ratio``. So the
+table says where a gap comes from.
 Both engines must agree on the final rotor position to 1e-6 of the
 clearance (their independent-reference tests ask more of each); the script
 checks it.
@@ -20,6 +28,7 @@ checks it.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import datetime
 import json
 import os
@@ -31,7 +40,8 @@ import numpy as np
 from numba import njit
 
 from ambcontact import presets, simulate
-from ambcontact.engine.packing import pack
+from ambcontact.engine import integration
+from ambcontact.engine.packing import Packed, pack
 from ambcontact.machine.disk_scenario import disk_machine
 from ambcontact.machine.packing import pack_machine
 from ambcontact.machine.transient import simulate_machine
@@ -59,7 +69,7 @@ def _evaluations(address, t, y, p, ip, matrices, scratch, gap_size, count):
     return total
 
 
-def evaluation_ns(model, y0: np.ndarray, contacts: int, count: int = 200_000) -> float:
+def evaluation_ns(model, y0: np.ndarray, contacts: int, count: int = 100_000) -> float:
     """Nanoseconds of one evaluation of ``model`` near ``y0``, best of 5."""
     y = y0.copy()
     args = (model.evaluation, 0.0, y, model.p, model.ip, model.matrices, model.scratch,
@@ -73,47 +83,100 @@ def evaluation_ns(model, y0: np.ndarray, contacts: int, count: int = 200_000) ->
     return 1e9 * best / count
 
 
-def _best(run, repeats: int) -> float:
-    best = np.inf
-    for _ in range(repeats):
+@contextlib.contextmanager
+def _timed_loop(spent: list[float]):
+    """Add the time of every call of the compiled stepping loop to ``spent[0]``."""
+    march = integration.march
+
+    def timed(*args):
         start = time.perf_counter()
-        run()
-        best = min(best, time.perf_counter() - start)
+        status = march(*args)
+        spent[0] += time.perf_counter() - start
+        return status
+
+    integration.march = timed
+    try:
+        yield
+    finally:
+        integration.march = march
+
+
+def _split(run, repeats: int) -> tuple[float, float]:
+    """The best of ``repeats`` runs: its whole time and its time in the stepping loop (s)."""
+    best = (np.inf, np.inf)
+    for _ in range(repeats):
+        spent = [0.0]
+        with _timed_loop(spent):
+            start = time.perf_counter()
+            run()
+            whole = time.perf_counter() - start
+        best = min(best, (whole, spent[0]))
     return best
 
 
+@contextlib.contextmanager
+def _careful_disk():
+    """The disk engine with the machine engine's (careful) event handling."""
+    tolerances = Packed.tolerances
+    Packed.tolerances = lambda self, rtol: tolerances(self, rtol)._replace(careful=True)
+    try:
+        yield
+    finally:
+        Packed.tolerances = tolerances
+
+
 def measure(case: str, rounds: int, repeats: int) -> dict:
-    """One case on both engines: times, work and the agreement of the final positions."""
+    """One case on both engines: times, work and the agreement of the final positions.
+
+    Every figure is measured in each round, the engines alternating, and the
+    best over the rounds kept (the ratio: the median of the rounds'), so that
+    a slow spell of the shared host shifts no one figure against the others.
+    """
     scenario = presets.paper(case)
     machine, run = disk_machine(scenario)
     disk, whole = simulate(scenario), simulate_machine(machine, run)
     clearance = scenario.system.tdb.clearance
     gap = abs(disk.rotor_position[-1] - whole.tdbs[0].position[-1]) / clearance
-    ratios, disk_s, machine_s = [], [], []
-    for _ in range(rounds):
-        d = _best(lambda: simulate(scenario), repeats)
-        m = _best(lambda: simulate_machine(machine, run), repeats)
-        disk_s.append(d)
-        machine_s.append(m)
-        ratios.append(m / d)
     packed_disk, packed_machine = pack(scenario), pack_machine(machine, run)
     quiet = packed_machine.integration_model(packed_machine.p)
+    with _careful_disk():
+        careful_steps = simulate(scenario).stats.steps
+    ratios, careful_ratios = [], []
+    splits = {"disk": [], "machine": []}
+    ns = {"disk": [], "machine": []}
+    for _ in range(rounds):
+        d = _split(lambda: simulate(scenario), repeats)
+        m = _split(lambda: simulate_machine(machine, run), repeats)
+        with _careful_disk():
+            c = _split(lambda: simulate(scenario), repeats)
+        splits["disk"].append(d)
+        splits["machine"].append(m)
+        ratios.append(m[0] / d[0])
+        careful_ratios.append(c[0] / d[0])
+        ns["disk"].append(evaluation_ns(packed_disk.model(), packed_disk.y0, 1))
+        ns["machine"].append(evaluation_ns(quiet, packed_machine.y0, packed_machine.n_contacts))
 
-    def engine(result, seconds, states, ns) -> dict:
+    def engine(name, result, states) -> dict:
         stats = result.stats
-        return {"ms": 1e3 * min(seconds), "steps": stats.steps,
+        whole_s, loop_s = min(splits[name])
+        cost = min(ns[name])
+        evaluations = 1e-6 * cost * stats.rhs_evaluations
+        return {"ms": 1e3 * whole_s, "steps": stats.steps,
                 "evaluations": stats.rhs_evaluations,
                 "evaluations_per_step": stats.rhs_evaluations / stats.steps,
-                "states": states, "evaluation_ns": ns}
+                "states": states, "evaluation_ns": cost,
+                "time_split_ms": {"evaluations": evaluations,
+                                  "rest_of_stepping_loop": 1e3 * loop_s - evaluations,
+                                  "outside_the_loop": 1e3 * (whole_s - loop_s)}}
 
     return {
         "case": case,
         "ratio": float(np.median(ratios)),
         "ratios": ratios,
-        "disk": engine(disk, disk_s, packed_disk.n_states,
-                       evaluation_ns(packed_disk.model(), packed_disk.y0, 1)),
-        "machine": engine(whole, machine_s, packed_machine.y0.size,
-                          evaluation_ns(quiet, packed_machine.y0, packed_machine.n_contacts)),
+        "disk": engine("disk", disk, packed_disk.n_states),
+        "machine": engine("machine", whole, packed_machine.y0.size),
+        "careful_events_ratio": float(np.median(careful_ratios)),
+        "careful_events_steps": careful_steps,
         "final_position_gap_over_clearance": float(gap),
     }
 
@@ -133,7 +196,12 @@ def main() -> None:
               f"{row['disk']['ms']:.1f} ms); evaluations {row['machine']['evaluation_ns']:.0f} "
               f"against {row['disk']['evaluation_ns']:.0f} ns, "
               f"{row['machine']['evaluations_per_step']:.1f} against "
-              f"{row['disk']['evaluations_per_step']:.1f} a step", flush=True)
+              f"{row['disk']['evaluations_per_step']:.1f} a step; the disk with careful "
+              f"events {row['careful_events_ratio']:.2f}x", flush=True)
+        for name in ("machine", "disk"):
+            split = row[name]["time_split_ms"]
+            print(f"    {name}: " + ", ".join(f"{k.replace('_', ' ')} {v:.1f} ms"
+                                           for k, v in split.items()), flush=True)
     record = {
         "date": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
         "command": "python benchmarks/bench_one_engine.py",

@@ -564,7 +564,24 @@ def _rows_one_engine(data: dict) -> list[Row]:
                     "states)",
                     f"disk engine {_num(disk['ms'])} ms; {_num(disk['evaluation_ns'])} ns, "
                     f"{_num(disk['evaluations_per_step'])} a step, {disk['states']} states"))
+        if "time_split_ms" in machine:
+            out.append((f"paper {row['case']}: where each engine's time goes (evaluations; "
+                        "the rest of the stepping loop; outside it)",
+                        f"machine {_split_ms(machine['time_split_ms'])}",
+                        f"disk {_split_ms(disk['time_split_ms'])}"))
+        if "careful_events_ratio" in row:
+            out.append((f"paper {row['case']}: the disk engine with the machine engine's "
+                        "careful event handling, over the disk's own",
+                        f"{_ratio(row['careful_events_ratio'])} "
+                        f"({_count(row['careful_events_steps'])} steps)",
+                        f"disk engine {_count(disk['steps'])} steps"))
     return out
+
+
+def _split_ms(split: dict) -> str:
+    """``evaluations; rest of the loop; outside`` of a run's time split, in ms."""
+    return "; ".join(f"{_num(split[k])} ms" for k in
+                     ("evaluations", "rest_of_stepping_loop", "outside_the_loop"))
 
 
 SUMMARIES: dict[str, Callable[[dict], list[Row]]] = {
