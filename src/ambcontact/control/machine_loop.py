@@ -30,7 +30,6 @@ so packing does not set them, and no dummy input is needed.
 
 from __future__ import annotations
 
-import dataclasses
 import logging
 import math
 import time
@@ -230,7 +229,7 @@ def simulate_supervised_machine(machine: Machine, policy: RecoveryPolicy,
     if slow is not None:
         log.warning(slow)
     supervisor = MachineSupervisor(model, policy, detector)
-    packed = acting_at(pack_machine(machine, run), machine, model)
+    packed = _acting(pack_machine(machine, run), machine, model)
     clock = time.perf_counter()
     state, columns = _loop(machine, run, packed, sensors, supervisor, progress)
     result = result_of(machine, run, packed, state, state.diag, time.perf_counter() - clock)
@@ -243,15 +242,10 @@ def simulate_supervised_machine(machine: Machine, policy: RecoveryPolicy,
                                 supervisor.contact_free_estimate)
 
 
-def acting_at(packed: PackedMachine, machine: Machine, model: PlaneModel) -> PackedMachine:
+def _acting(packed: PackedMachine, machine: Machine, model: PlaneModel) -> PackedMachine:
     """``packed`` with its synchronous AMB force or TDB whirl addressed to the acting station."""
-    ip = packed.ip.copy()
-    if model.actuator == "amb":
-        k = [a.name for a in machine.ambs].index(model.station)
-        ip[ML.IP_AMBF_ROW] = ip[ip[ML.IP_AMB_START] + k * ML.IA_SIZE + ML.IA_ACTUATOR_ROW]
-    else:
-        ip[ML.IP_WHIRL_TDB] = [t.name for t in machine.tdbs].index(model.station)
-    return dataclasses.replace(packed, ip=ip)
+    stations = machine.ambs if model.actuator == "amb" else machine.tdbs
+    return packed.acting_at(model.actuator, [s.name for s in stations].index(model.station))
 
 
 class _Probe:

@@ -12,7 +12,7 @@ step, all derived from the machine's :class:`~.layout.StateLayout`.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -115,11 +115,34 @@ class PackedMachine:
         if fields is None or field not in fields:
             raise ParameterError("station field", f"{kind}.{field}", "one of " + ", ".join(
                 f"{kind_}.{name}" for kind_, names in STATION_FIELDS.items() for name in names))
-        count, start, size, offset = _RECORDS[kind]
+        p[int(self.ip[self._record(kind, k) + _RECORDS[kind][3]]) + fields[field]] = value
+
+    def acting_at(self, actuator: str, k: int) -> PackedMachine:
+        """This run with its synchronous AMB force (``actuator`` ``"amb"``) or its TDB whirl
+        (``"tdb"``) acting at the ``k``-th station of that kind, in the machine's order.
+
+        >>> from ambcontact import presets
+        >>> packed = pack_machine(presets.machine("rigid-body"), MachineRun())
+        >>> int(packed.acting_at("tdb", 1).ip[ML.IP_WHIRL_TDB]), int(packed.ip[ML.IP_WHIRL_TDB])
+        (1, -1)
+        """
+        if actuator not in _RECORDS:
+            raise ParameterError("actuator", actuator, "amb or tdb")
+        ip = self.ip.copy()
+        if actuator == "amb":
+            ip[ML.IP_AMBF_ROW] = ip[self._record("amb", k) + ML.IA_ACTUATOR_ROW]
+        else:
+            self._record("tdb", k)
+            ip[ML.IP_WHIRL_TDB] = k
+        return replace(self, ip=ip)
+
+    def _record(self, kind: str, k: int) -> int:
+        """Where in :attr:`ip` the record of the ``k``-th station of ``kind`` starts."""
+        count, start, size, _ = _RECORDS[kind]
         if not 0 <= k < int(self.ip[count]):
             raise ParameterError(f"{kind} index", k, f"the index of one of the machine's "
                                  f"{kind.upper()} stations")
-        p[int(self.ip[int(self.ip[start]) + k * size + offset]) + fields[field]] = value
+        return int(self.ip[start]) + k * size
 
     def model(self, p: np.ndarray | None = None) -> Model:
         """The model the integrator evaluates, ``p`` a working copy if given."""
