@@ -11,7 +11,10 @@ evaluations per step, the number of states, and the cost of one evaluation
 initial state, best of 5), and where each engine's time goes: its
 evaluations (their count times that cost), the rest of the compiled
 stepping loop (``integration.march``, timed around each call), and what
-runs outside it (packing, checks, the result). A third run times the disk
+runs outside it (packing, checks, the result). The split is approximate:
+an evaluation in a run (in contact, its branches less predictable) can
+cost more than at the initial state in a tight loop, and what it costs
+beyond that is counted as the loop's. A third run times the disk
 engine with the event handling the machine engine uses (``careful``: each
 episode's peak force searched for between step ends, crossing trials
 error-tested before location), which the disk keeps only for its golden
