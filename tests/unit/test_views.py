@@ -47,3 +47,27 @@ def test_a_view_reads_and_writes_the_array_behind_its_address():
 def test_an_integer_array_keeps_its_element_type():
     ip = np.array([3, -7, 2**40], dtype=np.int64)
     assert _int_total(ip) == 3 - 7 + 2**40
+
+
+def test_the_machine_parts_never_ask_a_view_for_its_size():
+    """A view reports UNSIZED as its length: a part of the machine's evaluation that took its
+    arrays by address (``_arrays``) must only index them. Read from the source."""
+    import ast
+    from pathlib import Path
+
+    import ambcontact.physics.machine_rhs as rhs
+
+    tree = ast.parse(Path(rhs.__file__).read_text())
+    parts = [f for f in tree.body if isinstance(f, ast.FunctionDef)
+             and any(isinstance(n, ast.Call) and getattr(n.func, "id", "") == "_arrays"
+                     for n in ast.walk(f))]
+    assert {f.name for f in parts} >= {"_ambs", "_tdbs", "_inputs", "_spin"}
+    for part in parts:
+        for node in ast.walk(part):
+            assert not (isinstance(node, ast.Call) and getattr(node.func, "id", "") == "len"), \
+                part.name
+            assert not (isinstance(node, ast.Attribute) and node.attr in ("size", "shape")), \
+                part.name
+            if isinstance(node, ast.Subscript):  # no index counted from the end
+                assert not any(isinstance(n, ast.UnaryOp) and isinstance(n.op, ast.USub)
+                               for n in ast.walk(node.slice)), part.name
