@@ -13,7 +13,6 @@ the timeout given.
 from __future__ import annotations
 
 import http.server
-import json
 import os
 import signal
 import socket
@@ -29,6 +28,8 @@ import pytest
 import xarray as xr
 
 from ambcontact.sweep.endpoints import scheduler_problem
+
+from ..helpers.dask_cluster import LoopbackCluster
 
 distributed = pytest.importorskip("distributed")
 
@@ -107,39 +108,9 @@ def test_nothing_listening_is_said_at_once():
     assert time.monotonic() - clock < 2
 
 
-class LoopbackCluster:
-    """A Dask scheduler and one worker, each its own process, on 127.0.0.1."""
-
-    def __init__(self, folder: Path):
-        scheduler_file = folder / "scheduler.json"
-        self.scheduler = self._start("dask_scheduler", "--host", "127.0.0.1", "--port", "0",
-                                     "--no-dashboard", "--scheduler-file", str(scheduler_file))
-        deadline = time.monotonic() + 60
-        while not scheduler_file.exists() and time.monotonic() < deadline:
-            time.sleep(0.1)
-        self.address = json.loads(scheduler_file.read_text())["address"]
-        self.worker = self._start("dask_worker", self.address, "--host", "127.0.0.1",
-                                  "--nthreads", "1", "--no-nanny", "--no-dashboard",
-                                  "--memory-limit", "0")
-        with distributed.Client(self.address, timeout=30) as client:
-            client.wait_for_workers(1, timeout=60)
-
-    @staticmethod
-    def _start(module: str, *args: str) -> subprocess.Popen:
-        return subprocess.Popen([sys.executable, "-m", f"distributed.cli.{module}", *args],
-                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                                start_new_session=True)
-
-    def close(self) -> None:
-        for proc in (self.worker, self.scheduler):
-            if proc.poll() is None:
-                os.killpg(proc.pid, signal.SIGKILL)
-            proc.wait(timeout=30)
-
-
 @pytest.fixture
 def cluster(tmp_path):
-    c = LoopbackCluster(tmp_path)
+    c = LoopbackCluster(tmp_path, 1)
     yield c
     c.close()
 

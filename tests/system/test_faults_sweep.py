@@ -46,6 +46,8 @@ from ambcontact.sweep import (
 from ambcontact.sweep.config import load_study
 from ambcontact.sweep.limits import LimitError, Limits
 
+from ..helpers.dask_cluster import start_scheduler, stop
+
 BASE = presets.paper("fig1").with_solver(t_end=0.02)
 SMALL = 'name = "small"\n[base]\ncase = "fig1"\n[base.solver]\nt_end = 0.02\n' \
         '[grid]\n"kick.speed" = [0.0, 0.1, 0.2, 0.3]\n'
@@ -289,19 +291,11 @@ def test_a_worker_whose_parent_is_already_gone_exits_at_once():
 def scheduler_without_workers(tmp_path):
     """A loopback Dask scheduler process with no workers (as in tests/system/test_sweep_dask.py)."""
     pytest.importorskip("distributed")
-    scheduler_file = tmp_path / "scheduler.json"
-    proc = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host",
-                             "127.0.0.1", "--port", "0", "--no-dashboard", "--scheduler-file",
-                             str(scheduler_file)], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL, start_new_session=True)
+    proc, address = start_scheduler(tmp_path)
     try:
-        deadline = time.monotonic() + 60
-        while not scheduler_file.exists() and time.monotonic() < deadline:
-            time.sleep(0.1)
-        yield json.loads(scheduler_file.read_text())["address"]
+        yield address
     finally:
-        os.killpg(proc.pid, signal.SIGKILL)
-        proc.wait(timeout=30)
+        stop(proc)
 
 
 def test_a_scheduler_without_workers_is_said_and_ends_in_exit_2(tmp_path, capsys,

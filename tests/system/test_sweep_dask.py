@@ -8,9 +8,6 @@ Reference: the same study on local processes; the datasets must be equal.
 import json
 import os
 import signal
-import subprocess
-import sys
-import time
 
 import pytest
 import xarray as xr
@@ -18,41 +15,13 @@ import xarray as xr
 from ambcontact import presets
 from ambcontact.sweep import DaskCluster, Grid, LocalProcesses, Study, run_study
 
+from ..helpers.dask_cluster import LoopbackCluster
+
 distributed = pytest.importorskip("distributed")
 
 BASE = presets.paper("fig5").with_solver(t_end=0.3)
 GRID = Grid({"amb_force.amplitude": [0.0, 200.0, 400.0, 600.0],
              "amb_force.phase_deg": [0.0, 90.0, 180.0, 270.0]})
-
-
-def _start(module: str, *args: str) -> subprocess.Popen:
-    return subprocess.Popen([sys.executable, "-m", f"distributed.cli.{module}", *args],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True)
-
-
-class LoopbackCluster:
-    """A scheduler and ``n`` single-threaded workers, each its own process, on 127.0.0.1."""
-
-    def __init__(self, folder, n: int):
-        scheduler_file = folder / "scheduler.json"
-        self.scheduler = _start("dask_scheduler", "--host", "127.0.0.1", "--port", "0",
-                                "--no-dashboard", "--scheduler-file", str(scheduler_file))
-        deadline = time.monotonic() + 60
-        while not scheduler_file.exists() and time.monotonic() < deadline:
-            time.sleep(0.1)
-        self.address = json.loads(scheduler_file.read_text())["address"]
-        self.workers = [_start("dask_worker", self.address, "--host", "127.0.0.1",
-                               "--nthreads", "1", "--no-nanny", "--no-dashboard",
-                               "--memory-limit", "0") for _ in range(n)]
-        with distributed.Client(self.address, timeout=30) as client:
-            client.wait_for_workers(n, timeout=60)
-
-    def close(self) -> None:
-        for proc in [*self.workers, self.scheduler]:
-            if proc.poll() is None:
-                os.killpg(proc.pid, signal.SIGKILL)
-            proc.wait(timeout=30)
 
 
 @pytest.fixture(scope="module")
