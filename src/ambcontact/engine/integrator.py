@@ -1111,8 +1111,7 @@ def _dense_force(x, t_a, y_a, t_b, y_b, t_c, k, model, frame, search, in_contact
                  scheme):
     """The normal force at plane ``k`` at ``t_a + x`` from the dense output of the step
     around it (``search.dense_a`` for ``(t_a, t_b]``, ``search.dense_b`` for ``(t_b, t_c]``)
-    and one
-    evaluation."""
+    and one evaluation."""
     kbuf, yfix, gap = search.kbuf, search.yfix, search.gap
     dense_a, dense_b, state = search.dense_a, search.dense_b, search.state
     t = t_a + x

@@ -128,11 +128,11 @@ class PackedMachine:
         """
         if actuator not in _RECORDS:
             raise ParameterError("actuator", actuator, "amb or tdb")
+        record = self._record(actuator, k)  # refuses an index outside the stations
         ip = self.ip.copy()
         if actuator == "amb":
-            ip[ML.IP_AMBF_ROW] = ip[self._record("amb", k) + ML.IA_ACTUATOR_ROW]
+            ip[ML.IP_AMBF_ROW] = ip[record + ML.IA_ACTUATOR_ROW]
         else:
-            self._record("tdb", k)
             ip[ML.IP_WHIRL_TDB] = k
         return replace(self, ip=ip)
 
