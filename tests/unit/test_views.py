@@ -3,18 +3,17 @@
 import numpy as np
 from numba import njit
 
-from ambcontact.physics.views import UNSIZED, address, matrix, vector
+from ambcontact.physics.views import UNSIZED, address, matrix
 
 
 @njit(cache=False)
 def _add_row_sums(at_m, columns, at_out, rows):
     """``out[i] += sum(m[i, :])`` through the views of both arrays; the view's length."""
     m = matrix(at_m, columns)
-    out = vector(at_out)
     for i in range(rows):
         for j in range(columns):
-            out[i] += m[i, j]
-    return out.shape[0], m.shape[1]
+            at_out[i] += m[i, j]
+    return m.shape[0], m.shape[1]
 
 
 @njit(cache=False)
@@ -24,10 +23,9 @@ def _through_views(m, out):
 
 @njit(cache=False)
 def _read_ints(at, count):
-    v = vector(at)
     total = 0
     for k in range(count):
-        total += v[k]
+        total += at[k]
     return total
 
 
@@ -36,12 +34,12 @@ def _int_total(ip):
     return _read_ints(address(ip), ip.size)
 
 
-def test_a_view_reads_and_writes_the_array_behind_its_address():
+def test_an_address_and_a_view_read_and_write_the_arrays_behind_them():
     m = np.arange(12.0).reshape(3, 4)
     out = np.ones(3)
-    length, columns = _through_views(m, out)
+    rows, columns = _through_views(m, out)
     np.testing.assert_array_equal(out, 1.0 + m.sum(axis=1))
-    assert (length, columns) == (UNSIZED, 4)
+    assert (rows, columns) == (UNSIZED, 4)
 
 
 def test_an_integer_array_keeps_its_element_type():
@@ -50,8 +48,9 @@ def test_an_integer_array_keeps_its_element_type():
 
 
 def test_the_machine_parts_never_ask_a_view_for_its_size():
-    """A view reports UNSIZED as its length: a part of the machine's evaluation that took its
-    arrays by address (``_arrays``) must only index them. Read from the source."""
+    """An address has no length and a matrix view reports UNSIZED rows: a part of the machine's
+    evaluation that takes its arrays by address (``_arrays``) must only index them, and never
+    from the end (an address reads before its data there). Read from the source."""
     import ast
     from pathlib import Path
 

@@ -40,17 +40,18 @@ from .amb import axis_force, coil_currents
 from .contact import normal_force, penetration
 from .drag import palmgren_moment, spin_drag
 from .friction import friction_force, slip_velocity
-from .views import address, matrix, vector
+from .views import address, matrix
 
-# One part a kind of station (the AMBs, the TDBs, the inputs, the free spin), compiled and
-# cached on its own: inlined by numba, the whole machine was one body that took most of a
-# minute to compile. Each part's helpers, called once or twice each, are inlined into it:
-# a call between separately compiled functions passes each array as its seven words, and
-# the helpers' calls had cost about a fifth of an evaluation. The parts themselves take
-# their arrays by address (:class:`Addresses`), and the evaluation that calls them is
-# inlined into the model's entry point (``models.evaluate_whole_machine``): another
-# quarter of an evaluation on the paper's disk as a machine. Only compiled code calls
-# them: no entry points for Python.
+# The AMBs and the TDBs are each a part compiled and cached on its own: inlined by numba,
+# the whole machine was one body that took most of a minute to compile. Each part's
+# helpers, called once or twice each, are inlined into it: a call between separately
+# compiled functions passes each array as its seven words, and the helpers' calls had
+# cost about a fifth of an evaluation. The parts themselves take their arrays by address
+# (:class:`Addresses`), and the evaluation that calls them is inlined into the model's
+# entry point (``models.evaluate_whole_machine``): another quarter of an evaluation on
+# the paper's disk as a machine. The inputs and the free spin, small, are inlined there
+# too (5 % of an evaluation of the paper's disk as a machine, for half a second more of
+# its compile). Only compiled code calls them: no entry points for Python.
 _PART = {"cache": True, "error_model": "numpy", "_nrt": False, "no_cpython_wrapper": True,
          "no_cfunc_wrapper": True}
 _INLINE = {**_PART, "inline": "always"}
@@ -79,9 +80,14 @@ def _addresses(y, p, ip, mat, scratch, dydt, gap):
 
 @njit(**_INLINE)
 def _arrays(at):
-    """The arrays behind :class:`Addresses`: ``y, p, ip, mat, scratch, dydt, gap``."""
-    return (vector(at.y), vector(at.p), vector(at.ip), matrix(at.matrices, at.columns),
-            vector(at.scratch), vector(at.dydt), vector(at.gap))
+    """The arrays behind :class:`Addresses`: ``y, p, ip, mat, scratch, dydt, gap``.
+
+    The vectors are their addresses themselves, which index as arrays do but
+    never count an index from the end: an array's index of unknown sign is
+    checked for it at every read (8 % of an evaluation of the paper's disk as
+    a machine). The rotor's matrices are a 2-D view (:func:`.views.matrix`).
+    """
+    return at.y, at.p, at.ip, matrix(at.matrices, at.columns), at.scratch, at.dydt, at.gap
 
 
 @njit(**_INLINE)
@@ -525,7 +531,7 @@ def _tdbs(t, c, s, speed, shock_x, shock_y, at, n, record):
     return torque
 
 
-@njit(**_PART)
+@njit(**_INLINE)
 def _inputs(t, c, s, speed, free, at, n):
     """The unbalances, the synchronous AMB force and gravity.
 
@@ -593,7 +599,7 @@ def _unbalance_work(fx, fy, row, y, ip, mat, dydt, n):
         dydt[k_audit + ML.AU_UNBALANCE] += fx * vx + fy * vy
 
 
-@njit(**_PART)
+@njit(**_INLINE)
 def _spin(t, c, s, speed, friction_torque, at, n):
     """A free spin's rates, ``phi' = Omega`` and ``I_p Omega' = T_drive - T_drag(Omega) +
     friction`` (:func:`.drag.spin_drag`), and the unbalances' tangential pull ``m e Omega'``

@@ -7,13 +7,14 @@ seven arrays each, and on a small machine those calls had cost a quarter of
 an evaluation: the paper's disk as a machine, 102 ns an evaluation against
 88 ns with its parts taking addresses (``benchmarks/bench_one_engine.py``
 measures the evaluation). A part takes :func:`address` of each array and
-rebuilds it with :func:`vector` or :func:`matrix`, which cost nothing at run
-time: no allocation, no reference count, the same loads and stores as on
-the array itself.
+indexes that address as the vector itself (numba reads and writes
+``pointer[i]`` as it does ``array[i]``, with no check for an index counted
+from the end), or rebuilds a matrix with :func:`matrix`, at no run-time
+cost: no allocation, no reference count.
 
-A view has no length of its own (:data:`UNSIZED`): code that takes one
-indexes it, and never asks its size, iterates over it or counts from its
-end. For compiled code only.
+Neither has a length of its own (a matrix view reports :data:`UNSIZED`
+rows): code that takes one indexes it, and never asks its size, iterates
+over it or counts from its end. For compiled code only.
 """
 
 from __future__ import annotations
@@ -23,7 +24,8 @@ from numba.core import cgutils
 from numba.extending import intrinsic
 from numba.np.arrayobj import make_array, populate_array
 
-#: The length a view reports: far beyond any array, so that it is never taken for one.
+#: The rows a matrix view reports: far beyond any array, so that they are never taken for its
+#: size.
 UNSIZED = 1 << 62
 
 
@@ -40,33 +42,6 @@ def address(typingctx, array):
     return types.CPointer(array.dtype)(array), codegen
 
 
-def _view(context, builder, array_type, data, shape):
-    """An array over ``data`` (no memory record: nothing owns it here)."""
-    item = context.get_abi_sizeof(context.get_data_type(array_type.dtype))
-    itemsize = context.get_constant(types.intp, item)
-    strides = [itemsize]
-    if len(shape) == 2:
-        strides = [builder.mul(shape[1], itemsize), itemsize]
-    view = make_array(array_type)(context, builder)
-    populate_array(view, data=data, shape=shape, strides=strides, itemsize=itemsize,
-                   meminfo=None)
-    return view._getvalue()
-
-
-@intrinsic
-def vector(typingctx, pointer):
-    """The 1-D array at ``pointer`` (from :func:`address`), :data:`UNSIZED` long."""
-    if not isinstance(pointer, types.CPointer):
-        return None
-    array_type = types.Array(pointer.dtype, 1, "C")
-
-    def codegen(context, builder, signature, args):
-        length = context.get_constant(types.intp, UNSIZED)
-        return _view(context, builder, array_type, args[0], [length])
-
-    return array_type(pointer), codegen
-
-
 @intrinsic
 def matrix(typingctx, pointer, columns):
     """The C-ordered 2-D array of ``columns`` columns at ``pointer``, :data:`UNSIZED` rows."""
@@ -77,6 +52,12 @@ def matrix(typingctx, pointer, columns):
     def codegen(context, builder, signature, args):
         rows = context.get_constant(types.intp, UNSIZED)
         width = context.cast(builder, args[1], signature.args[1], types.intp)
-        return _view(context, builder, array_type, args[0], [rows, width])
+        item = context.get_constant(
+            types.intp, context.get_abi_sizeof(context.get_data_type(pointer.dtype)))
+        # no memory record: nothing owns the data here
+        view = make_array(array_type)(context, builder)
+        populate_array(view, data=args[0], shape=[rows, width],
+                       strides=[builder.mul(width, item), item], itemsize=item, meminfo=None)
+        return view._getvalue()
 
     return array_type(pointer, columns), codegen
