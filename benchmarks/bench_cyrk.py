@@ -79,6 +79,7 @@ from ambcontact.engine.model import NonlinearAMB
 from ambcontact.engine.packing import pack
 from ambcontact.physics import layout as L
 from ambcontact.physics.models import evaluation_at
+from ambcontact.physics.views import addresses
 
 sys.path.insert(0, str(Path(__file__).parent))
 from host import cpu_model
@@ -532,7 +533,8 @@ def _loop_engine_model(n, address, y, p, ip, matrices, scratch):
     w = p[L.P_SPEED]
     for k in range(n):
         t = 1e-6 * k
-        evaluate(t, math.cos(w * t), math.sin(w * t), y, p, ip, matrices, scratch, dy, gap)
+        evaluate(t, math.cos(w * t), math.sin(w * t),
+                 addresses(y, p, ip, matrices, scratch, dy, gap))
         acc += dy[3]
     return acc
 

@@ -49,6 +49,7 @@ from ambcontact.machine.disk_scenario import disk_machine
 from ambcontact.machine.packing import pack_machine
 from ambcontact.machine.transient import simulate_machine
 from ambcontact.physics.models import evaluation_at
+from ambcontact.physics.views import addresses
 from host import cpu_model
 
 OUT = Path(__file__).parent / "results" / "bench_one_engine.json"
@@ -67,7 +68,7 @@ def _evaluations(address, t, y, p, ip, matrices, scratch, gap_size, count):
     total = 0.0
     for _ in range(count):
         y[0] += 1e-15
-        evaluate(t, 1.0, 0.0, y, p, ip, matrices, scratch, dydt, gap)
+        evaluate(t, 1.0, 0.0, addresses(y, p, ip, matrices, scratch, dydt, gap))
         total += dydt[0]
     return total
 

@@ -60,6 +60,7 @@ from scipy.integrate._ivp.rk import RK45 as _RK45
 
 from ..physics.models import Model, evaluation_at
 from ..physics.rhs import spin_phasor
+from ..physics.views import addresses
 
 # DOP853 (scheme 0)
 N_STAGES = _dop.N_STAGES  # 12
@@ -416,10 +417,12 @@ def _frame_evaluate(t, c, s, y, model, frame, dydt, yfix, gap):
     evaluate = evaluation_at(model.evaluation)
     if not frame.rotating:
         # the fixed frame turns nothing: the model reads the state itself
-        evaluate(t, c, s, y, model.p, model.ip, model.matrices, model.scratch, dydt, gap)
+        evaluate(t, c, s, addresses(y, model.p, model.ip, model.matrices, model.scratch, dydt,
+                                    gap))
         return
     _turned_to_fixed(y, yfix, c, s, frame)
-    evaluate(t, c, s, yfix, model.p, model.ip, model.matrices, model.scratch, dydt, gap)
+    evaluate(t, c, s, addresses(yfix, model.p, model.ip, model.matrices, model.scratch, dydt,
+                                gap))
     _turned_back(dydt, y, c, s, frame)
 
 

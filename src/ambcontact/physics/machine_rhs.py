@@ -29,9 +29,8 @@ into the model's own ``scratch`` array.
 """
 
 import math
-from typing import NamedTuple
 
-from numba import njit, types
+from numba import njit
 
 from . import layout as L
 from . import machine_layout as ML
@@ -40,14 +39,14 @@ from .amb import axis_force, coil_currents
 from .contact import normal_force, penetration
 from .drag import palmgren_moment, spin_drag
 from .friction import friction_force, slip_velocity
-from .views import address, matrix
+from .views import matrix
 
 # The AMBs and the TDBs are each a part compiled and cached on its own: inlined by numba,
 # the whole machine was one body that took most of a minute to compile. Each part's
 # helpers, called once or twice each, are inlined into it: a call between separately
 # compiled functions passes each array as its seven words, and the helpers' calls had
 # cost about a fifth of an evaluation. The parts themselves take their arrays by address
-# (:class:`Addresses`), and the evaluation that calls them is inlined into the model's
+# (:class:`.views.Addresses`), and the evaluation that calls them is inlined into the model's
 # entry point (``models.evaluate_whole_machine``): another quarter of an evaluation on
 # the paper's disk as a machine. The inputs and the free spin, small, are inlined there
 # too (5 % of an evaluation of the paper's disk as a machine, for half a second more of
@@ -57,30 +56,9 @@ _PART = {"cache": True, "error_model": "numpy", "_nrt": False, "no_cpython_wrapp
 _INLINE = {**_PART, "inline": "always"}
 
 
-class Addresses(NamedTuple):
-    """The evaluation's arrays as the parts take them: their data's addresses
-    (:mod:`.views`; a part's call passes each as one word, not seven), and the
-    rotor matrices' row length."""
-
-    y: types.CPointer
-    p: types.CPointer
-    ip: types.CPointer
-    matrices: types.CPointer
-    columns: int
-    scratch: types.CPointer
-    dydt: types.CPointer
-    gap: types.CPointer
-
-
-@njit(**_INLINE)
-def _addresses(y, p, ip, mat, scratch, dydt, gap):
-    return Addresses(address(y), address(p), address(ip), address(mat), mat.shape[1],
-                     address(scratch), address(dydt), address(gap))
-
-
 @njit(**_INLINE)
 def _arrays(at):
-    """The arrays behind :class:`Addresses`: ``y, p, ip, mat, scratch, dydt, gap``.
+    """The arrays behind :class:`.views.Addresses`: ``y, p, ip, mat, scratch, dydt, gap``.
 
     The vectors are their addresses themselves, which index as arrays do but
     never count an index from the end: an array's index of unknown sign is
@@ -628,14 +606,16 @@ def _spin(t, c, s, speed, friction_torque, at, n):
 
 
 @njit(**_INLINE)
-def evaluate_machine(t, c, s, y, p, ip, mat, scratch, dydt, gap):
+def evaluate_machine(t, c, s, at):
     """Write ``dy/dt`` of the machine into ``dydt``, its contacts into ``gap``.
 
-    ``c, s = cos, sin(Omega t)``, or of the free spin's ``phi`` (a state).
+    ``at`` holds the arrays' addresses (:class:`.views.Addresses`). ``c, s =
+    cos, sin(Omega t)``, or of the free spin's ``phi`` (a state).
     ``gap[k]`` is the penetration at TDB ``k``, ``gap[n_tdb + k]`` its
     normal force; the diagnostics of every station are left in
     ``scratch`` (:mod:`.machine_layout`).
     """
+    y, p, ip, mat, scratch, dydt, _ = _arrays(at)
     n = ip[ML.IP_N_Q]
     for j in range(n):
         scratch[j] = 0.0
@@ -650,7 +630,6 @@ def evaluate_machine(t, c, s, y, p, ip, mat, scratch, dydt, gap):
     if k_audit >= 0:
         for j in range(ML.N_AUDIT):
             dydt[k_audit + j] = 0.0
-    at = _addresses(y, p, ip, mat, scratch, dydt, gap)
     _inputs(t, c, s, speed, free, at, n)
     shock_x = shock_y = 0.0
     if ip[ML.IP_SHOCK] >= 0:

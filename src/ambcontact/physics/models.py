@@ -4,12 +4,15 @@ A *model* is a :class:`Model`: the address of its compiled evaluation and
 the arrays it reads (``docs/design.md#the-model-interface``). Every
 evaluation has the signature :data:`EVALUATION`,
 
-    evaluate(t, c, s, y, p, ip, matrices, scratch, dydt, gap)
+    evaluate(t, c, s, addresses(y, p, ip, matrices, scratch, dydt, gap))
 
 ``c, s = cos, sin(Omega t)``: it writes ``dy/dt`` into ``dydt`` and the
 contacts into ``gap``: ``gap[k]`` the penetration at TDB plane ``k`` (m,
 positive in contact) and ``gap[n + k]`` its normal force (N), ``n`` the
-number of planes. Two are compiled: :func:`evaluate_disk` (the paper's
+number of planes. It takes the arrays by their data's addresses
+(:class:`.views.Addresses`): a call passes an array as seven words, its
+address as one, and the integrator evaluates the model 12 to 15 times a
+step. Two are compiled: :func:`evaluate_disk` (the paper's
 disk, :mod:`.rhs`; it reads no ``matrices`` or ``scratch``) and
 :func:`evaluate_whole_machine` (:mod:`.machine_rhs`).
 
@@ -38,16 +41,15 @@ from . import layout as L
 from . import machine_layout as ML
 from .machine_rhs import evaluate_machine
 from .rhs import evaluate
+from .views import ADDRESSES
 
 # numba calls its first-class function type experimental and says so at every compile of
 # a caller; the use here (a pointer to a function compiled for one signature) is its core
 _NUMBA_WARNS = warnings.filterwarnings
 _NUMBA_WARNS("ignore", category=NumbaExperimentalFeatureWarning)
 
-_VECTOR = types.float64[::1]
 #: The signature every model's evaluation is compiled for.
-EVALUATION = types.void(types.float64, types.float64, types.float64, _VECTOR, _VECTOR,
-                        types.int64[::1], types.float64[:, ::1], _VECTOR, _VECTOR, _VECTOR)
+EVALUATION = types.void(types.float64, types.float64, types.float64, ADDRESSES)
 #: Its first-class function type, as the integrator's kernels call it.
 EVALUATION_FUNCTION = types.FunctionType(EVALUATION)
 
@@ -57,17 +59,17 @@ _EVALUATION_JIT = {"cache": True, "error_model": "numpy", "_nrt": False, "no_cpy
 
 
 @njit(**_EVALUATION_JIT)
-def evaluate_disk(t, c, s, y, p, ip, matrices, scratch, dydt, gap):
+def evaluate_disk(t, c, s, at):
     """The paper's disk (:func:`.rhs.evaluate`) behind the common signature."""
-    v = evaluate(t, c, s, y, p, ip, dydt)
-    gap[0] = v[L.D_PENETRATION]
-    gap[1] = v[L.D_NORMAL_FORCE]
+    v = evaluate(t, c, s, at.y, at.p, at.ip, at.dydt)
+    at.gap[0] = v[L.D_PENETRATION]
+    at.gap[1] = v[L.D_NORMAL_FORCE]
 
 
 @njit(**_EVALUATION_JIT)
-def evaluate_whole_machine(t, c, s, y, p, ip, matrices, scratch, dydt, gap):
+def evaluate_whole_machine(t, c, s, at):
     """A whole machine (:func:`.machine_rhs.evaluate_machine`) behind the common signature."""
-    evaluate_machine(t, c, s, y, p, ip, matrices, scratch, dydt, gap)
+    evaluate_machine(t, c, s, at)
 
 
 class Model(NamedTuple):

@@ -19,7 +19,9 @@ over it or counts from its end. For compiled code only.
 
 from __future__ import annotations
 
-from numba import types
+from typing import NamedTuple
+
+from numba import njit, types
 from numba.core import cgutils
 from numba.extending import intrinsic
 from numba.np.arrayobj import make_array, populate_array
@@ -61,3 +63,30 @@ def matrix(typingctx, pointer, columns):
         return view._getvalue()
 
     return array_type(pointer, columns), codegen
+
+
+class Addresses(NamedTuple):
+    """A model's arrays as its evaluation takes them: their data's addresses (a call passes
+    each as one word, not seven), and the rotor matrices' row length."""
+
+    y: types.CPointer
+    p: types.CPointer
+    ip: types.CPointer
+    matrices: types.CPointer
+    columns: int
+    scratch: types.CPointer
+    dydt: types.CPointer
+    gap: types.CPointer
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def addresses(y, p, ip, matrices, scratch, dydt, gap):
+    """The :class:`Addresses` of an evaluation's C-contiguous arrays."""
+    return Addresses(address(y), address(p), address(ip), address(matrices), matrices.shape[1],
+                     address(scratch), address(dydt), address(gap))
+
+
+_F8 = types.CPointer(types.float64)
+#: The numba type of :class:`Addresses`.
+ADDRESSES = types.NamedTuple((_F8, _F8, types.CPointer(types.int64), _F8, types.int64, _F8, _F8,
+                              _F8), Addresses)
