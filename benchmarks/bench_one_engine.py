@@ -7,14 +7,15 @@ alternating for ``--rounds`` rounds, best of ``--repeats`` runs each. The
 figure is the machine's time over the disk's, the median of the rounds'
 (the target of the one engine is at most 1.05). Beside it, for each engine: steps, right-hand-side
 evaluations per step, the number of states, and the cost of one evaluation
-(a compiled loop calling the model's evaluation by its address at the run's
-initial state, best of 5), and where each engine's time goes: its
-evaluations (their count times that cost), the rest of the compiled
-stepping loop (``integration.march``, timed around each call), and what
-runs outside it (packing, checks, the result). The split is approximate:
-an evaluation in a run (in contact, its branches less predictable) can
-cost more than at the initial state in a tight loop, and what it costs
-beyond that is counted as the loop's. A third run times the disk
+(a compiled loop calling the model's evaluation by its address at each of
+the machine's output samples in turn, both engines on the same states, so
+that the contact branches go as in the run; best of 20), and where each
+engine's time goes: its evaluations (their count times that cost), the
+rest of the compiled stepping loop (``integration.march``, timed around
+each call), and what runs outside it (packing, checks, the result). The
+split is approximate: the stages' states lie off the samples, and an
+evaluation inside the loop shares the processor's caches and branch
+history with the loop. A third run times the disk
 engine with the event handling the machine engine uses (``careful``: each
 episode's peak force searched for between step ends, crossing trials
 error-tested before location), which the disk keeps only for its golden
@@ -59,32 +60,38 @@ AGREEMENT = 1e-6
 
 
 @njit(cache=False)
-def _evaluations(address, t, y, p, ip, matrices, scratch, gap_size, count):
-    """``count`` evaluations of the model at ``address`` (the state nudged each time, so that
-    none is hoisted out of the loop); a sum of one rate, so that none is dropped."""
+def _replay(address, t, c, s, states, p, ip, matrices, scratch, gap_size):
+    """The model at ``address`` evaluated at each of a run's samples in turn (``c, s = cos,
+    sin(Omega t)`` of each); a sum of one rate, so that none is dropped."""
     evaluate = evaluation_at(address)
-    dydt = np.zeros(y.size)
+    y = np.empty(states.shape[1])
+    dydt = np.zeros(states.shape[1])
     gap = np.zeros(gap_size)
     total = 0.0
-    for _ in range(count):
-        y[0] += 1e-15
-        evaluate(t, 1.0, 0.0, addresses(y, p, ip, matrices, scratch, dydt, gap))
+    for i in range(t.size):
+        for j in range(y.size):
+            y[j] = states[i, j]
+        evaluate(t[i], c[i], s[i], addresses(y, p, ip, matrices, scratch, dydt, gap))
         total += dydt[0]
     return total
 
 
-def evaluation_ns(model, y0: np.ndarray, contacts: int, count: int = 100_000) -> float:
-    """Nanoseconds of one evaluation of ``model`` near ``y0``, best of 5."""
-    y = y0.copy()
-    args = (model.evaluation, 0.0, y, model.p, model.ip, model.matrices, model.scratch,
+def evaluation_ns(model, t: np.ndarray, states: np.ndarray, speed: float, contacts: int,
+                  repeats: int = 20) -> float:
+    """Nanoseconds of one evaluation of ``model`` over a run's samples ``(t, states)``, in the
+    fixed frame and in order, so that its contact branches go as in the run; best of
+    ``repeats``. Each sample is evaluated with the segment start as packed (0)."""
+    t = np.ascontiguousarray(t)
+    args = (model.evaluation, t, np.cos(speed * t), np.sin(speed * t),
+            np.ascontiguousarray(states), model.p, model.ip, model.matrices, model.scratch,
             2 * contacts)
-    _evaluations(*args, 10)
+    _replay(*args)
     best = np.inf
-    for _ in range(5):
+    for _ in range(repeats):
         start = time.perf_counter()
-        _evaluations(*args, count)
+        _replay(*args)
         best = min(best, time.perf_counter() - start)
-    return 1e9 * best / count
+    return 1e9 * best / t.size
 
 
 @contextlib.contextmanager
@@ -143,6 +150,10 @@ def measure(case: str, rounds: int, repeats: int) -> dict:
     gap = abs(disk.rotor_position[-1] - whole.tdbs[0].position[-1]) / clearance
     packed_disk, packed_machine = pack(scenario), pack_machine(machine, run)
     quiet = packed_machine.integration_model(packed_machine.p)
+    # both evaluations replay the machine's samples: the same states, by name in each layout
+    names = whole.layout.names
+    disk_states = whole.states[:, [names.index(name) for name in disk.layout.names]]
+    speed = scenario.system.rotor.speed
     with _careful_disk():
         careful_steps = simulate(scenario).stats.steps
     ratios, careful_ratios = [], []
@@ -157,8 +168,9 @@ def measure(case: str, rounds: int, repeats: int) -> dict:
         splits["machine"].append(m)
         ratios.append(m[0] / d[0])
         careful_ratios.append(c[0] / d[0])
-        ns["disk"].append(evaluation_ns(packed_disk.model(), packed_disk.y0, 1))
-        ns["machine"].append(evaluation_ns(quiet, packed_machine.y0, packed_machine.n_contacts))
+        ns["disk"].append(evaluation_ns(packed_disk.model(), whole.t, disk_states, speed, 1))
+        ns["machine"].append(evaluation_ns(quiet, whole.t, whole.states, speed,
+                                           packed_machine.n_contacts))
 
     def engine(name, result, states) -> dict:
         stats = result.stats
