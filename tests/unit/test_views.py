@@ -8,7 +8,8 @@ from ambcontact.physics.views import UNSIZED, address, matrix
 
 @njit(cache=False)
 def _add_row_sums(at_m, columns, at_out, rows):
-    """``out[i] += sum(m[i, :])`` through the views of both arrays; the view's length."""
+    """``out[i] += sum(m[i, :])`` through the matrix's view and the vector's address; the
+    view's shape."""
     m = matrix(at_m, columns)
     for i in range(rows):
         for j in range(columns):

@@ -6,7 +6,9 @@ strides). The parts of a machine's evaluation (:mod:`.machine_rhs`) take
 seven arrays each, and on a small machine those calls had cost a quarter of
 an evaluation: the paper's disk as a machine, 102 ns an evaluation against
 88 ns with its parts taking addresses (``benchmarks/bench_one_engine.py``
-measures the evaluation). A part takes :func:`address` of each array and
+measures the evaluation). Every model's evaluation now takes its arrays so
+(:class:`Addresses`, ``physics/models.py``), as the integrator calls it 12 to
+15 times a step. A part takes :func:`address` of each array and
 indexes that address as the vector itself (numba reads and writes
 ``pointer[i]`` as it does ``array[i]``, with no check for an index counted
 from the end), or rebuilds a matrix with :func:`matrix`, at no run-time
