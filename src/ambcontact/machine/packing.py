@@ -230,11 +230,17 @@ def _station_rows(machine: Machine) -> tuple[np.ndarray, dict[tuple[str, int], i
 
 
 def _matrices(machine: Machine, station_maps: np.ndarray) -> np.ndarray:
-    """``M^-1, C, G, K`` of the rotor (a rigid one's ``C`` and ``K`` are zero), then the maps."""
+    """``M^-1, C, G, K`` of the rotor (a rigid one's ``C`` and ``K`` are zero), each
+    transposed, then the maps.
+
+    Transposed, a matrix's column ``i`` is a contiguous row: the evaluation adds each
+    column times one coordinate into every product at once, as vector arithmetic, in the
+    same order as the product's row sums (the same bits; ``physics/machine_rhs.py``).
+    """
     rotor = machine.rotor
-    return np.ascontiguousarray(np.vstack([np.linalg.inv(rotor.mass_matrix()),
-                                           rotor.damping_matrix(), rotor.gyroscopic_matrix(),
-                                           rotor.stiffness_matrix(), station_maps]))
+    return np.ascontiguousarray(np.vstack([np.linalg.inv(rotor.mass_matrix()).T,
+                                           rotor.damping_matrix().T, rotor.gyroscopic_matrix().T,
+                                           rotor.stiffness_matrix().T, station_maps]))
 
 
 def effective_mass(rotor, position: float) -> float:
@@ -648,7 +654,8 @@ def pack_machine(machine: Machine, run: MachineRun, *, check_cost: bool = True) 
         check_run_cost(machine, run, max_step, eigenvalues)
     return PackedMachine(
         p=p, ip=ip, matrices=matrices,
-        scratch=np.zeros(2 * layout.n_coordinates + n_diag), y0=y0,
+        # the generalised forces, the rotor's rows, the diagnostics, the products' work
+        scratch=np.zeros(5 * layout.n_coordinates + n_diag), y0=y0,
         atol=run.solver.rtol * _scales(machine, layout, station_maps, fastest),
         breakpoints=_breakpoints(run),
         max_step=max_step,

@@ -79,44 +79,72 @@ def _station(mat, row, y, start, n):
     return x, yy
 
 
+#: From this many coordinates on, a dense rotor matrix's product is taken column by column
+#: (:func:`_dense_product`); below it, row by row (:func:`_entry`), which on the 4
+#: coordinates of a rigid body was 9 % of an evaluation the faster.
+COLUMNS_FROM = 8
+
+
 @njit(**_INLINE)
-def _row(mat, row, i, kind, v, start, n):
-    """Matrix row ``row`` (row ``i`` of a rotor matrix of shape ``kind``, ``ML.KIND_*``)
-    times ``v[start:start + n]``."""
+def _entry(mat, base, i, kind, v, start, n):
+    """Row ``i`` of the rotor matrix of shape ``kind`` stored transposed from row ``base``,
+    times ``v[start:start + n]``: its diagonal entry's product, 0, or its row's sum."""
     if kind == ML.KIND_ZERO:
         return 0.0
     if kind == ML.KIND_DIAGONAL:
-        return mat[row, i] * v[start + i]
+        return mat[base + i, i] * v[start + i]
     total = 0.0
     for j in range(n):
-        total += mat[row, j] * v[start + j]
+        total += mat[base + j, i] * v[start + j]
     return total
 
 
 @njit(**_INLINE)
-def _rotor_rows(mat, ip, i, y, n):
-    """Row ``i`` of ``C q'``, ``G q'`` and ``K q``, skipping the matrices' exact zeros.
+def _dense_product(mat, base, v, start, out, at, n):
+    """``out[at:at + n] = A v[start:start + n]``, ``A`` a dense rotor matrix stored
+    transposed from row ``base``.
 
-    The dense ones share one loop: its independent sums overlap, where one
-    loop per product would wait on each sum's additions in turn.
+    It is added column by column, each column (a contiguous row of ``mat``) times one
+    coordinate into the whole product, which the processor does as vector arithmetic;
+    each element's sum still runs over the columns in order, as a row sum would (the same
+    bits). One row sum at a time waited on each addition in turn: a shaft of 44
+    coordinates spent most of its evaluation there.
     """
+    for i in range(n):
+        out[at + i] = 0.0
+    for j in range(n):
+        vj = v[start + j]
+        for i in range(n):
+            out[at + i] += mat[base + j, i] * vj
+
+
+@njit(**_INLINE)
+def _rotor_forces(speed, y, ip, mat, scratch, n):
+    """The rotor's rows, ``f - Omega G q' - K q - C q'`` into ``scratch[n:2n]`` (``f`` the
+    generalised forces in ``scratch[:n]``); returns ``q'^T C q'``. On a rotor of
+    :data:`COLUMNS_FROM` coordinates or more, a dense matrix's product goes through the work
+    after the diagnostics; the others are read row by row."""
+    w = ip[ML.IP_DIAG] + ip[ML.IP_N_AMB] * ML.N_DA + ip[ML.IP_N_TDB] * ML.N_DT
+    by_columns = n >= COLUMNS_FROM
     kind_c, kind_g, kind_k = ip[ML.IP_KIND_C], ip[ML.IP_KIND_G], ip[ML.IP_KIND_K]
-    if kind_k == ML.KIND_DENSE:
-        damping = gyroscopic = stiffness = 0.0
-        for j in range(n):
-            damping += mat[n + i, j] * y[n + j]
-            gyroscopic += mat[2 * n + i, j] * y[n + j]
-            stiffness += mat[3 * n + i, j] * y[j]
-        return damping, gyroscopic, stiffness
-    stiffness = _row(mat, 3 * n + i, i, kind_k, y, 0, n)
-    if kind_c == ML.KIND_DENSE or kind_g == ML.KIND_DENSE:
-        damping = gyroscopic = 0.0
-        for j in range(n):
-            damping += mat[n + i, j] * y[n + j]
-            gyroscopic += mat[2 * n + i, j] * y[n + j]
-        return damping, gyroscopic, stiffness
-    return (_row(mat, n + i, i, kind_c, y, n, n), _row(mat, 2 * n + i, i, kind_g, y, n, n),
-            stiffness)
+    column_c = by_columns and kind_c == ML.KIND_DENSE
+    column_g = by_columns and kind_g == ML.KIND_DENSE
+    column_k = by_columns and kind_k == ML.KIND_DENSE
+    if column_c:
+        _dense_product(mat, n, y, n, scratch, w, n)
+    if column_g:
+        _dense_product(mat, 2 * n, y, n, scratch, w + n, n)
+    if column_k:
+        _dense_product(mat, 3 * n, y, 0, scratch, w + 2 * n, n)
+    loss = 0.0
+    for i in range(n):
+        damping = scratch[w + i] if column_c else _entry(mat, n, i, kind_c, y, n, n)
+        gyroscopic = scratch[w + n + i] if column_g else _entry(mat, 2 * n, i, kind_g, y, n, n)
+        stiffness = scratch[w + 2 * n + i] if column_k else _entry(mat, 3 * n, i, kind_k, y, 0,
+                                                                    n)
+        scratch[n + i] = scratch[i] - speed * gyroscopic - stiffness - damping
+        loss += y[n + i] * damping
+    return loss
 
 
 @njit(**_INLINE)
@@ -644,16 +672,16 @@ def evaluate_machine(t, c, s, at):
     elif k_audit >= 0:
         # a held speed: whatever holds it balances the friction torque
         dydt[k_audit + ML.AU_DRIVE] -= torque * speed
-    loss = 0.0
-    for i in range(n):
-        damping, gyroscopic, stiffness = _rotor_rows(mat, ip, i, y, n)
-        scratch[n + i] = scratch[i] - speed * gyroscopic - stiffness - damping
-        loss += y[n + i] * damping
+    loss = _rotor_forces(speed, y, ip, mat, scratch, n)
     if k_audit >= 0:
         # the rotor's own (structural) damping, q'^T C q' (zero for a rigid rotor)
         dydt[k_audit + ML.AU_DAMPING] += loss
     kind = ip[ML.IP_KIND_MINV]
+    columns = n >= COLUMNS_FROM and kind == ML.KIND_DENSE
+    if columns:
+        _dense_product(mat, 0, scratch, n, dydt, n, n)
     for i in range(n):
         dydt[i] = y[n + i]
-        dydt[n + i] = _row(mat, i, i, kind, scratch, n, n)
+        if not columns:
+            dydt[n + i] = _entry(mat, 0, i, kind, scratch, n, n)
 
