@@ -51,6 +51,9 @@ CASES = {
     "drop": "rigid-body-ball: every AMB fails at t = 0, gravity, free spin, 1 s, rtol 1e-5",
     "machine": "rigid-body: the shipped run (0.5 s from the centre, held speed)",
     "fig4-machine": "paper Fig 4 as the one-disk machine (presets.paper_machine), 0.5 s",
+    "flexible-drop": "flexible-ball (a shaft of 44 coordinates): every AMB fails at t = 0, "
+                     "gravity, free spin, 0.2 s, rtol 1e-5",
+    "ross-rig": "ross-rig (212 coordinates): its shipped run, the first 0.02 s",
 }
 
 #: The child process: runs one case ``repeats`` times, prints one JSON line.
@@ -70,11 +73,18 @@ def run():
     if case == "fig4-machine":
         r = simulate_machine(*presets.paper_machine("fig4"))
         return r.stats.steps, r.stats.rhs_evaluations, r.final_state
-    if case == "drop":
-        run = MachineRun(solver=Solver(t_end=1.0, rtol=1e-5, frame="fixed", max_steps=10**8),
+    if case in ("drop", "flexible-drop"):
+        run = MachineRun(solver=Solver(t_end=1.0 if case == "drop" else 0.2, rtol=1e-5,
+                                       frame="fixed", max_steps=10**8),
                          failure=AMBFailure(stations="all", time=0.0),
                          gravity=Gravity(acceleration=(0.0, -9.81)), spin=Spin(free=True))
-        r = simulate_machine(presets.machine("rigid-body-ball"), run)
+        name = "rigid-body-ball" if case == "drop" else "flexible-ball"
+        r = simulate_machine(presets.machine(name), run)
+    elif case == "ross-rig":
+        from ambcontact.files.machine_file import default_run
+        rig = presets.machine("ross-rig")
+        shipped = default_run(rig)
+        r = simulate_machine(rig, shipped.replace(solver=shipped.solver.replace(t_end=0.02)))
     else:
         r = simulate_machine(presets.machine("rigid-body"))
     return r.stats.steps, r.stats.rhs_evaluations, r.final_state
