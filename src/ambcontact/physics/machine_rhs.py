@@ -140,8 +140,8 @@ def _rotor_forces(speed, y, ip, mat, scratch, n):
     for i in range(n):
         damping = scratch[w + i] if column_c else _entry(mat, n, i, kind_c, y, n, n)
         gyroscopic = scratch[w + n + i] if column_g else _entry(mat, 2 * n, i, kind_g, y, n, n)
-        stiffness = scratch[w + 2 * n + i] if column_k else _entry(mat, 3 * n, i, kind_k, y, 0,
-                                                                    n)
+        stiffness = (scratch[w + 2 * n + i] if column_k
+                     else _entry(mat, 3 * n, i, kind_k, y, 0, n))
         scratch[n + i] = scratch[i] - speed * gyroscopic - stiffness - damping
         loss += y[n + i] * damping
     return loss
