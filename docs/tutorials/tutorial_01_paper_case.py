@@ -10,10 +10,10 @@ cases, looks at the motion in the fixed and in the rotating frame, and at
 the contact force.
 
 Conventions: positions are complex, ``z = x + i y``, in the fixed frame
-(m); the synchronously rotating frame is ``w = z exp(-i(Omega t + phi_u))``,
-in which the unbalance force points along +u and a steady forward whirl is
-a fixed point; phases of the control inputs are measured from the
-unbalance force.
+(m); the synchronously rotating frame is the key mark's,
+``w = z exp(-i Omega t)``, in which the paper's unbalance force (at phase
+0) points along +u and a steady forward whirl is a fixed point; every phase
+is measured from the key mark.
 """
 
 # %%
@@ -62,14 +62,13 @@ print(f"rotating frame: |w| = {w['radius_mm']:.3f} mm at arg(w) = {w['angle_deg'
 # %%
 # The rotating frame
 # ------------------
-# ``Result.rotating_position`` is ``w = z exp(-i(Omega t + phi_u))``. In
+# ``Result.rotating_position`` is ``w = z exp(-i Omega t)``. In
 # it the steady rub is (nearly) a point on the clearance circle; the
 # nonlinear AMB leaves a small orbit round it.
 
 import numpy as np
 
-phi_u = np.radians(rotor.unbalance_phase_deg)
-w_by_hand = result.rotor_position * np.exp(-1j * (rotor.speed * result.t + phi_u))
+w_by_hand = result.rotor_position * np.exp(-1j * rotor.speed * result.t)
 print("same as Result.rotating_position:", np.allclose(w_by_hand, result.rotating_position))
 
 # %%

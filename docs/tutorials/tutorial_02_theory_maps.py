@@ -13,9 +13,9 @@ The AMB is the linearised one (``wn``, ``xi``); a nonlinear AMB is
 represented by its linearisation at the centre. Two forms of the rub
 condition: ``"paper"`` (rigid TDB, rigid contact, the paper's Eqs 5-10) and
 ``"hardware"`` (the resiliently mounted TDB and the linear contact
-stiffness). Conventions: ``w = z exp(-i(Omega t + phi_u))``, angles are
-``arg(w)`` in (-180, 180], and the phases of the inputs are measured from
-the unbalance force.
+stiffness). Conventions: ``w = z exp(-i Omega t)``, the key mark's frame,
+angles are ``arg(w)`` in (-180, 180], and every phase is measured from the
+key mark (the paper's unbalance sits at phase 0).
 """
 
 # %%
@@ -62,7 +62,7 @@ print(f"the contact-free orbit fits up to f_u = {theory.contact_free_max_unbalan
 # %%
 # Recovery thresholds
 # -------------------
-# The smallest synchronous AMB force at a phase (from the unbalance force)
+# The smallest synchronous AMB force at a phase (from the key mark)
 # that leaves no steady rub; ``None`` where no amplitude works. And the
 # window of phases in which a 0.1 mm TDB whirl does the same.
 
@@ -80,7 +80,7 @@ import json
 
 summary = theory.summary(machine)
 print(sorted(summary))
-print(json.dumps(summary["amb_recovery_min_force_N"]), "(N, by phase from the unbalance force)")
+print(json.dumps(summary["amb_recovery_min_force_N"]), "(N, by phase from the key mark)")
 
 # %%
 # Region maps

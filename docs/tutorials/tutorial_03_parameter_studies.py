@@ -13,7 +13,7 @@ the same dataset on each.
 Here: a small AMB-force recovery map, 4 amplitudes x 4 phases, each case
 the Fig. 5 set-up (persistent rub of Fig. 4, then the synchronous AMB force
 ramped in over 0.1 s from t = 0.1 s) cut short at 0.25 s. Phases are
-measured from the unbalance force. The command line's ``ambcontact sweep
+measured from the key mark, where the paper's unbalance sits. The command line's ``ambcontact sweep
 recovery`` runs the full-size version of this map.
 
 .. note::

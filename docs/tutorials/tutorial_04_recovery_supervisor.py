@@ -7,9 +7,8 @@ own sample rate (default 5 kHz; commands held between samples, the
 synchronous waveform turning with the rotor). It sees only what an AMB
 controller sees: noisy sampled displacements, its own AMB force and the
 rotor's key-mark angle ``Omega t``. It never reads the contact force and
-does not know where the unbalance sits on the rotor, so **its phases are
-measured from the key mark**, not from the unbalance force (with
-``phi_u = 0``, as in the paper's cases, the two origins coincide).
+does not know where the unbalance sits on the rotor; **its phases are
+measured from the key mark**, as every phase in ambcontact.
 
 The supervisor detects persistent contact, estimates the unbalance from the
 rub (Newton's law for the synchronous components), ramps a recovery action

@@ -9,9 +9,9 @@ writes the same files (``ambcontact preset``, ``ambcontact simulate
 case.toml --out run.nc --csv run.csv``, ``ambcontact plot run.nc``).
 
 Everything here is written into a temporary directory. SI units; angles in
-degrees; positions ``(x, y)`` in the fixed frame; phases of the
-synchronous AMB force and of the TDB whirl measured from the unbalance
-force.
+degrees; positions ``(x, y)`` in the fixed frame; every phase (the
+unbalance's, the synchronous AMB force's and the TDB whirl's) measured from
+the key mark.
 """
 
 # %%
@@ -48,7 +48,7 @@ partial.write_text("""
 rotor_velocity = [0.3, 0.0]  # m/s: the kick of Figs 1 and 4
 [amb_force]
 amplitude = 340.0       # N, ramped from ramp_start over ramp_time
-phase_deg = 150.0       # from the unbalance force
+phase_deg = 150.0       # from the key mark
 [solver]
 t_end = 0.3
 """, encoding="utf-8")

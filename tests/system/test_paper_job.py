@@ -18,7 +18,7 @@ def test_writes_every_figure_report_and_summary(paper_job):
         assert (paper_job / "results" / f"{case}.nc").stat().st_size > 10_000
     report = (paper_job / "report.md").read_text()
     assert "| quantity | paper | ambcontact |" in report
-    assert "measured from the unbalance force" in report
+    assert "measured from the key mark" in report
 
 
 def test_summary_numbers(paper_job):
@@ -33,7 +33,7 @@ def test_summary_numbers(paper_job):
     assert [b["stable"] for b in th["rub_branches"]] == [True, False]
     assert th["simulated"]["mean_contact_force_N"] == pytest.approx(
         th["rub_branches"][0]["contact_force_N"], rel=2e-3)
-    assert "phi_u" in numbers["conventions"]["rotating_frame"]
+    assert "key-mark frame" in numbers["conventions"]["rotating_frame"]
 
 
 def test_summary_is_strict_json_and_rewrites_leave_no_temporary_files(paper_job):

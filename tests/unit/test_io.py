@@ -111,7 +111,7 @@ def test_dataset_contents(nonlinear_run, linear_run):
     assert ds.attrs["status"] == "SUCCESS"
     assert ds.attrs["status_message"] == Status.SUCCESS.value
     assert ds.attrs["solver_steps"] == nonlinear_run.stats.steps
-    assert "unbalance force" in ds.attrs["conventions"]
+    assert "measured from the key mark" in ds.attrs["conventions"]
     assert "coil_current" not in to_dataset(linear_run)
     assert "magnet" not in to_dataset(linear_run).dims
 

@@ -76,8 +76,8 @@ def test_orbit_rotating(rub):
     ax = plotting.orbit_rotating(rub)
     assert ax.get_xlabel().startswith("u (mm)")
     assert "rotating frame" in ax.get_xlabel()
-    assert r"e^{-i(\Omega t+\varphi_u)}" in ax.get_xlabel()
-    assert "unbalance along +u" in ax.get_xlabel()
+    assert r"e^{-i\Omega t}" in ax.get_xlabel()
+    assert "key mark along +u" in ax.get_xlabel()
     assert ax.get_ylabel().startswith("v (mm)")
     assert clearance_radius(ax) == pytest.approx(0.4)
     labels = [ln.get_label() for ln in ax.get_lines()]
@@ -113,9 +113,9 @@ def test_rotating_overlay(rub, ramp, whirl):
     assert clearance_radius(ax) == pytest.approx(0.4)
     names = [t.get_text() for t in fig.legends[0].get_texts()]
     assert "nonlinear AMB, no control input" in names
-    assert any("AMB force 425 N at -150°" in n and "phase from unbalance force" in n
+    assert any("AMB force 425 N at -150°" in n and "phase from the key mark" in n
                for n in names)
-    assert any("TDB whirl 0.1 mm at +90°" in n and "phase from unbalance force" in n
+    assert any("TDB whirl 0.1 mm at +90°" in n and "phase from the key mark" in n
                for n in names)
     assert names.count("start") == 1 and names.count("end") == 1
     custom = plotting.rotating_overlay([rub, ramp], ["a", "b"], title="Fig. 6")
@@ -139,7 +139,7 @@ def test_contact_force_with_amb_force_ramp(ramp):
     assert amp.get_ydata()[-1] == pytest.approx(425.0)
     assert amp.get_ydata()[0] == 0.0
     names = [t.get_text() for t in ax.get_legend().get_texts()]
-    assert any("phase from unbalance force" in n for n in names)
+    assert any("phase from the key mark" in n for n in names)
 
 
 def test_contact_force_figure_without_ramp(rub):
@@ -159,7 +159,7 @@ def test_tdb_motion(whirl):
     (centre,) = [ln for ln in radius.get_lines() if ln.get_label().startswith("TDB centre")]
     np.testing.assert_allclose(centre.get_ydata(), np.abs(whirl.tdb_position) * 1e6)
     assert any(ln.get_label() == "TDB base" for ln in orbit.get_lines())
-    assert "phase from unbalance force" in fig.get_suptitle()
+    assert "phase from the key mark" in fig.get_suptitle()
 
 
 def test_every_label_states_units(free, rub, ramp, whirl):

@@ -21,7 +21,7 @@ def test_every_key_has_a_comment():
     text = to_toml(presets.paper("fig4"))
     keys = [line for line in text.splitlines() if " = " in line and not line.startswith("#")]
     assert keys and all("  # " in line for line in keys)
-    assert "measured from" in text and "the unbalance force" in text
+    assert "measured from the key mark" in text
 
 
 def test_partial_file_takes_the_paper_values():

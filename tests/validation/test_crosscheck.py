@@ -206,7 +206,7 @@ def _random_states(scenario: Scenario, t: float, rng: np.random.Generator, n: in
     c_r, speed = tdb.clearance, scenario.system.rotor.speed
     whirl = scenario.tdb_whirl
     a = whirl.radius_at(t)
-    phase = speed * t + math.radians(scenario.system.rotor.unbalance_phase_deg + whirl.phase_deg)
+    phase = speed * t + math.radians(whirl.phase_deg)
     base = a * np.exp(1j * phase)
     states = np.zeros((n, lay.n_states))
     for j in range(n):

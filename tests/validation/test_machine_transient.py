@@ -69,15 +69,16 @@ def test_a_disk_machine_moves_as_the_disk_engine(name):
     assert trace.in_contact_at_end == disk.in_contact_at_end
 
 
-def test_the_phases_of_a_disk_scenario_are_carried_to_the_key_mark():
-    """Fig 5 with the unbalance at 40 deg: the scenario phases its AMB force from the
-    unbalance force, the machine from the key mark (docs/design.md#whole-machines); the
-    adapter adds the unbalance's phase, and the two engines agree as at 0 deg."""
+def test_the_phases_of_a_disk_scenario_are_the_machines():
+    """Fig 5 with the unbalance at 40 deg: a scenario and a machine both phase their
+    unbalance and AMB force from the key mark (docs/design.md#conventions); the adapter
+    carries the phases as they are, and the two engines agree as at 0 deg."""
     case = presets.paper("fig5").with_solver(rtol=1e-10)
     case = case.replace(system=case.system.replace(
         rotor=case.system.rotor.replace(unbalance_phase_deg=40.0)))
     machine, run = disk_machine(case)
-    assert run.amb_force.phase_deg == pytest.approx(case.amb_force.phase_deg + 40.0)
+    assert run.amb_force.phase_deg == case.amb_force.phase_deg
+    assert machine.unbalances[0].phase_deg == 40.0
     disk, r = simulate(case), simulate_machine(machine, run)
     c_r = case.system.tdb.clearance
     assert np.max(np.abs(r.tdbs[0].position - disk.rotor_position)) < 1e-7 * c_r

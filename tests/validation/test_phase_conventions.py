@@ -6,17 +6,16 @@ mount) and whose every phase and initial velocity is turned by one angle
 must move as before, turned by that angle, at every instant. The 8-pole AMB
 has its poles on the axes, so it looks the same only every 90 deg
 (docs/design.md#nonlinear-8-pole-amb). Which phases turn with the machine is the phase
-convention (docs/design.md#whole-machines):
-
-- a machine's phases (its unbalances, the synchronous AMB force and the TDB
-  whirl) are from the key mark: all of them turn;
-- a disk scenario's input phases are from the unbalance force: only the
-  unbalance's own phase turns (docs/design.md#conventions).
+convention (docs/design.md#conventions): every phase, a machine's as a disk
+scenario's (the unbalance's, the synchronous AMB force's and the TDB
+whirl's), is from the key mark, so all of them turn, and the closed-form
+theory's numbers turn with them.
 
 The numbers agree to the integration's tolerance, not to the bit: the step
 control's error norm weighs the x and y components apart, so a turned run
-takes slightly different steps. Turning by 40 deg with the 8-pole AMB is
-the counter-check: its poles break the symmetry, and the runs part.
+takes slightly different steps. Two counter-checks show the tests could
+fail: turning by 40 deg with the 8-pole AMB (its poles break the symmetry),
+and turning a disk scenario's unbalance without its inputs.
 """
 
 from __future__ import annotations
@@ -27,10 +26,11 @@ import math
 import numpy as np
 import pytest
 
-from ambcontact import presets, simulate
+from ambcontact import presets, simulate, theory
 from ambcontact.machine.disk_scenario import disk_machine
 from ambcontact.machine.run import StationForce, StationWhirl
 from ambcontact.machine.transient import simulate_machine
+from ambcontact.theory.rub import wrap_deg
 
 
 def _turn(pair: tuple[float, float], degrees: float) -> tuple[float, float]:
@@ -93,22 +93,82 @@ def test_the_8_pole_amb_turned_by_40_degrees_parts_the_runs():
     assert _parting(first, second, 40.0, machine.tdbs[0].clearance) > 1e-2
 
 
-def test_a_disk_scenario_turned_with_its_unbalance_moves_turned():
-    """A disk scenario's AMB force and TDB whirl are phased from the unbalance force: turning
-    the unbalance (and the kick) alone turns the whole run."""
+def _disk_scenario_with_every_input():
+    """The paper's Fig 1 with an AMB force and a TDB whirl ramped in at phases of their own."""
     case = presets.paper("fig1").with_solver(rtol=1e-10)
-    case = case.replace(amb_force=case.amb_force.replace(amplitude=150.0, phase_deg=120.0,
+    return case.replace(amb_force=case.amb_force.replace(amplitude=150.0, phase_deg=120.0,
                                                          ramp_start=0.05, ramp_time=0.05),
                         tdb_whirl=case.tdb_whirl.replace(radius=2e-5, phase_deg=-60.0,
                                                          ramp_start=0.05, ramp_time=0.05))
-    degrees = 40.0
+
+
+def _turned_scenario(case, degrees: float, inputs: bool = True):
+    """The unbalance's phase and the kick turned by ``degrees``, and the inputs' phases with
+    them unless ``inputs`` is False."""
+    rotor = case.system.rotor
     turned = case.replace(
-        system=case.system.replace(rotor=case.system.rotor.replace(unbalance_phase_deg=degrees)),
+        system=case.system.replace(rotor=rotor.replace(
+            unbalance_phase_deg=rotor.unbalance_phase_deg + degrees)),
         initial=case.initial.replace(rotor_velocity=_turn(case.initial.rotor_velocity, degrees)))
-    first, second = simulate(case), simulate(turned)
+    if not inputs:
+        return turned
+    return turned.replace(
+        amb_force=case.amb_force.replace(phase_deg=case.amb_force.phase_deg + degrees),
+        tdb_whirl=case.tdb_whirl.replace(phase_deg=case.tdb_whirl.phase_deg + degrees))
+
+
+def _disk_parting(first, second, degrees: float, clearance: float) -> float:
+    """The largest distance between the turned first disk run and the second (fraction of
+    the clearance), over the rotor, ring and base."""
     turn = cmath.exp(1j * math.radians(degrees))
-    clearance = case.system.tdb.clearance
-    for name in ("rotor_position", "tdb_position", "base_position"):
-        parting = np.max(np.abs(getattr(second, name) - turn * getattr(first, name)))
-        assert parting < 1e-8 * clearance, name
+    return max(np.max(np.abs(getattr(second, name) - turn * getattr(first, name)))
+               for name in ("rotor_position", "tdb_position", "base_position")) / clearance
+
+
+def test_a_disk_scenario_turned_whole_moves_turned():
+    """The disk engine: the unbalance's, the AMB force's and the TDB whirl's phases, all from
+    the key mark, and the kick turned by 40 deg (measured 3.2e-10 of the clearance)."""
+    case = _disk_scenario_with_every_input()
+    first, second = simulate(case), simulate(_turned_scenario(case, 40.0))
+    assert _disk_parting(first, second, 40.0, case.system.tdb.clearance) < 1e-8
     assert len(first.episodes) == len(second.episodes) >= 5
+
+
+def test_a_disk_scenarios_unbalance_turned_alone_parts_the_runs():
+    """The counter-check: the inputs are phased from the key mark, not from the unbalance, so
+    turning the unbalance without them changes the run (measured 0.13 of the clearance)."""
+    case = _disk_scenario_with_every_input()
+    second = simulate(_turned_scenario(case, 40.0, inputs=False))
+    assert _disk_parting(simulate(case), second, 40.0, case.system.tdb.clearance) > 1e-2
+
+
+@pytest.mark.parametrize("form", ["paper", "hardware"])
+def test_the_closed_forms_turn_with_the_unbalance(form):
+    """The closed-form theory of the paper's disk (Eqs 4-10 and their hardware form) in the
+    key mark's frame: with the unbalance turned by 40 deg, every angle turns by 40 deg (the
+    paper's psi by -40 deg), every force stays, and so does the lead of the best TDB whirl
+    on the unbalance."""
+    degrees = 40.0
+    system = presets.paper("fig1").system
+    turned = system.replace(rotor=system.rotor.replace(unbalance_phase_deg=degrees))
+    turn = cmath.exp(1j * math.radians(degrees))
+    w_e = theory.contact_free_orbit(system)
+    assert abs(theory.contact_free_orbit(turned) - turn * w_e) < 1e-12 * abs(w_e)
+    branches, turned_branches = theory.rub_branches(system, form), theory.rub_branches(turned, form)
+    assert len(branches) == len(turned_branches) == 2
+    for b, t in zip(branches, turned_branches, strict=True):
+        assert t.contact_force == pytest.approx(b.contact_force, rel=1e-12)
+        assert t.stable == b.stable
+        assert t.angle_deg == pytest.approx(wrap_deg(b.angle_deg + degrees), abs=1e-9)
+        assert t.psi_deg == pytest.approx(wrap_deg(b.psi_deg - degrees), abs=1e-9)
+        assert abs(t.rotor_position - turn * b.rotor_position) < 1e-12 * abs(b.rotor_position)
+    for phase in (180.0, 150.0, -150.0):
+        assert theory.amb_recovery_min_force(turned, phase + degrees, form) == pytest.approx(
+            theory.amb_recovery_min_force(system, phase, form), rel=1e-12)
+    window = theory.tdb_recovery_phase_window(system, 0.1e-3, form)
+    turned_window = theory.tdb_recovery_phase_window(turned, 0.1e-3, form)
+    assert np.allclose(turned_window, [[wrap_deg(a + degrees) for a in w] for w in window],
+                       atol=1e-9)
+    assert theory.tdb_best_phase_deg(turned, form) == pytest.approx(
+        wrap_deg(theory.tdb_best_phase_deg(system, form) + degrees), abs=1e-9)
+    assert theory.tdb_best_lead_deg(turned, form) == theory.tdb_best_lead_deg(system, form)

@@ -76,8 +76,7 @@ def _add_simulate(p: argparse.ArgumentParser) -> None:
     p.add_argument("--amb-force", type=float, metavar="N",
                    help="synchronous AMB force amplitude after the ramp")
     p.add_argument("--amb-phase", type=float, metavar="DEG",
-                   help="phase of the AMB force from the unbalance force (machine: from the "
-                        "key mark)")
+                   help="phase of the AMB force from the key mark")
     p.add_argument("--amb-station", metavar="NAME",
                    help="AMB station of the synchronous force (machine files only)")
     p.add_argument("--tdb-station", metavar="NAME",
@@ -86,7 +85,7 @@ def _add_simulate(p: argparse.ArgumentParser) -> None:
     p.add_argument("--ramp-time", type=float, metavar="S", help="duration of the input ramps")
     p.add_argument("--tdb-whirl", type=float, metavar="M", help="TDB base whirl radius (m)")
     p.add_argument("--tdb-phase", type=float, metavar="DEG",
-                   help="phase of the TDB whirl from the unbalance force")
+                   help="phase of the TDB whirl from the key mark")
     p.add_argument("--rtol", type=float, help="relative tolerance")
     p.add_argument("--max-steps", type=int, help="step limit of the run")
     p.add_argument("--frame", choices=("rotating", "fixed"),
@@ -274,7 +273,7 @@ def _add_theory(p: argparse.ArgumentParser) -> None:
     p.add_argument("--speed", type=float, metavar="RAD_S", help="spin speed Omega")
     p.add_argument("--unbalance", type=float, metavar="N", help="unbalance force f_u")
     p.add_argument("--phases", type=_phases, default=[180.0, 150.0, -150.0], metavar="DEG,...",
-                   help="AMB force phases (from the unbalance force) to evaluate")
+                   help="AMB force phases (from the key mark) to evaluate")
     p.add_argument("--tdb-radius", type=float, default=0.1e-3, metavar="M",
                    help="TDB whirl radius for the recovery window (default 1e-4 m)")
     p.add_argument("--form", choices=["hardware", "paper"], default=None,
@@ -377,11 +376,11 @@ def _print_theory(info: dict) -> None:
           f"the contact-free orbit for those below {info['contact_free_max_unbalance_N']:.1f} N")
     for phase, force in info["amb_recovery_min_force_N"].items():
         text = "none does" if force is None else f"{force:.1f} N"
-        print(f"smallest synchronous AMB force at {phase} deg from the unbalance force that "
+        print(f"smallest synchronous AMB force at {phase} deg from the key mark that "
               f"ends the rub: {text}")
     windows = ", ".join(_phase_window(a, b) for a, b in info["tdb_recovery_phase_window_deg"])
     print(f"a TDB whirl of radius {info['tdb_radius_mm']:.3f} mm ends the rub at phases "
-          f"from the unbalance force of {windows}" if windows else
+          f"from the key mark of {windows}" if windows else
           f"a TDB whirl of radius {info['tdb_radius_mm']:.3f} mm ends the rub at no phase")
 
 

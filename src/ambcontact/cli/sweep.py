@@ -78,12 +78,12 @@ def add_sweep(p: argparse.ArgumentParser) -> None:
     rec.add_argument("--amplitudes", type=_range, metavar="START:STOP:NUM",
                      help="AMB force amplitudes in N, e.g. 0:600:64")
     rec.add_argument("--phases", type=int, metavar="NUM",
-                     help="phases from the unbalance force over 0-360 deg")
+                     help="phases from the key mark over 0-360 deg")
     tdb = studies.add_parser("tdb-recovery", help="TDB whirl radius x phase from the Fig 4 rub")
     tdb.add_argument("--radii", type=_range, metavar="START:STOP:NUM",
                      help="TDB whirl radii in m, e.g. 0:2e-4:32")
     tdb.add_argument("--phases", type=int, metavar="NUM",
-                     help="phases from the unbalance force over 0-360 deg")
+                     help="phases from the key mark over 0-360 deg")
     bas = studies.add_parser("basin", help="initial kick speed x direction: which starts rub")
     bas.add_argument("--kick-speeds", type=_range, metavar="START:STOP:NUM",
                      help="initial kick speeds in m/s, e.g. 0:0.6:32")

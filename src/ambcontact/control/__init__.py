@@ -4,8 +4,8 @@ The supervisor sees only what an AMB controller sees (sampled, noisy
 displacements, its AMB force, the rotor's key-mark angle), detects
 persistent contact, applies a recovery action and hands back to normal
 levitation. Phases here are measured from the rotor's key mark (angle
-``Omega t``), not from the unbalance force, which the supervisor does not
-know.
+``Omega t``), as everywhere; the supervisor does not know where the
+unbalance sits, and estimates it.
 """
 
 from typing import TYPE_CHECKING

@@ -26,7 +26,7 @@ import math
 from dataclasses import dataclass
 
 from ..engine.model import System
-from ..theory.recovery import tdb_best_phase_deg
+from ..theory.recovery import tdb_best_lead_deg
 
 
 @dataclass(frozen=True)
@@ -49,7 +49,7 @@ class MachineModel:
         return cls(mass=system.rotor.mass, speed=system.rotor.speed,
                    clearance=system.tdb.clearance, k_eff=k_eff,
                    friction=system.contact.friction_coefficient,
-                   tdb_phase_offset_deg=tdb_best_phase_deg(system, form))
+                   tdb_phase_offset_deg=tdb_best_lead_deg(system, form))
 
 
 def contact_force(model: MachineModel, w: complex, base: complex = 0j) -> float:

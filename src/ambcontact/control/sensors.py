@@ -3,10 +3,10 @@
 Conventions: positions in the fixed frame (m). The *key frame* is the
 frame of the rotor's once-per-revolution mark, angle ``Omega t``; a
 supervisor knows this angle but not where the unbalance sits on the rotor
-(``phi_u``), so its phases are measured from the mark, not from the
-unbalance force. The AMB force is what the controller computes from its
-coil currents with its own magnet model (the linearised AMB: from its
-control law); the true contact force is never measured.
+(``phi_u``); its phases, as every phase, are measured from the mark. The
+AMB force is what the controller computes from its coil currents with its
+own magnet model (the linearised AMB: from its control law); the true
+contact force is never measured.
 
 >>> s = Sensors(noise_m=0.0)
 >>> m = s.measure(0.0, 1e-4, 0.0, (10.0, 0.0), 1000.0)

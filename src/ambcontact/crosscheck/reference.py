@@ -12,14 +12,13 @@ absolute tolerances and breakpoints of :func:`ambcontact.engine.packing.pack`,
 and the state layout (:func:`ambcontact.engine.packing.disk_layout`, read by
 :func:`state_layout`), as the machine's reference shares a machine's.
 
-Equations (SI units, every phase measured from the unbalance force,
+Equations (SI units, every phase measured from the key mark,
 ``e(t) = exp(i Omega t)``, ``t_seg`` the start of the smooth segment)::
 
-    m z''   = F_amb + F_c + [f_u H(t_seg - t_u) e^{i phi_u}
-                             + A(t) e^{i(phi_u + phi_AMB)}] e(t)
+    m z''   = F_amb + F_c + [f_u H(t_seg - t_u) e^{i phi_u} + A(t) e^{i phi_AMB}] e(t)
     mB zB'' = -kB (zB - zb) - cB (zB' - zb') - F_c
-    zb      = a(t) e^{i(phi_u + phi_TDB)} e(t),
-    zb'     = (a'(t) + i Omega a(t)) e^{i(phi_u + phi_TDB)} e(t)
+    zb      = a(t) e^{i phi_TDB} e(t),
+    zb'     = (a'(t) + i Omega a(t)) e^{i phi_TDB} e(t)
 
 with ``F_c = -f_n n + f_t i n`` on the rotor, ``n = (z - zB)/|z - zB|``,
 penetration ``delta = |z - zB| - c_r``, ``f_n`` from the contact law
@@ -147,7 +146,7 @@ def _base_motion(scenario: Scenario) -> Callable[[float, complex, float], tuple[
     rotor = scenario.system.rotor
     radius, start, duration, speed = (whirl.radius, whirl.ramp_start, whirl.ramp_time,
                                       rotor.speed)
-    phasor = cmath.exp(1j * math.radians(rotor.unbalance_phase_deg + whirl.phase_deg))
+    phasor = cmath.exp(1j * math.radians(whirl.phase_deg))
 
     def base(t: float, rot: complex, t_seg: float) -> tuple[complex, complex]:
         a, da = _ramp(radius, start, duration, t, t_seg)
@@ -217,7 +216,7 @@ def reference_rhs(scenario: Scenario, *, segment_start: float | None = None
     unb = rotor.unbalance_force * cmath.exp(1j * math.radians(rotor.unbalance_phase_deg))
     unb_on = rotor.unbalance_on_time
     force = scenario.amb_force
-    f_phasor = cmath.exp(1j * math.radians(rotor.unbalance_phase_deg + force.phase_deg))
+    f_phasor = cmath.exp(1j * math.radians(force.phase_deg))
     f_amp, f_start, f_time = force.amplitude, force.ramp_start, force.ramp_time
     base = _base_motion(scenario)
     mb, kb, cb = tdb.mass, tdb.mount_stiffness, tdb.mount_damping

@@ -1,8 +1,8 @@
 """Numbers a user reads off a result: steady-state statistics and the JSON summary.
 
-Conventions (``docs/design.md#conventions``): the rotating frame is ``w = z exp(-i(Omega t +
-phi_u))``; angles are ``arg(w)`` in degrees in (-180, 180]; phases of
-control inputs are measured from the unbalance force.
+Conventions (``docs/design.md#conventions``): the rotating frame is the key mark's, ``w = z
+exp(-i Omega t)``; angles are ``arg(w)`` in degrees in (-180, 180]; phases
+are measured from the key mark.
 """
 
 from __future__ import annotations
@@ -16,9 +16,10 @@ from .packing import disk_scheme
 from .result import Result
 
 CONVENTIONS = {
-    "rotating_frame": "w = z exp(-i(Omega t + phi_u)); unbalance force along +u",
+    "rotating_frame": "w = z exp(-i Omega t), the key-mark frame; unbalance phases are "
+                      "measured from the key mark",
     "angle": "arg(w) in degrees, (-180, 180]",
-    "input_phases": "measured from the unbalance force",
+    "input_phases": "measured from the key mark",
     "units": "SI; lengths in JSON keys ending _mm are millimetres",
 }
 

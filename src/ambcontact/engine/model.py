@@ -2,8 +2,9 @@
 
 SI units throughout, angles in degrees. Complex positions of the paper are
 given here as ``(x, y)`` pairs in the fixed frame. Every phase is measured
-from the unbalance force: a synchronous input at phase ``phi`` points along
-``exp(i(Omega t + phi_u + phi))``.
+from the key mark, the unbalance's as the inputs': a synchronous input at
+phase ``phi`` points along ``exp(i(Omega t + phi))``, and the paper's
+unbalance sits at ``phi_u = 0``.
 
 The defaults are the paper's data set (see :mod:`ambcontact.presets`).
 Variants come from :meth:`replace`, which validates again:
@@ -43,8 +44,8 @@ class Rotor(Validated):
     mass: float = param(4.25, positive("kg"), "rotor mass", "kg")
     speed: float = param(1000.0, positive("rad/s"), "spin speed Omega", "rad/s")
     unbalance_force: float = param(425.0, nonnegative("N"), "unbalance force amplitude f_u", "N")
-    unbalance_phase_deg: float = param(0.0, finite("deg"), "unbalance phase phi_u at t = 0",
-                                       "deg")
+    unbalance_phase_deg: float = param(0.0, finite("deg"),
+                                       "unbalance phase phi_u from the key mark", "deg")
     unbalance_on_time: float = param(0.0, nonnegative("s"),
                                      "time the unbalance steps in (0: present from the start)",
                                      "s")
@@ -211,15 +212,15 @@ def ramp_amplitude(target: float, start: float, duration: float, t: float) -> fl
 
 @dataclass(frozen=True)
 class SynchronousAMBForce(Validated):
-    """Synchronous AMB force ``A(t) exp(i(Omega t + phi_u + phase))`` with ``A`` a ramp.
+    """Synchronous AMB force ``A(t) exp(i(Omega t + phase))`` with ``A`` a ramp.
 
-    The phase is measured from the unbalance force; the force is applied
+    The phase is measured from the key mark; the force is applied
     to the rotor exactly as commanded. ``amplitude = 0`` switches it off.
     """
 
     section = "amb_force"
     amplitude: float = param(0.0, nonnegative("N"), "amplitude reached after the ramp", "N")
-    phase_deg: float = param(180.0, finite("deg"), "phase from the unbalance force", "deg")
+    phase_deg: float = param(180.0, finite("deg"), "phase from the key mark", "deg")
     ramp_start: float = param(0.1, nonnegative("s"), "ramp start time", "s")
     ramp_time: float = param(0.1, nonnegative("s"), "ramp duration (0: step)", "s")
 
@@ -230,15 +231,15 @@ class SynchronousAMBForce(Validated):
 
 @dataclass(frozen=True)
 class TDBWhirl(Validated):
-    """Synchronous whirl of the TDB base, ``a(t) exp(i(Omega t + phi_u + phase))``, ``a`` a ramp.
+    """Synchronous whirl of the TDB base, ``a(t) exp(i(Omega t + phase))``, ``a`` a ramp.
 
-    The phase is measured from the unbalance force. ``radius = 0``
+    The phase is measured from the key mark. ``radius = 0``
     switches it off.
     """
 
     section = "tdb_whirl"
     radius: float = param(0.0, nonnegative("m"), "whirl radius reached after the ramp", "m")
-    phase_deg: float = param(90.0, finite("deg"), "phase from the unbalance force", "deg")
+    phase_deg: float = param(90.0, finite("deg"), "phase from the key mark", "deg")
     ramp_start: float = param(0.1, nonnegative("s"), "ramp start time", "s")
     ramp_time: float = param(0.1, nonnegative("s"), "ramp duration (0: step)", "s")
 

@@ -142,12 +142,12 @@ def pack_params(scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
     p[L.P_SLIP_REG] = contact.slip_regularisation
     force, whirl = scenario.amb_force, scenario.tdb_whirl
     p[L.P_AMBF_AMP] = force.amplitude
-    phase = phi_u + math.radians(force.phase_deg)
+    phase = math.radians(force.phase_deg)  # from the key mark, as the unbalance's
     p[L.P_AMBF_COS], p[L.P_AMBF_SIN] = math.cos(phase), math.sin(phase)
     p[L.P_AMBF_START] = force.ramp_start
     p[L.P_AMBF_TIME] = force.ramp_time
     p[L.P_WHIRL_RADIUS] = whirl.radius
-    phase = phi_u + math.radians(whirl.phase_deg)
+    phase = math.radians(whirl.phase_deg)
     p[L.P_WHIRL_COS], p[L.P_WHIRL_SIN] = math.cos(phase), math.sin(phase)
     p[L.P_WHIRL_START] = whirl.ramp_start
     p[L.P_WHIRL_TIME] = whirl.ramp_time
@@ -168,7 +168,7 @@ def _initial_state(scenario: Scenario, ip: np.ndarray) -> np.ndarray:
     whirl = scenario.tdb_whirl
     if k >= 0 and (whirl.ramp_time == 0.0 and whirl.ramp_start <= 0.0):
         # a whirl stepped in at t = 0: start the ring on its moving base
-        phase = math.radians(scenario.system.rotor.unbalance_phase_deg + whirl.phase_deg)
+        phase = math.radians(whirl.phase_deg)
         speed = scenario.system.rotor.speed
         y0[k], y0[k + 1] = whirl.radius * math.cos(phase), whirl.radius * math.sin(phase)
         y0[k + 2], y0[k + 3] = -speed * y0[k + 1], speed * y0[k]

@@ -1,9 +1,10 @@
 """The result of a simulation: status, time histories, contact episodes, solver statistics.
 
 Conventions: positions are complex, ``z = x + i y`` in the fixed frame
-(m); the rotating frame is ``w = z exp(-i(Omega t + phi_u))``, in which the
-unbalance force points along +u and steady forward whirl is a fixed
-point. Angles are ``arg(w)`` in degrees in (-180, 180].
+(m); the rotating frame is the key mark's, ``w = z exp(-i Omega t)``, in which
+the unbalance force points along ``exp(i phi_u)`` (+u for the paper's
+``phi_u = 0``) and steady forward whirl is a fixed point. Angles are
+``arg(w)`` in degrees in (-180, 180].
 """
 
 from __future__ import annotations
@@ -131,17 +132,14 @@ class Result:
 
     @property
     def rotating_position(self) -> np.ndarray:
-        """Rotor position in the synchronously rotating frame, ``w = z e^{-i(Omega t + phi_u)}``."""
-        rotor = self.scenario.system.rotor
-        angle = rotor.speed * self.t + math.radians(rotor.unbalance_phase_deg)
-        return self.rotor_position * np.exp(-1j * angle)
+        """Rotor position in the synchronously rotating frame of the key mark,
+        ``w = z e^{-i Omega t}``."""
+        return self.rotor_position * np.exp(-1j * self.scenario.system.rotor.speed * self.t)
 
     @property
     def tdb_rotating_position(self) -> np.ndarray:
         """TDB centre in the rotating frame."""
-        rotor = self.scenario.system.rotor
-        angle = rotor.speed * self.t + math.radians(rotor.unbalance_phase_deg)
-        return self.tdb_position * np.exp(-1j * angle)
+        return self.tdb_position * np.exp(-1j * self.scenario.system.rotor.speed * self.t)
 
     @property
     def in_contact_at_end(self) -> bool:

@@ -2,8 +2,8 @@
 
 The dataset has a ``time`` dimension (s) with the fixed-frame positions and
 velocities of the rotor, the TDB centre and the TDB base, the rotor in the
-synchronously rotating frame ``w = u + i v = z exp(-i(Omega t + phi_u))``
-(the unbalance force along +u), the contact forces and penetration, the
+synchronously rotating frame of the key mark ``w = u + i v = z exp(-i Omega t)``
+(the paper's unbalance force along +u), the contact forces and penetration, the
 AMB force and, for the nonlinear AMB, the coil currents along a
 ``magnet`` dimension (``"+x", "-x", "+y", "-y"``). Contact episodes lie
 along an ``episode`` dimension; ``final_state`` along ``state``. Complex
@@ -62,12 +62,12 @@ MAGNETS = ("+x", "-x", "+y", "-y")
 
 CONVENTIONS = (
     "SI units; complex positions z = x + i y in the fixed frame, stored as their x and y "
-    "parts; rotating frame w = u + i v = z exp(-i(Omega t + phi_u)), in which the unbalance "
-    "force points along +u; angles in degrees; phases of the control inputs (synchronous "
-    "AMB force, TDB whirl) measured from the unbalance force"
+    "parts; rotating frame of the key mark w = u + i v = z exp(-i Omega t), in which the "
+    "unbalance force points along exp(i phi_u); angles in degrees; phases (unbalance, "
+    "synchronous AMB force, TDB whirl) measured from the key mark"
 )
 
-_ROTATING = "rotating frame w = z exp(-i(Omega t + phi_u)), unbalance force along +u"
+_ROTATING = "rotating frame of the key mark, w = z exp(-i Omega t)"
 
 # name: (Result attribute, part, units, long_name)
 _TIME_VARIABLES: dict[str, tuple[str, str, str, str]] = {

@@ -28,8 +28,8 @@ from .tables import CommentedToml, field_comments, parse_toml, read_text
 HEADER = """\
 # ambcontact scenario (version {version})
 # SI units; angles in degrees. Positions (x, y) are in the fixed frame.
-# Phases of the synchronous AMB force and of the TDB whirl are measured from
-# the unbalance force; the rotating frame is w = z exp(-i(Omega t + phi_u)).
+# Phases (of the unbalance, the synchronous AMB force and the TDB whirl) are
+# measured from the key mark; the rotating frame is w = z exp(-i Omega t).
 """
 
 

@@ -11,9 +11,9 @@ engine runs the scenario (``tests/validation/test_machine_transient.py``:
 Figs 1, 3, 4, 5 and 8 to 1e-9 of the clearance with the linearised AMB and
 1e-7 with the 8-pole one).
 
-Phases: a scenario's AMB force and TDB whirl are phased from the unbalance
-force, a machine's from the key mark; the unbalance sits at its own phase
-from the key mark, so the adapter adds it.
+Phases: a scenario's, as a machine's, are measured from the key mark (the
+unbalance's as the AMB force's and the TDB whirl's), so the adapter carries
+them as they are.
 
 Examples
 --------
@@ -98,12 +98,9 @@ def disk_machine(scenario: Scenario) -> tuple[Machine, MachineRun]:
                       ambs=(_amb(scenario),), tdbs=(_tdb(scenario),), unbalances=(unbalance,),
                       speed=rotor.speed, max_speed=rotor.speed)
     f, w = scenario.amb_force, scenario.tdb_whirl
-    # from the unbalance force's phase to the key mark's
-    force = StationForce(station=AMB_NAME, amplitude=f.amplitude,
-                         phase_deg=f.phase_deg + rotor.unbalance_phase_deg,
+    force = StationForce(station=AMB_NAME, amplitude=f.amplitude, phase_deg=f.phase_deg,
                          ramp_start=f.ramp_start, ramp_time=f.ramp_time)
-    whirl = StationWhirl(station=TDB_NAME, radius=w.radius,
-                         phase_deg=w.phase_deg + rotor.unbalance_phase_deg,
+    whirl = StationWhirl(station=TDB_NAME, radius=w.radius, phase_deg=w.phase_deg,
                          ramp_start=w.ramp_start, ramp_time=w.ramp_time)
     start = MachineInitial(rotor_position=scenario.initial.rotor_position,
                            rotor_velocity=scenario.initial.rotor_velocity)

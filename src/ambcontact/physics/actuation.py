@@ -1,7 +1,7 @@
 """Prescribed inputs: ramps, unbalance, synchronous AMB force, TDB base whirl.
 
-Every synchronous input is ``A(t) exp(i(Omega t + phi_u + phase))``:
-phases are measured from the unbalance force. A ramp with zero duration
+Every synchronous input is ``A(t) exp(i(Omega t + phase))``: phases are
+measured from the key mark, the unbalance's (``phi_u``) as the inputs'. A ramp with zero duration
 is a step; steps switch on the *segment* start time ``t_seg`` (set by the
 integrator at each breakpoint), so that no Runge-Kutta stage straddles a
 jump.

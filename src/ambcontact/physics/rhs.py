@@ -79,7 +79,7 @@ def _base(t, c, s, p):
 def _inputs(t, c, s, p):
     """Unbalance plus synchronous AMB force on the rotor ``(fx, fy)``; ``c, s = cos, sin(Omega t)``.
 
-    Both are synchronous with phases measured from the unbalance force; the
+    Both are synchronous with phases measured from the key mark; the
     unbalance steps in at ``P_UNB_ON`` (switched on the segment start).
     """
     t_seg = p[L.P_SEGMENT_START]

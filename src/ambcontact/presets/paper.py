@@ -5,8 +5,9 @@ c_r = 0.4 mm, f_u = 425 N, kB = 6e7 N/m, cB = 2500 N s/m, mB = 0.18 kg,
 mu = 0.05, R_B = 15 mm, 8-pole AMB with g0 = 0.8 mm under PID. The contact
 stiffness (1e9 N/m, linear) is our choice; the paper gives none.
 
-Phases of the control inputs are measured from the unbalance force (our
-convention); the paper does not state its phase origin.
+Phases are measured from the key mark, where the paper's unbalance sits
+(``phi_u = 0``), so the control inputs' phases are also from the unbalance
+force; the paper does not state its phase origin.
 
 >>> paper("fig5").amb_force.amplitude
 270.0

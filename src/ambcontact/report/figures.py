@@ -7,8 +7,8 @@ headless and leave no global state; functions taking ``ax`` draw into a
 given Axes (from pyplot or not) and return it.
 
 Conventions: lengths in mm (TDB motion in µm), forces in N, time in s; the
-rotating frame is ``w = z exp(-i(Omega t + phi_u))``, the unbalance force
-along +u; phases of control inputs are measured from the unbalance force.
+rotating frame is the key mark's, ``w = z exp(-i Omega t)``, the paper's
+unbalance force along +u; phases are measured from the key mark.
 
 >>> from ambcontact import presets, simulate
 >>> fig = orbits(simulate(presets.paper("fig3")))
@@ -51,7 +51,7 @@ __all__ = [
 MM = 1e3
 UM = 1e6
 #: Text naming the rotating frame, used in axis labels.
-ROTATING_FRAME_LABEL = r"rotating frame $w = z\,e^{-i(\Omega t+\varphi_u)}$, unbalance along +u"
+ROTATING_FRAME_LABEL = r"rotating frame $w = z\,e^{-i\Omega t}$, key mark along +u"
 CLEARANCE_LABEL = "clearance circle"
 _THETA = np.linspace(0.0, 2.0 * math.pi, 361)
 
@@ -83,7 +83,7 @@ def describe(result: Result) -> str:
     >>> describe(r)
     'linear AMB, no control input'
     >>> describe(replace(r, scenario=presets.paper("fig6b")))
-    'nonlinear AMB, AMB force 425 N at -150° (phase from unbalance force)'
+    'nonlinear AMB, AMB force 425 N at -150° (phase from the key mark)'
     """
     s = result.scenario
     parts = [f"{s.system.amb.kind} AMB"]
@@ -94,7 +94,7 @@ def describe(result: Result) -> str:
         inputs.append(f"TDB whirl {s.tdb_whirl.radius * MM:g} mm at "
                       f"{_deg(s.tdb_whirl.phase_deg)}")
     if inputs:
-        parts.append(", ".join(inputs) + " (phase from unbalance force)")
+        parts.append(", ".join(inputs) + " (phase from the key mark)")
     else:
         parts.append("no control input")
     return ", ".join(parts)
@@ -198,8 +198,9 @@ def orbit_rotating(result: Result, ax: Axes | None = None, *, label: str | None 
                    legend: bool = True) -> Axes:
     """Rotor orbit ``u, v`` (mm) in the synchronously rotating frame.
 
-    ``w = u + i v = z exp(-i(Omega t + phi_u))``: the unbalance force points
-    along +u and steady forward whirl is a fixed point.
+    ``w = u + i v = z exp(-i Omega t)``, the key mark's frame: the unbalance
+    force points along ``exp(i phi_u)`` (+u for the paper's) and steady
+    forward whirl is a fixed point.
 
     Parameters
     ----------
@@ -277,7 +278,7 @@ def rotating_overlay(results: Sequence[Result], labels: Sequence[str] | None = N
     results : sequence of Result
     labels : sequence of str, optional
         One legend entry per result; by default :func:`describe` of each
-        (input phases are measured from the unbalance force).
+        (input phases are measured from the key mark).
     title : str, optional
 
     Returns
@@ -339,7 +340,7 @@ def contact_force(result: Result, ax: Axes | None = None) -> Axes:
         amp = np.array([f.amplitude_at(float(t)) for t in r.t])
         twin.plot(r.t, amp, color="C1", lw=1.5, ls="-.",
                   label=f"synchronous AMB force amplitude, {_deg(f.phase_deg)} "
-                        "(phase from unbalance force)")
+                        "(phase from the key mark)")
         twin.set_ylabel("synchronous AMB force amplitude (N)", color="C1")
         twin.set_ylim(0.0, 1.3 * f.amplitude)
         twin.tick_params(axis="y", colors="C1")

@@ -35,10 +35,12 @@ table.conventions td { border: none; padding: 0.1em 0.8em 0.1em 0; }
 
 #: How to read a page of the disk's results, stated under its title.
 CONVENTIONS = {
-    "rotating frame": "w = u + i v = z exp(-i(Omega t + phi_u)): the unbalance force points "
-                      "along +u, and a steady forward whirl is a fixed point",
+    "rotating frame": "w = u + i v = z exp(-i Omega t), the key mark's: the unbalance force "
+                      "points along exp(i phi_u) (+u for the paper's), and a steady forward "
+                      "whirl is a fixed point",
     "angles": "arg(w), in degrees from -180 to 180",
-    "input phases": "of the AMB force and the TDB whirl, measured from the unbalance force",
+    "input phases": "of the unbalance, the AMB force and the TDB whirl, measured from the key "
+                    "mark",
     "units": "SI (N, s, rad/s), unless a heading says otherwise (mm, um)",
 }
 

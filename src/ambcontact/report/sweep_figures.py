@@ -5,7 +5,7 @@ Drawing only: the classes and closed-form verdicts come from
 objects (headless, no pyplot state); save them with
 :func:`ambcontact.report.figures.save`.
 
-Conventions: phases from the unbalance force (deg), kick directions from
+Conventions: phases from the key mark (deg), kick directions from
 +x in the fixed frame (deg), forces in N, whirl radii in mm.
 """
 
@@ -26,9 +26,9 @@ _THEORY_STYLES = {"hardware": ("k", "-"), "paper": ("k", "--")}
 
 _LABELS = {
     "amb_force.amplitude": ("synchronous AMB force amplitude (N)", 1.0),
-    "amb_force.phase_deg": ("AMB force phase from the unbalance force (deg)", 1.0),
+    "amb_force.phase_deg": ("AMB force phase from the key mark (deg)", 1.0),
     "tdb_whirl.radius": ("TDB whirl radius (mm)", 1e3),
-    "tdb_whirl.phase_deg": ("TDB whirl phase from the unbalance force (deg)", 1.0),
+    "tdb_whirl.phase_deg": ("TDB whirl phase from the key mark (deg)", 1.0),
     "kick.speed": ("initial kick speed (m/s)", 1.0),
     "kick.direction_deg": ("kick direction from +x, fixed frame (deg)", 1.0),
     "rotor.speed": ("spin speed Omega (rad/s)", 1.0),

@@ -46,7 +46,7 @@ def recovery_figure(ds: xr.Dataset, title: str | None = None) -> Figure:
     cmap = ListedColormap(["#f0f0f0", "#31a354"])
     ax.pcolormesh(ds.phase, y, ds.recovers.astype(int), cmap=cmap, vmin=0, vmax=1,
                   shading="nearest")
-    ax.set_xlabel("phase from the unbalance force (deg)")
+    ax.set_xlabel("phase from the key mark (deg)")
     ax.set_ylabel(label)
     ticks = cell_ticks(np.asarray(ds.phase.values, dtype=float), angle=True)
     if ticks is not None:

@@ -13,10 +13,10 @@ paper preset (or a given base), with axes the caller may override.
   on the contact-free orbit of Eq. (4) and from the centre with the Fig. 1
   kick; the two outcomes tell contact-free, bi-stable and rub-only apart.
 
-Phases are measured from the unbalance force, 0 to 360 deg on the recovery
-maps (so that the region round 180 deg, opposite the unbalance, is in one
-piece); kick directions from +x (where the unbalance force points at
-``t = 0``).
+Phases are measured from the key mark, 0 to 360 deg on the recovery maps
+(so that the region round 180 deg, opposite the paper's unbalance at phase
+0, is in one piece); kick directions from +x (where the key mark, and the
+paper's unbalance force, point at ``t = 0``).
 
 >>> study = amb_recovery(amplitudes=[0.0, 300.0], phases=[180.0])
 >>> study.n_cases, study.space.dims
@@ -25,7 +25,6 @@ piece); kick directions from +x (where the unbalance force points at
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from typing import Any
 
@@ -96,12 +95,10 @@ def bistability_case(base: Scenario, values: Mapping[str, Any]) -> Scenario:
     case = with_parameters(base, values)
     if start == "kick":
         return case
-    w = contact_free_orbit(case.system)
+    z = contact_free_orbit(case.system)    # at t = 0 the key mark's frame is the fixed one
     limit = ORBIT_START_LIMIT * case.system.tdb.clearance
-    if abs(w) > limit:
-        w *= limit / abs(w)
-    z = w * complex(math.cos(math.radians(case.system.rotor.unbalance_phase_deg)),
-                    math.sin(math.radians(case.system.rotor.unbalance_phase_deg)))
+    if abs(z) > limit:
+        z *= limit / abs(z)
     v = 1j * case.system.rotor.speed * z
     return case.replace(initial=InitialState(rotor_position=(z.real, z.imag),
                                              rotor_velocity=(v.real, v.imag)))

@@ -10,7 +10,7 @@ but its verdicts and statistics of the end (:data:`END_OUTCOMES`: persistent
 contact, recovery, the mean force of the last revolutions) are missing: its
 end is not the run's end, and a study must not count it as a rub.
 
-Conventions: the rotating frame is ``w = z exp(-i(Omega t + phi_u))``;
+Conventions: the rotating frame is the key mark's, ``w = z exp(-i Omega t)``;
 angles are ``arg(w)`` in degrees in (-180, 180]. The *action* is the
 earliest control input in use (AMB force or TDB whirl); its start is the
 start of its ramp.

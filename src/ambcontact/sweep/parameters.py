@@ -7,7 +7,7 @@ names in :data:`DERIVED`, which set a pair field from polar parts:
 
 * ``kick.speed`` (m/s) and ``kick.direction_deg``: the initial rotor
   velocity ``v (cos a, sin a)`` in the fixed frame, direction measured from
-  +x (where the unbalance force points at ``t = 0`` when ``phi_u = 0``);
+  +x (where the key mark points at ``t = 0``);
 * ``start.radius`` (m) and ``start.angle_deg``: the initial rotor position.
 
 A derived part that is not varied keeps its value in the base scenario.

@@ -18,8 +18,9 @@
 
 The AMB is the linearised one (``wn``, ``xi``); a nonlinear AMB is
 represented by its linearisation at the centre, which its calibration makes
-equal to ``wn``, ``xi``. Conventions: ``w = z exp(-i(Omega t + phi_u))``;
-angles ``arg(w)`` in (-180, 180]; input phases from the unbalance force.
+equal to ``wn``, ``xi``. Conventions: ``w = z exp(-i Omega t)``, the key mark's frame;
+angles ``arg(w)`` in (-180, 180]; phases from the key mark, the unbalance's
+as the inputs' (the paper's unbalance at ``phi_u = 0``).
 """
 
 from __future__ import annotations
@@ -44,6 +45,7 @@ from .orbit import contact_free_orbit, dynamic_stiffness, step_response_rotating
 from .recovery import (
     amb_force_recovers,
     amb_recovery_min_force,
+    tdb_best_lead_deg,
     tdb_best_phase_deg,
     tdb_recovery_phase_window,
     tdb_whirl_recovers,
@@ -106,6 +108,7 @@ __all__ = [
     "summary",
     "synchronous_receptance",
     "synchronous_state",
+    "tdb_best_lead_deg",
     "tdb_best_phase_deg",
     "tdb_recovery_map",
     "tdb_recovery_phase_window",
@@ -135,8 +138,7 @@ def summary(system: System, phases_deg=(180.0, 150.0, -150.0), tdb_radius: float
             form: str = "paper") -> dict:
     """Every closed-form number of ``system`` as a JSON-ready dict.
 
-    Lengths in mm, angles in degrees, phases of inputs from the unbalance
-    force.
+    Lengths in mm, angles in degrees, phases from the key mark.
 
     Examples
     --------
@@ -162,8 +164,9 @@ def summary(system: System, phases_deg=(180.0, 150.0, -150.0), tdb_radius: float
                                      for p in phases_deg},
         "tdb_radius_mm": tdb_radius * 1e3,
         "tdb_recovery_phase_window_deg": tdb_recovery_phase_window(system, tdb_radius, form),
-        "conventions": {"angle": "arg(w) in (-180, 180], w = z exp(-i(Omega t + phi_u))",
+        "conventions": {"angle": "arg(w) in (-180, 180], w = z exp(-i Omega t), the key-mark "
+                                 "frame",
                         "phase_deg": "the paper's phi: w_E = r_E exp(-i phi)",
                         "psi_deg": "the paper's psi of the contact normal: n = exp(-i psi)",
-                        "input_phases": "measured from the unbalance force"},
+                        "input_phases": "measured from the key mark, as the unbalance's"},
     }

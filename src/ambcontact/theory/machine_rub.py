@@ -5,11 +5,10 @@ disk's ``1 / D`` replaced by the machine's closed-loop synchronous
 receptances (Keogh and Cole, *Proc. IMechE C* 217, 2003: the contact
 condition written with the rotor's receptance at the contact plane).
 
-**Frame.** ``w = z exp(-i Omega t)``: the rotating frame of the key mark
-(the disk theory's ``phi_u = 0``); each :class:`~ambcontact.machine.Unbalance`
-contributes its own ``exp(i phi_u)``, and the phase of a synchronous AMB
-force is measured from the key mark too, which is "from the unbalance
-force" whenever the machine's unbalance is at phase 0 (as in the paper).
+**Frame.** ``w = z exp(-i Omega t)``: the rotating frame of the key mark,
+the disk theory's; each :class:`~ambcontact.machine.Unbalance` contributes
+its own ``exp(i phi_u)``, and the phase of a synchronous AMB force is
+measured from the key mark too.
 
 **Receptance.** ``H(z, z')``: forward rotating-frame displacement at ``z``
 per unit forward synchronous force at ``z'`` (:func:`synchronous_receptance`).

@@ -73,7 +73,7 @@ def bistability_map(system: System, speeds: np.ndarray, unbalances: np.ndarray,
 
 def amb_recovery_map(system: System, amplitudes: np.ndarray, phases_deg: np.ndarray,
                      form: str = "paper") -> xr.Dataset:
-    """Whether each synchronous AMB force (amplitude, phase from unbalance) leaves no rub."""
+    """Whether each synchronous AMB force (amplitude, phase from the key mark) leaves no rub."""
     amplitudes = np.asarray(amplitudes, dtype=float)
     phases_deg = np.asarray(phases_deg, dtype=float)
     ok = np.array([[amb_force_recovers(system, a, p, form) for p in phases_deg]
@@ -83,13 +83,13 @@ def amb_recovery_map(system: System, amplitudes: np.ndarray, phases_deg: np.ndar
                       {"long_name": "no steady rub remains"})},
         coords={"amplitude": ("amplitude", amplitudes, {"units": "N"}),
                 "phase": ("phase", phases_deg,
-                          {"units": "deg", "long_name": "phase from the unbalance force"})},
+                          {"units": "deg", "long_name": "phase from the key mark"})},
         attrs={"form": form, "kind": "AMB force recovery map"})
 
 
 def tdb_recovery_map(system: System, radii: np.ndarray, phases_deg: np.ndarray,
                      form: str = "paper") -> xr.Dataset:
-    """Whether each synchronous TDB whirl (radius, phase from unbalance) leaves no rub."""
+    """Whether each synchronous TDB whirl (radius, phase from the key mark) leaves no rub."""
     radii = np.asarray(radii, dtype=float)
     phases_deg = np.asarray(phases_deg, dtype=float)
     ok = np.array([[tdb_whirl_recovers(system, r, p, form) for p in phases_deg]
@@ -98,7 +98,7 @@ def tdb_recovery_map(system: System, radii: np.ndarray, phases_deg: np.ndarray,
         {"recovers": (("radius", "phase"), ok, {"long_name": "no steady rub remains"})},
         coords={"radius": ("radius", radii, {"units": "m"}),
                 "phase": ("phase", phases_deg,
-                          {"units": "deg", "long_name": "phase from the unbalance force"})},
+                          {"units": "deg", "long_name": "phase from the key mark"})},
         attrs={"form": form, "kind": "TDB whirl recovery map"})
 
 
@@ -108,7 +108,7 @@ def machine_maps(system: System, form: str = "paper") -> dict[str, xr.Dataset]:
     ``bistability``: speed 0.2-3 Omega (70 points) x unbalance 0.02-5 f_u
     (70); ``amb_recovery``: amplitude 0-2 f_u (100) x phase -180-178 deg
     (every 2 deg); ``tdb_recovery``: whirl radius 0-c_r (100) x the same
-    phases. Phases are measured from the unbalance force.
+    phases. Phases are measured from the key mark.
 
     Examples
     --------

@@ -1,10 +1,14 @@
 """The contact-free synchronous orbit (paper Eq. 4) and its step-response transient (Eq. 11).
 
-Convention: ``w = z exp(-i(Omega t + phi_u))``, so the unbalance force is
-real and positive in the rotating frame.
+Convention: ``w = z exp(-i Omega t)``, the rotating frame of the key mark, in
+which the unbalance force is the constant ``f_u exp(i phi_u)``
+(:func:`unbalance_phasor`; real and positive for the paper's ``phi_u = 0``).
 """
 
 from __future__ import annotations
+
+import cmath
+import math
 
 import numpy as np
 
@@ -19,6 +23,17 @@ def dynamic_stiffness(system: System) -> complex:
     return m * (wn**2 - om**2 + 2j * xi * wn * om)
 
 
+def unbalance_phasor(system: System) -> complex:
+    """The unbalance force in the key mark's rotating frame, ``f_u exp(i phi_u)`` (N).
+
+    >>> from ambcontact.engine.model import Rotor, System
+    >>> unbalance_phasor(System(rotor=Rotor(unbalance_phase_deg=90.0))).imag
+    425.0
+    """
+    rotor = system.rotor
+    return rotor.unbalance_force * cmath.exp(1j * math.radians(rotor.unbalance_phase_deg))
+
+
 def contact_free_orbit(system: System) -> complex:
     """Steady contact-free rotating-frame position ``w_E = r_E exp(-i phi)`` (m), Eq. (4).
 
@@ -28,7 +43,7 @@ def contact_free_orbit(system: System) -> complex:
     >>> round(abs(contact_free_orbit(System())) * 1e3, 3)
     0.166
     """
-    return system.rotor.unbalance_force / dynamic_stiffness(system)
+    return unbalance_phasor(system) / dynamic_stiffness(system)
 
 
 def step_response_rotating(system: System, t: np.ndarray) -> np.ndarray:

@@ -1,8 +1,8 @@
 """Synchronous inputs that leave no steady rub (paper section 4), in closed form.
 
-In the rotating frame a synchronous AMB force ``A e^{i(Omega t + phi_u +
-phi)}`` is the constant ``A e^{i phi}``, and a synchronous whirl of the TDB
-base ``a e^{i(Omega t + phi_u + phi)}`` the constant ``b = a e^{i phi}``,
+In the rotating frame of the key mark a synchronous AMB force ``A e^{i(Omega t
++ phi)}`` is the constant ``A e^{i phi}``, and a synchronous whirl of the TDB
+base ``a e^{i(Omega t + phi)}`` the constant ``b = a e^{i phi}``,
 which moves the TDB centre by ``T b`` (``T`` the mount's synchronous
 transfer, 1 for a rigid TDB). Either way the rub condition
 ``n (Z + f_c Q) = f_eff`` of :mod:`.rub` keeps its form with the unbalance
@@ -10,10 +10,13 @@ replaced by an effective force
 
 ``f_eff = f_u + A e^{i phi}`` (AMB force) or ``f_eff = f_u - D T b`` (TDB whirl),
 
-so no steady rub remains exactly when ``|f_eff| < rub_threshold``: a disc
-in the AMB-force plane centred on ``-f_u``, and a disc in the base plane
-centred on ``w_E / T`` of radius ``rub_threshold / |D T|``. Phases are
-measured from the unbalance force.
+``f_u = |f_u| e^{i phi_u}`` the unbalance force
+(:func:`~ambcontact.theory.orbit.unbalance_phasor`), so no steady rub remains
+exactly when ``|f_eff| < rub_threshold``: a disc in the AMB-force plane
+centred on ``-f_u``, and a disc in the base plane centred on ``w_E / T`` of
+radius ``rub_threshold / |D T|``. Phases are measured from the key mark, the
+unbalance's as the inputs'; with the paper's ``phi_u = 0`` that is from the
+unbalance force.
 """
 
 from __future__ import annotations
@@ -22,13 +25,14 @@ import cmath
 import math
 
 from ..engine.model import System
+from .orbit import unbalance_phasor
 from .rub import rub_model, rub_threshold, wrap_deg
 
 
 def amb_force_recovers(system: System, amplitude: float, phase_deg: float,
                        form: str = "paper") -> bool:
     """Whether a synchronous AMB force leaves no steady rub."""
-    f_eff = system.rotor.unbalance_force + amplitude * cmath.exp(1j * math.radians(phase_deg))
+    f_eff = unbalance_phasor(system) + amplitude * cmath.exp(1j * math.radians(phase_deg))
     return abs(f_eff) < rub_threshold(rub_model(system, form))
 
 
@@ -49,7 +53,7 @@ def amb_recovery_min_force(system: System, phase_deg: float, form: str = "paper"
     f_min = rub_threshold(rub_model(system, form))
     if fu < f_min:
         return 0.0
-    c = math.cos(math.radians(phase_deg))
+    c = math.cos(math.radians(phase_deg - system.rotor.unbalance_phase_deg))
     disc = f_min**2 - fu**2 * (1.0 - c * c)
     if disc < 0.0 or -fu * c - math.sqrt(disc) <= 0.0:
         return None
@@ -60,20 +64,40 @@ def _tdb_disc(system: System, form: str) -> tuple[complex, float]:
     """Centre and radius (m) of the disc of base positions that leave no rub."""
     model = rub_model(system, form)
     gain = model.d * model.tdb_transfer
-    return system.rotor.unbalance_force / gain, rub_threshold(model) / abs(gain)
+    return unbalance_phasor(system) / gain, rub_threshold(model) / abs(gain)
 
 
-def tdb_best_phase_deg(system: System, form: str = "paper") -> float:
-    """TDB whirl phase (deg, from the unbalance force) that needs the smallest radius.
+def tdb_best_lead_deg(system: System, form: str = "paper") -> float:
+    """How far the best TDB whirl phase leads the unbalance force (deg).
 
-    The direction of the centre of the disc of recovering base positions;
-    it depends on the machine, not on the unbalance's size.
+    The direction of the centre of the disc of recovering base positions,
+    from the unbalance force's; it depends on the machine, not on the
+    unbalance's size or phase, so a supervisor adds it to its estimate of
+    the unbalance's phase.
 
     Examples
     --------
     >>> from ambcontact.engine.model import LinearAMB, System
+    >>> round(tdb_best_lead_deg(System(amb=LinearAMB())), 1)
+    -169.5
+    """
+    return tdb_best_phase_deg(system.replace(rotor=system.rotor.replace(unbalance_phase_deg=0.0)),
+                              form)
+
+
+def tdb_best_phase_deg(system: System, form: str = "paper") -> float:
+    """TDB whirl phase (deg, from the key mark) that needs the smallest radius.
+
+    The direction of the centre of the disc of recovering base positions:
+    the unbalance's phase plus :func:`tdb_best_lead_deg`.
+
+    Examples
+    --------
+    >>> from ambcontact.engine.model import LinearAMB, Rotor, System
     >>> round(tdb_best_phase_deg(System(amb=LinearAMB())), 1)
     -169.5
+    >>> round(tdb_best_phase_deg(System(rotor=Rotor(unbalance_phase_deg=90.0), amb=LinearAMB())), 1)
+    -79.5
     """
     centre, _ = _tdb_disc(system.replace(rotor=system.rotor.replace(unbalance_force=1.0)), form)
     return math.degrees(cmath.phase(centre))

@@ -7,8 +7,10 @@ Two forms of the same condition:
   rigid if ``tdb.rigid``) and its linear contact stiffness (receptance
   form).
 
-In the rotating frame a steady rub has a constant contact normal ``n``
-and contact force ``-f_c (1 + i mu) n`` on the rotor. With ``D`` the AMB
+In the rotating frame of the key mark (``w = z exp(-i Omega t)``) a steady
+rub has a constant contact normal ``n`` and contact force ``-f_c (1 + i mu) n``
+on the rotor, and the unbalance force is ``f_u = |f_u| exp(i phi_u)``
+(:func:`~ambcontact.theory.orbit.unbalance_phasor`). With ``D`` the AMB
 dynamic stiffness (:func:`~ambcontact.theory.orbit.dynamic_stiffness`),
 ``D_B = kB - mB Omega^2 + i Omega cB`` that of the TDB on its mount and
 ``q = 1 + i mu``, the rotor ``D w = f_u - f_c q n``, the TDB
@@ -31,7 +33,7 @@ import numpy as np
 
 from ..engine.model import System
 from ..errors import ParameterError
-from .orbit import dynamic_stiffness
+from .orbit import dynamic_stiffness, unbalance_phasor
 
 FORMS = ("paper", "hardware")
 
@@ -137,9 +139,9 @@ def rub_branches(system: System, form: str = "paper") -> list[RubBranch]:
     [1400.8, 678.3]
     """
     model = rub_model(system, form)
-    fu = system.rotor.unbalance_force
+    fu = unbalance_phasor(system)
     branches = []
-    for fc in _roots(model, fu):
+    for fc in _roots(model, abs(fu)):
         n = fu / (model.z + fc * model.q)
         w, w_b = _positions(system, model, fc, n)
         psi = -math.degrees(cmath.phase(n))
@@ -182,9 +184,10 @@ def rub_min_unbalance(system: System, form: str = "paper") -> float:
 def rub_stiffness(system: System, angle_deg: float) -> float:
     """Angular stiffness of the sliding rotor about a paper-form rub at ``arg(w)`` (1/s^2).
 
-    With a rigid TDB and rigid contact the rotor keeps ``w = c_r e^{i theta}``
-    and Eq. (3) splits along the normal (which gives ``f_c``) and the
-    tangent. Eliminating ``f_c`` (friction ``-mu f_c`` along the tangent,
+    With a rigid TDB and rigid contact the rotor keeps ``w = c_r e^{i (theta +
+    phi_u)}``, ``theta`` its angle from the unbalance force (``angle_deg`` is
+    from the key mark), and Eq. (3) splits along the normal (which gives
+    ``f_c``) and the tangent. Eliminating ``f_c`` (friction ``-mu f_c`` along the tangent,
     the slip being positive) leaves
 
     ``theta'' + (2 xi wn + 2 mu Omega) theta' + mu theta'^2
@@ -198,7 +201,7 @@ def rub_stiffness(system: System, angle_deg: float) -> float:
     """
     f = system.rotor.unbalance_force / (system.rotor.mass * system.tdb.clearance)
     mu = system.contact.friction_coefficient
-    theta = math.radians(angle_deg)
+    theta = math.radians(angle_deg - system.rotor.unbalance_phase_deg)
     return f * (math.cos(theta) - mu * math.sin(theta))
 
 
@@ -228,7 +231,7 @@ def _rotating_rhs(system: System, x: np.ndarray) -> np.ndarray:
     fn = max(contact.stiffness * delta + contact.damping * rate, 0.0)
     force = -fn * (1.0 + 1j * contact.friction_coefficient) * n
     amb = -m * wn**2 * w - 2.0 * xi * wn * m * (wd + 1j * om * w)
-    wdd = -2j * om * wd + om**2 * w + (amb + rotor.unbalance_force + force) / m
+    wdd = -2j * om * wd + om**2 * w + (amb + unbalance_phasor(system) + force) / m
     out = [wd.real, wd.imag, wdd.real, wdd.imag]
     if x.size > 4:
         mount = -tdb.mount_stiffness * w_b - tdb.mount_damping * (wd_b + 1j * om * w_b)

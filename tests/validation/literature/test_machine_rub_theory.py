@@ -57,14 +57,13 @@ def _paper_system(mass: float = MASS, fu: float = FU, phase_deg: float = 0.0,
                   tdb=TDB(clearance=C_R), contact=Contact(friction_coefficient=MU))
 
 
-def _assert_same_branches(machine_branches, disk_branches, angle_shift=0.0):
+def _assert_same_branches(machine_branches, disk_branches):
     assert len(machine_branches) == len(disk_branches) > 0
     for b, d in zip(machine_branches, disk_branches, strict=True):
         assert b.contact_force == pytest.approx(d.contact_force, rel=1e-9)
         assert b.driving_force == pytest.approx(d.driving_force, rel=1e-9)
-        assert b.psi_deg == pytest.approx(theory.rub.wrap_deg(d.psi_deg - angle_shift), abs=1e-7)
-        assert b.angle_deg == pytest.approx(theory.rub.wrap_deg(d.angle_deg + angle_shift),
-                                            abs=1e-7)
+        assert b.psi_deg == pytest.approx(d.psi_deg, abs=1e-7)
+        assert b.angle_deg == pytest.approx(d.angle_deg, abs=1e-7)
 
 
 @pytest.mark.parametrize("form", ["paper", "hardware"])
@@ -96,11 +95,21 @@ def test_disk_branches_are_the_papers(fu):
                           theory.rub_branches(_paper_system(fu=fu), form="paper"))
 
 
-def test_disk_with_an_unbalance_phase_turns_by_that_phase():
-    """The machine's frame is the key mark's, the disk theory's turns with phi_u."""
+def test_disk_with_an_unbalance_phase_has_the_papers_branches():
+    """Both theories work in the key mark's frame, so with the unbalance at 30 deg their
+    branches still agree, angle for angle."""
     _assert_same_branches(theory.machine_rub_branches(_disk(phase_deg=30.0), "tdb"),
-                          theory.rub_branches(_paper_system(phase_deg=30.0), form="paper"),
-                          angle_shift=30.0)
+                          theory.rub_branches(_paper_system(phase_deg=30.0), form="paper"))
+
+
+@pytest.mark.parametrize("phase", PHASES)
+def test_disk_recovery_threshold_with_an_unbalance_phase_is_the_papers(phase):
+    ours = theory.machine_amb_recovery_min_force(_disk(phase_deg=30.0), "tdb", "amb", phase)
+    paper = theory.amb_recovery_min_force(_paper_system(phase_deg=30.0), phase, form="paper")
+    if paper is None:
+        assert ours is None
+    else:
+        assert ours == pytest.approx(paper, rel=1e-9)
 
 
 def test_disk_rub_threshold_is_the_papers():

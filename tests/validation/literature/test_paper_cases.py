@@ -47,7 +47,8 @@ def test_loss_force_ordering_follows_the_paper(paper):
 
 
 def test_tdb_whirl_recovers_in_our_phase_window():
-    """0.1 mm synchronous TDB whirl recovers the rotor at 180 deg from the unbalance force.
+    """0.1 mm synchronous TDB whirl recovers the rotor at 180 deg from the key mark, where the
+    paper's unbalance sits.
 
     (The paper's 90 deg is in its own, unstated, phase origin.)
     """

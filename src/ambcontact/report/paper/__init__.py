@@ -4,9 +4,9 @@ Writes one PNG per figure, ``report.md`` (the paper's quoted numbers beside
 ours), the same as a self-contained ``report.html``, and ``summary.json``
 (the same numbers), and every case's results as NetCDF in ``results/``
 (redraw them with ``ambcontact plot``). Phases are measured from
-the unbalance force (our convention); the paper does not state its origin,
-so for the TDB actuation we also report the window of phases that
-recovers the rotor in our convention.
+the key mark, where the paper's unbalance sits (our convention); the paper
+does not state its origin, so for the TDB actuation we also report the
+window of phases that recovers the rotor in our convention.
 
 Modules
 -------

@@ -51,7 +51,7 @@ def run_cases(tick: Tick = _no_tick) -> dict[str, Result]:
 
 def tdb_phase_scan(base: Scenario, step_deg: float = TDB_PHASE_STEP_DEG,
                    tick: Tick = _no_tick) -> list[tuple[float, bool]]:
-    """Whether each TDB whirl phase (from the unbalance force) ends contact-free."""
+    """Whether each TDB whirl phase (from the key mark) ends contact-free."""
     rows = []
     for phase in np.arange(-180.0, 180.0, step_deg):
         tick(f"TDB phase {phase:+.0f} deg")
@@ -176,7 +176,8 @@ def compute(tick: Tick = _no_tick) -> tuple[dict, dict[str, Result]]:
     numbers = {"paper": PAPER_NUMBERS, "ours": ours,
                "conventions": analysis.CONVENTIONS,
                "notes": {"tdb_whirl": "radius 0.1 mm ramped in over 0.1 s from t = 0.1 s; "
-                                      "phases from the unbalance force",
+                                      "phases from the key mark (the unbalance's "
+                                      "at 0)",
                          "amb_force": "ramped from 0 at t = 0.1 s to the paper's value "
                                       "over 0.1 s and held"}}
     return numbers, results

@@ -33,7 +33,7 @@ def _fig8(results: dict[str, Result]) -> Figure:
         labels.append(f"0.1 mm at {best.scenario.tdb_whirl.phase_deg:.0f} deg "
                       "(middle of our recovery window)")
     return plotting.rotating_overlay(
-        runs, labels, title="Fig 8: synchronous TDB whirl, phase from unbalance force")
+        runs, labels, title="Fig 8: synchronous TDB whirl, phase from the key mark")
 
 
 def paper_figures(results: dict[str, Result]) -> dict[str, Figure]:
@@ -45,11 +45,11 @@ def paper_figures(results: dict[str, Result]) -> dict[str, Figure]:
         "fig4.png": plotting.orbits(results["fig4"], title="Fig 4: nonlinear AMB, "
                                     "0.3 m/s kick -> persistent forward rub"),
         "fig5.png": plotting.orbits(results["fig5"], title="Fig 5: synchronous AMB force "
-                                    "at 180 deg (from unbalance), ramp to 270 N"),
+                                    "at 180 deg (from the key mark), ramp to 270 N"),
         "fig6.png": plotting.rotating_overlay(
             [results["fig6a"], results["fig6b"]],
             ["+150 deg, ramp to 340 N", "-150 deg, ramp to 425 N"],
-            title="Fig 6: synchronous AMB force, phase from unbalance force"),
+            title="Fig 6: synchronous AMB force, phase from the key mark"),
         "fig7.png": plotting.contact_force_figure(
             results["fig6b"], title="Fig 7: contact force, AMB force at -150 deg to 425 N"),
         "fig8.png": _fig8(results),

@@ -5,9 +5,9 @@ Each section is its own function of the numbers :func:`.cases.compute` returns.
 
 from __future__ import annotations
 
-INTRO = ("Phases are measured from the unbalance force; the rotating frame is "
-         "w = z exp(-i(Omega t + phi_u)). The paper does not state its phase origin, so "
-         "phases may differ from its values by a constant.")
+INTRO = ("Phases are measured from the key mark, where the paper's unbalance sits "
+         "(phase 0); the rotating frame is w = z exp(-i Omega t). The paper does not state "
+         "its phase origin, so phases may differ from its values by a constant.")
 WHY_ABOVE = (
     "Why the simulated thresholds lie above the closed forms: the closed forms are "
     "quasi-static (the rub is lost where its stable branch merges with the saddle), "
@@ -55,7 +55,7 @@ def _comparison_rows(paper: dict, ours: dict) -> list[tuple[str, str, str]]:
                      f"with the real TDB, {_fmt(th['amb_recovery_min_force_N'][key], ' N')} "
                      "in the paper form)"))
     rows.append(("TDB whirl 0.1 mm recovers (Fig 8)", "yes, at 90 deg (origin not stated)",
-                 f"at 90 deg from unbalance: {_fmt(ours['tdb_whirl_recovers_at_paper_phase'])}; "
+                 f"at 90 deg from the key mark: {_fmt(ours['tdb_whirl_recovers_at_paper_phase'])}; "
                  f"recovering phases: {_windows(ours['tdb_whirl_recovery_phase_windows_deg'])}"
                  f" deg (closed form: {_windows(hw['tdb_recovery_phase_window_deg'], ' deg')} "
                  f"with the real TDB, {_windows(th['tdb_recovery_phase_window_deg'], ' deg')} "
