@@ -42,7 +42,8 @@ print(misses, hits)
 """
 
 #: One script a process: the disk's engine; a whole machine kicked into contact, then a
-#: drop (AMBs failed, gravity, a free spin) onto the ball TDBs of ``rigid-body-ball``.
+#: drop (AMBs failed, gravity, a free spin) onto the ball TDBs of ``rigid-body-ball``, then
+#: the paper's disk as a one-plane machine.
 RUNS = {
     "disk": """
 from ambcontact import presets, simulate
@@ -57,6 +58,8 @@ simulate_machine(presets.machine("rigid-body"), kick)
 drop = MachineRun(solver=Solver(t_end=2e-3), failure=AMBFailure(stations="all"),
                   gravity=Gravity(acceleration=(0.0, -9.81)), spin=Spin(free=True))
 simulate_machine(presets.machine("rigid-body-ball"), drop)
+disk, run = presets.paper_machine("fig4")   # a one-plane machine: an evaluation of its own
+simulate_machine(disk, run.replace(solver=run.solver.replace(t_end=1e-3)))
 """,
 }
 

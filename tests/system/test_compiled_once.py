@@ -22,6 +22,8 @@ from ambcontact.engine.model import Solver
 from ambcontact.machine import MachineRun, simulate_machine
 simulate(presets.paper("fig4").with_solver(t_end=0.002))
 simulate_machine(presets.machine("rigid-body"), MachineRun(solver=Solver(t_end=0.002)))
+disk, run = presets.paper_machine("fig4")
+simulate_machine(disk, run.replace(solver=Solver(t_end=0.002)))
 """
 _PROBE = _RUNS + """
 from ambcontact.engine import integrator as I
@@ -40,10 +42,10 @@ def test_the_disk_and_a_machine_run_on_one_compiled_stepping_loop():
 
 def test_a_second_process_loads_every_kernel_from_the_cache():
     exec(_RUNS, {})  # this process compiles (or loads) them and leaves them in the cache
-    assert core.is_ready("disk") and core.is_ready("machine")
+    assert all(core.is_ready(kind) for kind in core.KINDS)
     done = subprocess.run([sys.executable, "-c", _PROBE], capture_output=True, text=True,
                           timeout=900)
     assert done.returncode == 0, done.stderr[-2000:]
     misses, hits = map(int, done.stdout.split())
     assert misses == 0, "a kernel was compiled again in a process that found it cached"
-    assert hits >= 6
+    assert hits >= 7

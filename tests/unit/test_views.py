@@ -48,20 +48,33 @@ def test_an_integer_array_keeps_its_element_type():
     assert _int_total(ip) == 3 - 7 + 2**40
 
 
-def test_the_machine_parts_never_ask_a_view_for_its_size():
-    """An address has no length and a matrix view reports UNSIZED rows: a part of the machine's
-    evaluation that takes its arrays by address (``_arrays``) must only index them, and never
-    from the end (an address reads before its data there). Read from the source."""
+def _compiled_functions(module) -> list:
+    """The functions of ``module``'s source compiled by numba (decorated with ``njit``)."""
     import ast
     from pathlib import Path
 
-    import ambcontact.physics.machine_rhs as rhs
+    tree = ast.parse(Path(module.__file__).read_text())
+    return [f for f in tree.body if isinstance(f, ast.FunctionDef)
+            and any(isinstance(d, ast.Call) and getattr(d.func, "id", "") == "njit"
+                    for d in f.decorator_list)]
 
-    tree = ast.parse(Path(rhs.__file__).read_text())
-    parts = [f for f in tree.body if isinstance(f, ast.FunctionDef)
-             and any(isinstance(n, ast.Call) and getattr(n.func, "id", "") == "_arrays"
-                     for n in ast.walk(f))]
+
+def test_the_machine_parts_never_ask_a_view_for_its_size():
+    """An address has no length and a matrix view reports UNSIZED rows: a part of the machine's
+    evaluation, or of the one-plane evaluation, that takes its arrays by address (``arrays``)
+    or is handed them must only index them, and never from the end (an address reads before
+    its data there). Read from the source."""
+    import ast
+
+    import ambcontact.physics.machine_rhs as rhs
+    import ambcontact.physics.one_plane as one_plane
+
+    parts = [f for f in _compiled_functions(rhs)
+             if any(isinstance(n, ast.Call) and getattr(n.func, "id", "") == "arrays"
+                    for n in ast.walk(f))]
     assert {f.name for f in parts} >= {"_ambs", "_tdbs", "_inputs", "_spin"}
+    parts += _compiled_functions(one_plane)
+    assert "evaluate_one_plane" in {f.name for f in parts}
     for part in parts:
         for node in ast.walk(part):
             assert not (isinstance(node, ast.Call) and getattr(node.func, "id", "") == "len"), \

@@ -254,8 +254,9 @@ def run_machine_simulate(args: argparse.Namespace) -> int:
     shapes = shape_times(args, run)
     warn_sagged_rest(machine, run)
     from ..engine.core import prepare_loudly  # here: it loads the compiled engine
+    from ..machine.transient import evaluation_kind
 
-    prepare_loudly("machine", args.quiet)
+    prepare_loudly(evaluation_kind(machine, run), args.quiet)
     bar = progress_bar(args.quiet)
     with bar:
         result, stop = kept_on_interrupt(

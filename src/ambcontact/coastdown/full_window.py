@@ -113,7 +113,7 @@ def open_stand(machine: Machine, run: MachineRun) -> tuple[Machine, Stand, list[
     machine = explicit_damping(machine)
     packed = pack_machine(machine, run.replace(solver=run.solver.replace(
         t_end=run.coastdown.window(machine.speed))))
-    core.prepare("machine")
+    core.prepare(packed.evaluation_kind)
     state = start_state(packed.y0, packed.model(), packed.frame, packed.n_contacts,
                         run.solver.rtol, packed.atol, packed.max_step)
     heats = tdb_heats(machine, run.thermal)

@@ -34,8 +34,9 @@ from . import integrator as I
 
 log = logging.getLogger(__name__)
 
-#: The kinds of model, as :func:`ambcontact.physics.models.evaluation_address` names them.
-KINDS = ("disk", "machine")
+#: The kinds of model, as :func:`ambcontact.physics.models.evaluation_address` names them: a
+#: one-plane machine's evaluation is a kind of its own, its integrator the machine's.
+KINDS = ("disk", "machine", "one-plane")
 #: What a user reads while the core compiles.
 NOTICE = "compiling the numerical core (first run only, about half a minute)"
 
@@ -69,7 +70,7 @@ def _integrator_signatures(kind: str) -> list[tuple[object, tuple]]:
              (I.to_fixed, (0.0, y, frame)),
              (I.evaluate_fixed, (0.0, y, model, 0.0, n_c)),
              (I.initial_step, (0.0, y, model, 0.0, n_c, 1e-6, y, 1.0))]
-    if kind == "machine":
+    if kind != "disk":
         calls.append((I.scratch_samples, (t_out, np.zeros((2, n)), model, 0.0, n_c, 0, 1)))
     else:
         calls.append((diagnostics, (t_out, np.zeros((2, n)), np.zeros(4),

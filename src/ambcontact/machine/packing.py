@@ -21,7 +21,7 @@ from ..engine.inputs import set_input
 from ..errors import ParameterError
 from ..physics import layout as L
 from ..physics import machine_layout as ML
-from ..physics.models import Model, machine_model
+from ..physics.models import Model, machine_kind, machine_model
 from .impact import ball_damping
 from .layout import StateLayout, state_layout
 from .linear import closed_loop_eigenvalues, linear_system
@@ -147,6 +147,18 @@ class PackedMachine:
     def model(self, p: np.ndarray | None = None) -> Model:
         """The model the integrator evaluates, ``p`` a working copy if given."""
         return machine_model(self.p if p is None else p, self.ip, self.matrices, self.scratch)
+
+    @property
+    def evaluation_kind(self) -> str:
+        """Which compiled evaluation :meth:`model` calls: ``"one-plane"`` for a machine of one
+        plane (:mod:`ambcontact.physics.one_plane`), else ``"machine"``; the kind
+        :func:`ambcontact.engine.core.prepare` compiles for it.
+
+        >>> from ambcontact import presets
+        >>> pack_machine(*presets.paper_machine("fig4")).evaluation_kind
+        'one-plane'
+        """
+        return machine_kind(self.p, self.ip, self.matrices)
 
     def integration_model(self, p: np.ndarray) -> Model:
         """The model for an integration with the inputs ``p``: on a copy of them that writes

@@ -336,7 +336,7 @@ def simulate_machine(machine: Machine, run: MachineRun | None = None, *,
     elif start is not None:
         packed = replace(packed, y0=_checked_start(start, packed))
     t_out = output_times(machine, run)
-    core.prepare("machine")  # before the clock: a first run's compile is not the run's time
+    core.prepare(packed.evaluation_kind)  # before the clock: a compile is not the run's time
     wall = time.perf_counter()
     p = packed.p.copy()
     try:
@@ -348,6 +348,19 @@ def simulate_machine(machine: Machine, run: MachineRun | None = None, *,
     return _collected(machine, run, packed, p, t_out, state, time.perf_counter() - wall)
 
 
+def evaluation_kind(machine: Machine, run: MachineRun) -> str:
+    """The compiled evaluation a run of ``machine`` calls (``"machine"`` or ``"one-plane"``),
+    for :func:`ambcontact.engine.core.prepare`; the machine and the run checked as
+    :func:`simulate_machine` checks them.
+
+    >>> from ambcontact import presets
+    >>> evaluation_kind(presets.machine("rigid-body"), MachineRun())
+    'machine'
+    """
+    check_levitation(machine)
+    return pack_machine(machine, run).evaluation_kind
+
+
 def checkpoint(machine: Machine, history: MachineRun) -> MachineCheckpoint:
     """Run ``history`` (from :func:`ambcontact.machine.checkpoint.history_of`) of
     ``machine`` and keep where it ended, for ``simulate_machine(..., start=...)`` to
@@ -357,7 +370,7 @@ def checkpoint(machine: Machine, history: MachineRun) -> MachineCheckpoint:
                              "a history without them (see history_of)")
     check_levitation(machine)
     packed = pack_machine(machine, history)
-    core.prepare("machine")
+    core.prepare(packed.evaluation_kind)
     state = _integrate(packed, packed.p.copy(), history, output_times(machine, history), None,
                        machine)
     return MachineCheckpoint(machine=machine, history=history, run=state)

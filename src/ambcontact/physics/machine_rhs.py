@@ -53,11 +53,11 @@ from .views import matrix
 # its compile). Only compiled code calls them: no entry points for Python.
 _PART = {"cache": True, "error_model": "numpy", "_nrt": False, "no_cpython_wrapper": True,
          "no_cfunc_wrapper": True}
-_INLINE = {**_PART, "inline": "always"}
+INLINE = {**_PART, "inline": "always"}
 
 
-@njit(**_INLINE)
-def _arrays(at):
+@njit(**INLINE)
+def arrays(at):
     """The arrays behind :class:`.views.Addresses`: ``y, p, ip, mat, scratch, dydt, gap``.
 
     The vectors are their addresses themselves, which index as arrays do but
@@ -68,7 +68,7 @@ def _arrays(at):
     return at.y, at.p, at.ip, matrix(at.matrices, at.columns), at.scratch, at.dydt, at.gap
 
 
-@njit(**_INLINE)
+@njit(**INLINE)
 def _station(mat, row, y, start, n):
     """``B y[start:start + n]`` at the station whose map starts at ``row``: ``(x, y)``."""
     x = 0.0
@@ -85,7 +85,7 @@ def _station(mat, row, y, start, n):
 COLUMNS_FROM = 8
 
 
-@njit(**_INLINE)
+@njit(**INLINE)
 def _entry(mat, base, i, kind, v, start, n):
     """Row ``i`` of the rotor matrix of shape ``kind`` stored transposed from row ``base``,
     times ``v[start:start + n]``: its diagonal entry's product, 0, or its row's sum."""
@@ -99,7 +99,7 @@ def _entry(mat, base, i, kind, v, start, n):
     return total
 
 
-@njit(**_INLINE)
+@njit(**INLINE)
 def _dense_product(mat, base, v, start, out, at, n):
     """``out[at:at + n] = A v[start:start + n]``, ``A`` a dense rotor matrix stored
     transposed from row ``base``.
@@ -118,7 +118,7 @@ def _dense_product(mat, base, v, start, out, at, n):
             out[at + i] += mat[base + j, i] * vj
 
 
-@njit(**_INLINE)
+@njit(**INLINE)
 def _rotor_forces(speed, y, ip, mat, scratch, n):
     """The rotor's rows, ``f - Omega G q' - K q - C q'`` into ``scratch[n:2n]`` (``f`` the
     generalised forces in ``scratch[:n]``); returns ``q'^T C q'``. On a rotor of
@@ -147,20 +147,20 @@ def _rotor_forces(speed, y, ip, mat, scratch, n):
     return loss
 
 
-@njit(**_INLINE)
+@njit(**INLINE)
 def _apply(mat, row, fx, fy, forces, n):
     """Add ``B^T (fx, fy)`` of the station at ``row`` to the generalised forces."""
     for j in range(n):
         forces[j] += mat[row, j] * fx + mat[row + 1, j] * fy
 
 
-@njit(**_INLINE)
-def _clip(value, limit):
+@njit(**INLINE)
+def clip(value, limit):
     return min(max(value, -limit), limit)
 
 
-@njit(**_INLINE)
-def _magnets(ax, ay, ix, iy, p, po, diag, d, record):
+@njit(**INLINE)
+def magnets(ax, ay, ix, iy, p, po, diag, d, record):
     """The 8-pole AMB's force at actuator displacement ``(ax, ay)`` under control currents
     ``(ix, iy)``: coils at ``i0 +- i_c``, clipped to ``[0, i0 + limit]`` (:mod:`.amb`); the
     coil currents into the diagnostics if ``record``."""
@@ -176,7 +176,7 @@ def _magnets(ax, ay, ix, iy, p, po, diag, d, record):
     return axis_force(ax, ixp, ixm, km, gap, cp), axis_force(ay, iyp, iym, km, gap, cp)
 
 
-@njit(**_INLINE)
+@njit(**INLINE)
 def _power_left(t, p):
     """The failed magnets' share of their current at ``t``: 1 before the failure, then
     ``exp(-(t - t_f) / tau)`` (0 if the current goes at once); after a restart at ``t_r``
@@ -193,7 +193,7 @@ def _power_left(t, p):
     return math.exp(-0.5 * rate * (t - t_f)) if rate >= 0.0 else 0.0
 
 
-@njit(**_INLINE)
+@njit(**INLINE)
 def _fault(p):
     """The failure acting on the segment under way: its ``FAIL_*`` mode, or -1 for none
     (from the failure time to a restart)."""
@@ -203,7 +203,7 @@ def _fault(p):
     return int(p[ML.P_FAIL_MODE])
 
 
-@njit(**_INLINE)
+@njit(**INLINE)
 def _fail(fx, fy, ix, iy, left, p, po, diag, d, record):
     """A failed axis's force scales as the square of the current left (bias and control
     current decay together), its currents as the current left (the coils' recorded ones
@@ -223,7 +223,7 @@ def _fail(fx, fy, ix, iy, left, p, po, diag, d, record):
     return fx, fy, ix, iy
 
 
-@njit(**_INLINE)
+@njit(**INLINE)
 def _failed_axes(vx, vy, held, p, po):
     """``(vx, vy)`` of AMB ``po`` with each failed axis's value replaced: by the value held at
     the failure (``A_HELD_*``) if ``held``, else by zero."""
@@ -234,7 +234,7 @@ def _failed_axes(vx, vy, held, p, po):
     return vx, vy
 
 
-@njit(**_INLINE)
+@njit(**INLINE)
 def _sensors(y, p, ip, mat, diag, fault, n):
     """Every AMB's sensor reading into its diagnostics (a lost sensor reads zero, a stuck one
     its reading at the failure)."""
@@ -251,7 +251,7 @@ def _sensors(y, p, ip, mat, diag, fault, n):
         diag[d + ML.DA_SY] = sy
 
 
-@njit(**_INLINE)
+@njit(**INLINE)
 def _state_space_row(p, on_states, on_inputs, y, k, nc, diag, ip, ka, m, d0, axis):
     """One row of ``[A B] (z, s)`` or ``[C D] (z, s)`` on one axis.
 
@@ -267,7 +267,7 @@ def _state_space_row(p, on_states, on_inputs, y, k, nc, diag, ip, ka, m, d0, axi
     return acc
 
 
-@njit(**_INLINE)
+@njit(**INLINE)
 def _controllers(y, p, ip, diag, dydt):
     """Each general controller's states' rates and its AMBs' currents, per axis:
     ``z' = A z + B s``, ``i = -(C z + D s)`` (the currents before the limit, into the
@@ -289,7 +289,7 @@ def _controllers(y, p, ip, diag, dydt):
                     p, pc + row * nc, pd + row * m, y, k, nc, diag, ip, ka, m, d0, axis)
 
 
-@njit(**_INLINE)
+@njit(**INLINE)
 def _pid(y, p, ip, mat, diag, fault, dydt, a, n):
     """The control currents of AMB ``a``'s own PID, and its integrals' and filter's rates."""
     rec = ip[ML.IP_AMB_START] + a * ML.IA_SIZE
@@ -320,7 +320,7 @@ def _pid(y, p, ip, mat, diag, fault, dydt, a, n):
 def _ambs(t, at, n, record):
     """Every AMB's force on the rotor and its controller states' rates (and their work); its
     force and currents into the diagnostics if ``record``."""
-    y, p, ip, mat, scratch, dydt, _ = _arrays(at)
+    y, p, ip, mat, scratch, dydt, _ = arrays(at)
     forces = diag = scratch
     k_audit = ip[ML.IP_AUDIT]
     start = ip[ML.IP_AMB_START]
@@ -339,14 +339,14 @@ def _ambs(t, at, n, record):
         else:
             ix, iy = _pid(y, p, ip, mat, diag, fault, dydt, a, n)
         imax = p[po + ML.A_IMAX]
-        ix = _clip(ix, imax)
-        iy = _clip(iy, imax)
+        ix = clip(ix, imax)
+        iy = clip(iy, imax)
         if fault == ML.FAIL_CONTROLLER or fault == ML.FAIL_FROZEN:
             # the controller's output is zero (the coils keep their bias) or held
             ix, iy = _failed_axes(ix, iy, fault == ML.FAIL_FROZEN, p, po)
         ax, ay = _station(mat, row_a, y, 0, n)
         if ip[rec + ML.IA_MODEL] == L.AMB_NONLINEAR:
-            fx, fy = _magnets(ax, ay, ix, iy, p, po, diag, d, record)
+            fx, fy = magnets(ax, ay, ix, iy, p, po, diag, d, record)
         else:
             ks, ki = p[po + ML.A_KS], p[po + ML.A_KI]
             fx = ks * ax + ki * ix
@@ -364,8 +364,8 @@ def _ambs(t, at, n, record):
             diag[d + ML.DA_IY] = iy
 
 
-@njit(**_INLINE)
-def _base(t, c, s, speed, p, ip, k):
+@njit(**INLINE)
+def tdb_base(t, c, s, speed, p, ip, k):
     """Position and velocity of TDB ``k``'s base: its ramped synchronous whirl, or at rest."""
     if k != ip[ML.IP_WHIRL_TDB]:
         return 0.0, 0.0, 0.0, 0.0
@@ -374,7 +374,7 @@ def _base(t, c, s, speed, p, ip, k):
                                    p[ML.P_WHIRL_START], p[ML.P_WHIRL_TIME])
 
 
-@njit(**_INLINE)
+@njit(**INLINE)
 def _ball_set(dx, dy, vx, vy, cage, p, po, at):
     """The ball set's force on the inner race displaced by ``(dx, dy)`` from its housing at
     velocity ``(vx, vy)``: ``-sum_j Q_j e_j`` over the balls at ``cage + 2 pi j / Z``, each
@@ -413,7 +413,7 @@ def _ball_set(dx, dy, vx, vy, cage, p, po, at):
     return fu * c - fv * s, fv * c + fu * s, dv, loss
 
 
-@njit(**_INLINE)
+@njit(**INLINE)
 def _race(race_speed, ft, load, p, po, dydt, k):
     """A ball TDB's race: ``J omega_r' = -R_i F_t - c omega_r - T_c sgn(omega_r)`` (the
     friction on the race is the rotor's, reversed, at the bore), or with Palmgren's moment
@@ -447,7 +447,7 @@ def _tdbs(t, c, s, speed, shock_x, shock_y, at, n, record):
     torque on the spin, ``sum_k R_k F_t,k``. The contact's diagnostics into
     ``diag`` if ``record``.
     """
-    y, p, ip, mat, scratch, dydt, gap = _arrays(at)
+    y, p, ip, mat, scratch, dydt, gap = arrays(at)
     forces = diag = scratch
     start = ip[ML.IP_TDB_START]
     n_tdb = ip[ML.IP_N_TDB]
@@ -461,7 +461,7 @@ def _tdbs(t, c, s, speed, shock_x, shock_y, at, n, record):
         race_speed = y[k_race] if k_race >= 0 else 0.0
         x, yy = _station(mat, row, y, 0, n)
         vx, vy = _station(mat, row, y, n, n)
-        bx, by, bvx, bvy = _base(t, c, s, speed, p, ip, k)
+        bx, by, bvx, bvy = tdb_base(t, c, s, speed, p, ip, k)
         xb, yb, vxb, vyb = bx, by, bvx, bvy
         if k_ring >= 0:
             xb, yb, vxb, vyb = y[k_ring], y[k_ring + 1], y[k_ring + 2], y[k_ring + 3]
@@ -537,7 +537,7 @@ def _tdbs(t, c, s, speed, shock_x, shock_y, at, n, record):
     return torque
 
 
-@njit(**_INLINE)
+@njit(**INLINE)
 def _inputs(t, c, s, speed, free, at, n):
     """The unbalances, the synchronous AMB force and gravity.
 
@@ -546,7 +546,7 @@ def _inputs(t, c, s, speed, free, at, n):
     (``docs/design.md#whole-machines``); a step of the AMB force switches
     on the segment start.
     """
-    y, p, ip, mat, forces, dydt, _ = _arrays(at)
+    y, p, ip, mat, forces, dydt, _ = arrays(at)
     start = ip[ML.IP_UNB_START]
     for u in range(ip[ML.IP_N_UNB]):
         rec = start + u * ML.IU_SIZE
@@ -572,7 +572,7 @@ def _inputs(t, c, s, speed, free, at, n):
             dydt[k_audit + ML.AU_AMB] += fx * vx + fy * vy
 
 
-@njit(**_INLINE)
+@njit(**INLINE)
 def _shock(t, p):
     """The base's acceleration ``(a_x, a_y)`` at ``t``: a half-sine over the segments
     that start within it (its start and end are breakpoints), else 0."""
@@ -584,7 +584,7 @@ def _shock(t, p):
     return p[ML.P_SHOCK_AX] * s, p[ML.P_SHOCK_AY] * s
 
 
-@njit(**_INLINE)
+@njit(**INLINE)
 def _shock_forces(ax, ay, y, p, ip, forces, dydt, n):
     """The shock's inertial force on the rotor, ``-M T a``, and its work in the audit."""
     k = ip[ML.IP_SHOCK]
@@ -596,7 +596,7 @@ def _shock_forces(ax, ay, y, p, ip, forces, dydt, n):
             dydt[k_audit + ML.AU_SHOCK] += f * y[n + j]
 
 
-@njit(**_INLINE)
+@njit(**INLINE)
 def _unbalance_work(fx, fy, row, y, ip, mat, dydt, n):
     """The power of an unbalance's force at its station, into the energy audit."""
     k_audit = ip[ML.IP_AUDIT]
@@ -605,12 +605,12 @@ def _unbalance_work(fx, fy, row, y, ip, mat, dydt, n):
         dydt[k_audit + ML.AU_UNBALANCE] += fx * vx + fy * vy
 
 
-@njit(**_INLINE)
+@njit(**INLINE)
 def _spin(t, c, s, speed, friction_torque, at, n):
     """A free spin's rates, ``phi' = Omega`` and ``I_p Omega' = T_drive - T_drag(Omega) +
     friction`` (:func:`.drag.spin_drag`), and the unbalances' tangential pull ``m e Omega'``
     that its acceleration adds."""
-    y, p, ip, mat, forces, dydt, _ = _arrays(at)
+    y, p, ip, mat, forces, dydt, _ = arrays(at)
     k = ip[ML.IP_SPIN]
     drive = p[ML.P_DRIVE_TORQUE] if p[ML.P_SEGMENT_START] < p[ML.P_DRIVE_OFF] else 0.0
     drag = spin_drag(speed, p[ML.P_DRAG_CONSTANT], p[ML.P_DRAG_SMOOTHING], p[ML.P_DRAG],
@@ -633,7 +633,7 @@ def _spin(t, c, s, speed, friction_torque, at, n):
         dydt[k_audit + ML.AU_DRAG] += drag * speed
 
 
-@njit(**_INLINE)
+@njit(**INLINE)
 def evaluate_machine(t, c, s, at):
     """Write ``dy/dt`` of the machine into ``dydt``, its contacts into ``gap``.
 
@@ -643,7 +643,7 @@ def evaluate_machine(t, c, s, at):
     normal force; the diagnostics of every station are left in
     ``scratch`` (:mod:`.machine_layout`).
     """
-    y, p, ip, mat, scratch, dydt, _ = _arrays(at)
+    y, p, ip, mat, scratch, dydt, _ = arrays(at)
     n = ip[ML.IP_N_Q]
     for j in range(n):
         scratch[j] = 0.0

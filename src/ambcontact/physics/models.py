@@ -12,9 +12,11 @@ positive in contact) and ``gap[n + k]`` its normal force (N), ``n`` the
 number of planes. It takes the arrays by their data's addresses
 (:class:`.views.Addresses`): a call passes an array as seven words, its
 address as one, and the integrator evaluates the model 12 to 15 times a
-step. Two are compiled: :func:`evaluate_disk` (the paper's
-disk, :mod:`.rhs`; it reads no ``matrices`` or ``scratch``) and
-:func:`evaluate_whole_machine` (:mod:`.machine_rhs`).
+step. Three are compiled: :func:`evaluate_disk` (the paper's
+disk, :mod:`.rhs`; it reads no ``matrices`` or ``scratch``),
+:func:`evaluate_whole_machine` (:mod:`.machine_rhs`) and
+:func:`evaluate_one_plane_machine` (:mod:`.one_plane`), which a machine of one
+plane takes (:func:`machine_kind`).
 
 Why by address: the integrator calls the evaluation through a function
 pointer (numba's first-class function type, built by
@@ -40,6 +42,7 @@ from numba.extending import intrinsic
 from . import layout as L
 from . import machine_layout as ML
 from .machine_rhs import evaluate_machine
+from .one_plane import evaluate_one_plane, is_one_plane
 from .rhs import evaluate
 from .views import ADDRESSES
 
@@ -72,6 +75,13 @@ def evaluate_whole_machine(t, c, s, at):
     evaluate_machine(t, c, s, at)
 
 
+@njit(**_EVALUATION_JIT)
+def evaluate_one_plane_machine(t, c, s, at):
+    """A one-plane machine (:func:`.one_plane.evaluate_one_plane`) behind the common
+    signature."""
+    evaluate_one_plane(t, c, s, at)
+
+
 class Model(NamedTuple):
     """What the integrator evaluates: a compiled evaluation's address and its arrays.
 
@@ -99,7 +109,8 @@ class Model(NamedTuple):
 
 
 #: The compiled evaluation of each kind of model.
-EVALUATORS = {"disk": evaluate_disk, "machine": evaluate_whole_machine}
+EVALUATORS = {"disk": evaluate_disk, "machine": evaluate_whole_machine,
+              "one-plane": evaluate_one_plane_machine}
 #: The disk's stand-ins for the arrays it does not read.
 _NO_MATRICES = np.zeros((1, 1))
 _NO_SCRATCH = np.zeros(1)
@@ -107,7 +118,7 @@ _ADDRESSES: dict[str, int] = {}
 
 
 def evaluation_address(kind: str) -> int:
-    """The address of the compiled evaluation of ``kind`` (``"disk"`` or ``"machine"``).
+    """The address of the compiled evaluation of ``kind`` (a key of :data:`EVALUATORS`).
 
     The first call in a process compiles it, or loads it from numba's
     on-disk cache.
@@ -128,10 +139,18 @@ def disk_model(p: np.ndarray, ip: np.ndarray) -> Model:
                  _NO_SCRATCH)
 
 
+def machine_kind(p: np.ndarray, ip: np.ndarray, matrices: np.ndarray) -> str:
+    """The evaluation of a packed machine: ``"one-plane"`` where
+    :func:`.one_plane.is_one_plane`, else ``"machine"``."""
+    return "one-plane" if is_one_plane(ip, matrices, p) else "machine"
+
+
 def machine_model(p: np.ndarray, ip: np.ndarray, matrices: np.ndarray,
                   scratch: np.ndarray) -> Model:
-    """A whole machine's packed arrays (:mod:`.machine_layout`)."""
-    return Model(evaluation_address("machine"), ML.P_SEGMENT_START, p, ip, matrices, scratch)
+    """A whole machine's packed arrays (:mod:`.machine_layout`), evaluated by the one-plane
+    evaluation where it applies (:func:`machine_kind`)."""
+    return Model(evaluation_address(machine_kind(p, ip, matrices)), ML.P_SEGMENT_START, p, ip,
+                 matrices, scratch)
 
 
 @intrinsic
