@@ -18,7 +18,7 @@ from ambcontact.engine import integrator as I
 from ambcontact.engine.model import NonlinearAMB, Solver
 from ambcontact.machine import AMBFailure, Gravity, MachineRun, Spin
 from ambcontact.machine.disk_scenario import disk_machine
-from ambcontact.machine.packing import pack_machine
+from ambcontact.machine.packing import PackedMachine, pack_machine
 from ambcontact.machine.transient import simulate_machine
 from ambcontact.physics import machine_layout as ML
 from ambcontact.physics import models
@@ -85,7 +85,7 @@ def test_the_one_plane_evaluation_is_the_general_one_on_a_runs_states(name):
 def test_a_one_plane_run_is_the_general_run_to_the_bit(monkeypatch):
     machine, run = disk_machine(presets.paper("fig5").with_solver(t_end=0.3))
     one_plane = simulate_machine(machine, run)
-    monkeypatch.setattr(models, "machine_kind", lambda p, ip, matrices: "machine")
+    monkeypatch.setattr(PackedMachine, "evaluation_kind", property(lambda self: "machine"))
     general = simulate_machine(machine, run)
     assert one_plane.stats.steps == general.stats.steps
     assert np.array_equal(one_plane.states, general.states)

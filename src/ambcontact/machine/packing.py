@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from functools import cached_property
 
 import numpy as np
 
@@ -146,9 +147,10 @@ class PackedMachine:
 
     def model(self, p: np.ndarray | None = None) -> Model:
         """The model the integrator evaluates, ``p`` a working copy if given."""
-        return machine_model(self.p if p is None else p, self.ip, self.matrices, self.scratch)
+        return machine_model(self.p if p is None else p, self.ip, self.matrices, self.scratch,
+                             self.evaluation_kind)
 
-    @property
+    @cached_property
     def evaluation_kind(self) -> str:
         """Which compiled evaluation :meth:`model` calls: ``"one-plane"`` for a machine of one
         plane (:mod:`ambcontact.physics.one_plane`), else ``"machine"``; the kind

@@ -145,12 +145,11 @@ def machine_kind(p: np.ndarray, ip: np.ndarray, matrices: np.ndarray) -> str:
     return "one-plane" if is_one_plane(ip, matrices, p) else "machine"
 
 
-def machine_model(p: np.ndarray, ip: np.ndarray, matrices: np.ndarray,
-                  scratch: np.ndarray) -> Model:
-    """A whole machine's packed arrays (:mod:`.machine_layout`), evaluated by the one-plane
-    evaluation where it applies (:func:`machine_kind`)."""
-    return Model(evaluation_address(machine_kind(p, ip, matrices)), ML.P_SEGMENT_START, p, ip,
-                 matrices, scratch)
+def machine_model(p: np.ndarray, ip: np.ndarray, matrices: np.ndarray, scratch: np.ndarray,
+                  kind: str) -> Model:
+    """A whole machine's packed arrays (:mod:`.machine_layout`) evaluated by the evaluation
+    of ``kind`` (:func:`machine_kind`)."""
+    return Model(evaluation_address(kind), ML.P_SEGMENT_START, p, ip, matrices, scratch)
 
 
 @intrinsic
