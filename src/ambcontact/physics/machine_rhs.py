@@ -301,6 +301,14 @@ def _pid(y, p, ip, mat, diag, fault, dydt, a, n):
     if fault == ML.FAIL_SENSOR or fault == ML.FAIL_STUCK:
         # a lost sensor reads zero, a stuck one a constant: the rate is zero
         rx, ry = _failed_axes(rx, ry, False, p, po)
+    return pid_law(sx, sy, rx, ry, y, k_int, k_fil, p, po, dydt)
+
+
+@njit(**INLINE)
+def pid_law(sx, sy, rx, ry, y, k_int, k_fil, p, po, dydt):
+    """The control currents ``-(k_p s + k_I w + k_D r)`` of the PID of AMB ``po`` from its
+    reading ``(sx, sy)`` and rate ``(rx, ry)`` (replaced by the filter's estimate if it has
+    one), and its integrals' and filter's rates."""
     if k_fil >= 0:
         inv_tau = p[po + ML.A_INV_TAU]
         rx = (sx - y[k_fil]) * inv_tau
@@ -438,6 +446,48 @@ def _race(race_speed, ft, load, p, po, dydt, k):
     return drag * race_speed
 
 
+@njit(**INLINE)
+def contact(x, yy, vx, vy, xb, yb, vxb, vyb, surface, law, p, po, dydt, k_audit):
+    """The contact of a journal at ``(x, yy)`` with the ring of TDB ``po`` at ``(xb, yb)``:
+    ``(penetration, normal force, friction force, slip, fx, fy)``, the force on the journal
+    (:mod:`.contact`, :mod:`.friction`; ``surface`` the slip speed of the journal's surface
+    over the ring's); the normal force's loss beyond its elastic part into the audit."""
+    delta, nx, ny = penetration(x, yy, xb, yb, p[po + ML.T_CLEARANCE])
+    fn = ft = slip = cfx = cfy = 0.0
+    if delta > 0.0:
+        vx_rel = vx - vxb
+        vy_rel = vy - vyb
+        rate = vx_rel * nx + vy_rel * ny
+        fn = normal_force(delta, rate, law, p[po + ML.T_CONTACT_K], p[po + ML.T_CONTACT_C])
+        if k_audit >= 0:
+            # what the normal force does beyond its elastic part is dissipated
+            elastic = normal_force(delta, 0.0, law, p[po + ML.T_CONTACT_K], 0.0)
+            dydt[k_audit + ML.AU_DAMPING] += (fn - elastic) * rate
+        slip = slip_velocity(vx_rel, vy_rel, nx, ny, surface)
+        ft = friction_force(slip, fn, p[po + ML.T_MU], p[po + ML.T_SLIP_REG])
+        cfx = -fn * nx - ft * ny
+        cfy = -fn * ny + ft * nx
+    return delta, fn, ft, slip, cfx, cfy
+
+
+@njit(**INLINE)
+def record_contact(diag, d, delta, fn, ft, slip, cfx, cfy, x, yy, xb, yb, bx, by, power):
+    """A contact's diagnostics from ``diag[d]`` on (:mod:`.machine_layout`, ``DT_*``)."""
+    diag[d + ML.DT_PENETRATION] = delta
+    diag[d + ML.DT_NORMAL] = fn
+    diag[d + ML.DT_FRICTION] = ft
+    diag[d + ML.DT_SLIP] = slip
+    diag[d + ML.DT_FX] = cfx
+    diag[d + ML.DT_FY] = cfy
+    diag[d + ML.DT_X] = x
+    diag[d + ML.DT_Y] = yy
+    diag[d + ML.DT_RING_X] = xb
+    diag[d + ML.DT_RING_Y] = yb
+    diag[d + ML.DT_BASE_X] = bx
+    diag[d + ML.DT_BASE_Y] = by
+    diag[d + ML.DT_POWER] = power
+
+
 @njit(**_PART)
 def _tdbs(t, c, s, speed, shock_x, shock_y, at, n, record):
     """Every TDB's contact force on the rotor and ring, and the contacts into ``gap``.
@@ -465,26 +515,13 @@ def _tdbs(t, c, s, speed, shock_x, shock_y, at, n, record):
         xb, yb, vxb, vyb = bx, by, bvx, bvy
         if k_ring >= 0:
             xb, yb, vxb, vyb = y[k_ring], y[k_ring + 1], y[k_ring + 2], y[k_ring + 3]
-        delta, nx, ny = penetration(x, yy, xb, yb, p[po + ML.T_CLEARANCE])
-        fn = ft = slip = cfx = cfy = 0.0
+        surface = speed * p[po + ML.T_JOURNAL_RADIUS]
+        if k_race >= 0:
+            # the race's bore moves too: rolling is Omega R = omega_r (R + c) - w c
+            surface -= race_speed * p[po + ML.T_RACE_RADIUS]
+        delta, fn, ft, slip, cfx, cfy = contact(x, yy, vx, vy, xb, yb, vxb, vyb, surface,
+                                                ip[rec + ML.IT_LAW], p, po, dydt, k_audit)
         if delta > 0.0:
-            vx_rel = vx - vxb
-            vy_rel = vy - vyb
-            rate = vx_rel * nx + vy_rel * ny
-            law = ip[rec + ML.IT_LAW]
-            fn = normal_force(delta, rate, law, p[po + ML.T_CONTACT_K], p[po + ML.T_CONTACT_C])
-            if k_audit >= 0:
-                # what the normal force does beyond its elastic part is dissipated
-                elastic = normal_force(delta, 0.0, law, p[po + ML.T_CONTACT_K], 0.0)
-                dydt[k_audit + ML.AU_DAMPING] += (fn - elastic) * rate
-            surface = speed * p[po + ML.T_JOURNAL_RADIUS]
-            if k_race >= 0:
-                # the race's bore moves too: rolling is Omega R = omega_r (R + c) - w c
-                surface -= race_speed * p[po + ML.T_RACE_RADIUS]
-            slip = slip_velocity(vx_rel, vy_rel, nx, ny, surface)
-            ft = friction_force(slip, fn, p[po + ML.T_MU], p[po + ML.T_SLIP_REG])
-            cfx = -fn * nx - ft * ny
-            cfy = -fn * ny + ft * nx
             _apply(mat, row, cfx, cfy, forces, n)
             # the tangential force ft at the journal's surface turns the spin (z) by R ft
             torque += p[po + ML.T_JOURNAL_RADIUS] * ft
@@ -518,22 +555,9 @@ def _tdbs(t, c, s, speed, shock_x, shock_y, at, n, record):
         dydt[ip[rec + ML.IT_HEAT]] = power
         gap[k] = delta
         gap[n_tdb + k] = fn
-        if not record:
-            continue
-        d = d0 + k * ML.N_DT
-        diag[d + ML.DT_PENETRATION] = delta
-        diag[d + ML.DT_NORMAL] = fn
-        diag[d + ML.DT_FRICTION] = ft
-        diag[d + ML.DT_SLIP] = slip
-        diag[d + ML.DT_FX] = cfx
-        diag[d + ML.DT_FY] = cfy
-        diag[d + ML.DT_X] = x
-        diag[d + ML.DT_Y] = yy
-        diag[d + ML.DT_RING_X] = xb
-        diag[d + ML.DT_RING_Y] = yb
-        diag[d + ML.DT_BASE_X] = bx
-        diag[d + ML.DT_BASE_Y] = by
-        diag[d + ML.DT_POWER] = power
+        if record:
+            record_contact(diag, d0 + k * ML.N_DT, delta, fn, ft, slip, cfx, cfy, x, yy, xb,
+                           yb, bx, by, power)
     return torque
 
 

@@ -20,9 +20,7 @@ from numba import njit
 from . import layout as L
 from . import machine_layout as ML
 from .actuation import ramp, synchronous
-from .contact import normal_force, penetration
-from .friction import friction_force, slip_velocity
-from .machine_rhs import INLINE, arrays, clip, magnets, tdb_base
+from .machine_rhs import INLINE, arrays, clip, contact, magnets, pid_law, record_contact, tdb_base
 
 
 @njit(**INLINE)
@@ -57,25 +55,14 @@ def _amb(y, p, ip, diag, dydt, k_audit, record):
     rec = ip[ML.IP_AMB_START]
     po = ip[rec + ML.IA_P]
     d = ip[ML.IP_DIAG]
-    x, yy, rx, ry = y[0], y[1], y[2], y[3]
+    x, yy = y[0], y[1]
     diag[d + ML.DA_SX] = x
     diag[d + ML.DA_SY] = yy
-    k_int, k_fil = ip[rec + ML.IA_INTEGRAL], ip[rec + ML.IA_FILTER]
-    if k_fil >= 0:
-        inv_tau = p[po + ML.A_INV_TAU]
-        rx = (x - y[k_fil]) * inv_tau
-        ry = (yy - y[k_fil + 1]) * inv_tau
-        dydt[k_fil] = rx
-        dydt[k_fil + 1] = ry
-    wx = wy = 0.0
-    if k_int >= 0:
-        wx, wy = y[k_int], y[k_int + 1]
-        dydt[k_int] = x
-        dydt[k_int + 1] = yy
-    kp, kint, kd = p[po + ML.A_KP], p[po + ML.A_KINT], p[po + ML.A_KD]
+    ix, iy = pid_law(x, yy, y[2], y[3], y, ip[rec + ML.IA_INTEGRAL], ip[rec + ML.IA_FILTER],
+                     p, po, dydt)
     imax = p[po + ML.A_IMAX]
-    ix = clip(-(kp * x + kint * wx + kd * rx), imax)
-    iy = clip(-(kp * yy + kint * wy + kd * ry), imax)
+    ix = clip(ix, imax)
+    iy = clip(iy, imax)
     if ip[rec + ML.IA_MODEL] == L.AMB_NONLINEAR:
         fx, fy = magnets(x, yy, ix, iy, p, po, diag, d, record)
     else:
@@ -93,24 +80,6 @@ def _amb(y, p, ip, diag, dydt, k_audit, record):
 
 
 @njit(**INLINE)
-def _record_contact(diag, d, delta, fn, ft, slip, cfx, cfy, x, yy, xb, yb, bx, by, power):
-    """The contact's diagnostics (:mod:`.machine_layout`, ``DT_*``)."""
-    diag[d + ML.DT_PENETRATION] = delta
-    diag[d + ML.DT_NORMAL] = fn
-    diag[d + ML.DT_FRICTION] = ft
-    diag[d + ML.DT_SLIP] = slip
-    diag[d + ML.DT_FX] = cfx
-    diag[d + ML.DT_FY] = cfy
-    diag[d + ML.DT_X] = x
-    diag[d + ML.DT_Y] = yy
-    diag[d + ML.DT_RING_X] = xb
-    diag[d + ML.DT_RING_Y] = yb
-    diag[d + ML.DT_BASE_X] = bx
-    diag[d + ML.DT_BASE_Y] = by
-    diag[d + ML.DT_POWER] = power
-
-
-@njit(**INLINE)
 def _tdb(t, c, s, speed, y, p, ip, diag, dydt, gap, k_audit, record):
     """The TDB's contact force on the rotor ``(fx, fy)`` and on its ring, the ring's rates,
     the friction's heat and the contact into ``gap``; returns the force and the friction
@@ -122,22 +91,10 @@ def _tdb(t, c, s, speed, y, p, ip, diag, dydt, gap, k_audit, record):
     xb, yb, vxb, vyb = bx, by, bvx, bvy
     if k_ring >= 0:
         xb, yb, vxb, vyb = y[k_ring], y[k_ring + 1], y[k_ring + 2], y[k_ring + 3]
-    delta, nx, ny = penetration(x, yy, xb, yb, p[po + ML.T_CLEARANCE])
-    fn = ft = slip = cfx = cfy = torque = 0.0
-    if delta > 0.0:
-        vx_rel = vx - vxb
-        vy_rel = vy - vyb
-        rate = vx_rel * nx + vy_rel * ny
-        law = ip[rec + ML.IT_LAW]
-        fn = normal_force(delta, rate, law, p[po + ML.T_CONTACT_K], p[po + ML.T_CONTACT_C])
-        if k_audit >= 0:
-            elastic = normal_force(delta, 0.0, law, p[po + ML.T_CONTACT_K], 0.0)
-            dydt[k_audit + ML.AU_DAMPING] += (fn - elastic) * rate
-        slip = slip_velocity(vx_rel, vy_rel, nx, ny, speed * p[po + ML.T_JOURNAL_RADIUS])
-        ft = friction_force(slip, fn, p[po + ML.T_MU], p[po + ML.T_SLIP_REG])
-        cfx = -fn * nx - ft * ny
-        cfy = -fn * ny + ft * nx
-        torque = p[po + ML.T_JOURNAL_RADIUS] * ft
+    delta, fn, ft, slip, cfx, cfy = contact(x, yy, vx, vy, xb, yb, vxb, vyb,
+                                            speed * p[po + ML.T_JOURNAL_RADIUS],
+                                            ip[rec + ML.IT_LAW], p, po, dydt, k_audit)
+    torque = p[po + ML.T_JOURNAL_RADIUS] * ft if delta > 0.0 else 0.0
     if k_ring >= 0:
         cb, kb = p[po + ML.T_MOUNT_C], p[po + ML.T_MOUNT_K]
         inv_mb = p[po + ML.T_INV_RING_MASS]
@@ -153,8 +110,8 @@ def _tdb(t, c, s, speed, y, p, ip, diag, dydt, gap, k_audit, record):
     gap[0] = delta
     gap[1] = fn
     if record:
-        _record_contact(diag, ip[ML.IP_DIAG] + ip[ML.IP_N_AMB] * ML.N_DA, delta, fn, ft, slip,
-                        cfx, cfy, x, yy, xb, yb, bx, by, power)
+        record_contact(diag, ip[ML.IP_DIAG] + ip[ML.IP_N_AMB] * ML.N_DA, delta, fn, ft, slip,
+                       cfx, cfy, x, yy, xb, yb, bx, by, power)
     return cfx, cfy, torque
 
 
