@@ -177,6 +177,16 @@ def magnets(ax, ay, ix, iy, p, po, diag, d, record):
 
 
 @njit(**INLINE)
+def actuator_force(ax, ay, ix, iy, model, p, po, diag, d, record):
+    """The force of AMB ``po`` at actuator displacement ``(ax, ay)`` under control currents
+    ``(ix, iy)``: the 8-pole magnets' (:func:`magnets`), or ``k_s a + k_i i`` per axis."""
+    if model == L.AMB_NONLINEAR:
+        return magnets(ax, ay, ix, iy, p, po, diag, d, record)
+    ks, ki = p[po + ML.A_KS], p[po + ML.A_KI]
+    return ks * ax + ki * ix, ks * ay + ki * iy
+
+
+@njit(**INLINE)
 def _power_left(t, p):
     """The failed magnets' share of their current at ``t``: 1 before the failure, then
     ``exp(-(t - t_f) / tau)`` (0 if the current goes at once); after a restart at ``t_r``
@@ -353,12 +363,7 @@ def _ambs(t, at, n, record):
             # the controller's output is zero (the coils keep their bias) or held
             ix, iy = _failed_axes(ix, iy, fault == ML.FAIL_FROZEN, p, po)
         ax, ay = _station(mat, row_a, y, 0, n)
-        if ip[rec + ML.IA_MODEL] == L.AMB_NONLINEAR:
-            fx, fy = magnets(ax, ay, ix, iy, p, po, diag, d, record)
-        else:
-            ks, ki = p[po + ML.A_KS], p[po + ML.A_KI]
-            fx = ks * ax + ki * ix
-            fy = ks * ay + ki * iy
+        fx, fy = actuator_force(ax, ay, ix, iy, ip[rec + ML.IA_MODEL], p, po, diag, d, record)
         if left != 1.0:
             fx, fy, ix, iy = _fail(fx, fy, ix, iy, left, p, po, diag, d, record)
         _apply(mat, row_a, fx, fy, forces, n)

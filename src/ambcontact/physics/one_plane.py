@@ -17,10 +17,18 @@ take the general evaluation.
 import numpy as np
 from numba import njit
 
-from . import layout as L
 from . import machine_layout as ML
 from .actuation import ramp, synchronous
-from .machine_rhs import INLINE, arrays, clip, contact, magnets, pid_law, record_contact, tdb_base
+from .machine_rhs import (
+    INLINE,
+    actuator_force,
+    arrays,
+    clip,
+    contact,
+    pid_law,
+    record_contact,
+    tdb_base,
+)
 
 
 @njit(**INLINE)
@@ -63,12 +71,7 @@ def _amb(y, p, ip, diag, dydt, k_audit, record):
     imax = p[po + ML.A_IMAX]
     ix = clip(ix, imax)
     iy = clip(iy, imax)
-    if ip[rec + ML.IA_MODEL] == L.AMB_NONLINEAR:
-        fx, fy = magnets(x, yy, ix, iy, p, po, diag, d, record)
-    else:
-        ks, ki = p[po + ML.A_KS], p[po + ML.A_KI]
-        fx = ks * x + ki * ix
-        fy = ks * yy + ki * iy
+    fx, fy = actuator_force(x, yy, ix, iy, ip[rec + ML.IA_MODEL], p, po, diag, d, record)
     if k_audit >= 0:
         dydt[k_audit + ML.AU_AMB] += fx * y[2] + fy * y[3]
     if record:
