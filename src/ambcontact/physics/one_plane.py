@@ -8,7 +8,8 @@ unbalances. :func:`evaluate_one_plane` computes what
 :func:`.machine_rhs.evaluate_machine` computes for such a machine, the same
 operations in the same order, with the station loops, the maps and the
 matrix products written out: the same derivatives, contacts and diagnostics
-to the bit (``tests/unit/test_one_plane.py``), for a third of the time.
+to the bit (``tests/unit/test_one_plane.py``), at a fraction of the cost
+(the benchmarks page gives it).
 :func:`is_one_plane` says which packed machines qualify; the others, and a
 one-plane machine in a run with a failure, gravity, a shock or a free spin,
 take the general evaluation.
