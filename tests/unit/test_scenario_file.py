@@ -58,3 +58,41 @@ def test_command_line_preset_then_simulate_with_override(tmp_path, capsys):
     bad.write_text("[solver]\nrtol = 5\n")
     assert main(["simulate", str(bad)]) == 2
     assert capsys.readouterr().err.count("\n") == 1
+
+
+def _written_before_the_key_mark(scenario) -> str:
+    """``scenario`` as a file was written while its inputs were phased from the unbalance."""
+    from ambcontact.files.scenario_file import HEADER, UNBALANCE_PHASES_HEADER
+
+    text = to_toml(scenario)
+    new = HEADER.splitlines()[2] + "\n" + HEADER.splitlines()[3]
+    assert new in text
+    return text.replace(new, UNBALANCE_PHASES_HEADER + "; the rotating frame is w = z "
+                        "exp(-i(Omega t + phi_u)).")
+
+
+def test_a_file_phased_from_the_unbalance_is_read_from_the_key_mark(tmp_path):
+    case = presets.paper("fig5")
+    case = case.replace(system=case.system.replace(
+        rotor=case.system.rotor.replace(unbalance_phase_deg=40.0)))
+    path = tmp_path / "old.toml"
+    path.write_text(_written_before_the_key_mark(case))
+    with pytest.warns(UserWarning, match=r"from the unbalance force .* 220 deg"):
+        read = load_scenario(path)
+    assert read.amb_force.phase_deg == 220.0
+    assert read.tdb_whirl.phase_deg == case.tdb_whirl.phase_deg + 40.0
+    from ambcontact.files.machine_file import load_machine_run
+
+    with pytest.warns(UserWarning):
+        _, run = load_machine_run(path)
+    assert run.amb_force.phase_deg == 220.0
+
+
+def test_a_file_phased_from_the_key_mark_or_with_its_unbalance_at_0_is_read_as_it_is(
+        tmp_path, recwarn):
+    turned = presets.paper("fig5").replace(system=presets.paper("fig5").system.replace(
+        rotor=presets.paper("fig5").system.rotor.replace(unbalance_phase_deg=40.0)))
+    assert from_toml(to_toml(turned)) == turned
+    old_at_0 = _written_before_the_key_mark(presets.paper("fig5"))
+    assert from_toml(old_at_0) == presets.paper("fig5")
+    assert not recwarn.list

@@ -57,7 +57,7 @@ from ..machine.disk_scenario import disk_machine
 from ..machine.reduction import ReducedRotor
 from ..machine.ross_import import shaft_from_ross_file
 from ..machine.shaft import ShaftRotor
-from .serialize import scenario_from_dict
+from .scenario_file import scenario_from_document
 from .tables import (
     CommentedToml,
     build,
@@ -350,9 +350,10 @@ def load_machine(path: str | os.PathLike) -> Machine:
     """Read a machine file (it must have a ``[rotor]`` table), or a scenario file of the
     paper's disk as its machine (:func:`load_machine_run`)."""
     p = Path(path)
-    data = parse_toml(read_text(p, MachineFileError, "machine"), str(p), MachineFileError)
+    text = read_text(p, MachineFileError, "machine")
+    data = parse_toml(text, str(p), MachineFileError)
     if is_scenario_document(data):
-        return disk_machine(scenario_from_dict(data))[0]
+        return disk_machine(scenario_from_document(data, text, str(p)))[0]
     machine = machine_from_dict(data, p.parent)
     _check_has_rotor(data, str(p))
     return machine
@@ -390,9 +391,10 @@ def load_machine_run(path: str | os.PathLike) -> tuple[Machine, MachineRun]:
     has, no tilt of a rotor that cannot tilt).
     """
     p = Path(path)
-    data = parse_toml(read_text(p, MachineFileError, "machine"), str(p), MachineFileError)
+    text = read_text(p, MachineFileError, "machine")
+    data = parse_toml(text, str(p), MachineFileError)
     if is_scenario_document(data):
-        return disk_machine(scenario_from_dict(data))
+        return disk_machine(scenario_from_document(data, text, str(p)))
     machine, run = machine_from_dict(data, p.parent), run_from_dict(data)
     _check_has_rotor(data, str(p))
     run.check_against(machine)

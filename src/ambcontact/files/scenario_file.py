@@ -16,7 +16,10 @@ True
 from __future__ import annotations
 
 import os
+import warnings
+from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
 from .._version import __version__
 from ..engine.model import NonlinearAMB, Scenario
@@ -33,8 +36,43 @@ HEADER = """\
 """
 
 
+#: What the header of a scenario file said while the inputs' phases were measured from the
+#: unbalance force: a file that says it is read in its own convention.
+UNBALANCE_PHASES_HEADER = ("# Phases of the synchronous AMB force and of the TDB whirl are "
+                           "measured from\n# the unbalance force")
+
+
 class ScenarioFileError(AmbContactError):
     """A scenario file cannot be read (missing, not UTF-8, not TOML)."""
+
+
+def scenario_from_document(data: Mapping[str, Any], text: str, source: str = "scenario"
+                           ) -> Scenario:
+    """The scenario of a parsed scenario file ``data`` (its ``text`` as read), its phases from
+    the key mark.
+
+    A file whose header says its inputs' phases are measured from the unbalance force
+    (:data:`UNBALANCE_PHASES_HEADER`, as files were written before the phases were the key
+    mark's) has the unbalance's phase added to its AMB force's and TDB whirl's, with a
+    warning, so that it runs as it was written.
+
+    >>> import warnings
+    >>> turned = {"rotor": {"unbalance_phase_deg": 40.0}}
+    >>> with warnings.catch_warnings(record=True):
+    ...     scenario_from_document(turned, UNBALANCE_PHASES_HEADER).amb_force.phase_deg
+    220.0
+    """
+    scenario = scenario_from_dict(data)
+    turn = scenario.system.rotor.unbalance_phase_deg
+    if turn == 0.0 or UNBALANCE_PHASES_HEADER not in text.replace("\r\n", "\n"):
+        return scenario
+    force, whirl = scenario.amb_force, scenario.tdb_whirl
+    warnings.warn(f"{source}: its phases are from the unbalance force (its header says so); "
+                  f"read from the key mark, the AMB force's is {force.phase_deg + turn:g} deg "
+                  f"and the TDB whirl's {whirl.phase_deg + turn:g} deg (the unbalance's "
+                  f"{turn:g} deg added)", stacklevel=2)
+    return scenario.replace(amb_force=force.replace(phase_deg=force.phase_deg + turn),
+                            tdb_whirl=whirl.replace(phase_deg=whirl.phase_deg + turn))
 
 
 def to_toml(scenario: Scenario) -> str:
@@ -58,8 +96,7 @@ def to_toml(scenario: Scenario) -> str:
 
 def from_toml(text: str, source: str = "scenario") -> Scenario:
     """Parse a TOML scenario (errors name the key's dotted path)."""
-    data = parse_toml(text, source, ScenarioFileError)
-    return scenario_from_dict(data)
+    return scenario_from_document(parse_toml(text, source, ScenarioFileError), text, source)
 
 
 def load_scenario(path: str | os.PathLike) -> Scenario:
