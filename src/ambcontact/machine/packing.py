@@ -22,7 +22,8 @@ from ..engine.inputs import set_input
 from ..errors import ParameterError
 from ..physics import layout as L
 from ..physics import machine_layout as ML
-from ..physics.models import Model, machine_kind, machine_model
+from ..physics.models import Model, machine_model
+from ..physics.one_plane import is_one_plane
 from .impact import ball_damping
 from .layout import StateLayout, state_layout
 from .linear import closed_loop_eigenvalues, linear_system
@@ -160,7 +161,7 @@ class PackedMachine:
         >>> pack_machine(*presets.paper_machine("fig4")).evaluation_kind
         'one-plane'
         """
-        return machine_kind(self.p, self.ip, self.matrices)
+        return "one-plane" if is_one_plane(self.ip, self.matrices, self.p) else "machine"
 
     def integration_model(self, p: np.ndarray) -> Model:
         """The model for an integration with the inputs ``p``: on a copy of them that writes

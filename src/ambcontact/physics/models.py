@@ -16,7 +16,7 @@ step. Three are compiled: :func:`evaluate_disk` (the paper's
 disk, :mod:`.rhs`; it reads no ``matrices`` or ``scratch``),
 :func:`evaluate_whole_machine` (:mod:`.machine_rhs`) and
 :func:`evaluate_one_plane_machine` (:mod:`.one_plane`), which a machine of one
-plane takes (:func:`machine_kind`).
+plane takes (:func:`.one_plane.is_one_plane`).
 
 Why by address: the integrator calls the evaluation through a function
 pointer (numba's first-class function type, built by
@@ -42,7 +42,7 @@ from numba.extending import intrinsic
 from . import layout as L
 from . import machine_layout as ML
 from .machine_rhs import evaluate_machine
-from .one_plane import evaluate_one_plane, is_one_plane
+from .one_plane import evaluate_one_plane
 from .rhs import evaluate
 from .views import ADDRESSES
 
@@ -139,16 +139,10 @@ def disk_model(p: np.ndarray, ip: np.ndarray) -> Model:
                  _NO_SCRATCH)
 
 
-def machine_kind(p: np.ndarray, ip: np.ndarray, matrices: np.ndarray) -> str:
-    """The evaluation of a packed machine: ``"one-plane"`` where
-    :func:`.one_plane.is_one_plane`, else ``"machine"``."""
-    return "one-plane" if is_one_plane(ip, matrices, p) else "machine"
-
-
 def machine_model(p: np.ndarray, ip: np.ndarray, matrices: np.ndarray, scratch: np.ndarray,
                   kind: str) -> Model:
     """A whole machine's packed arrays (:mod:`.machine_layout`) evaluated by the evaluation
-    of ``kind`` (:func:`machine_kind`)."""
+    of ``kind``: ``"machine"``, or ``"one-plane"`` where :func:`.one_plane.is_one_plane`."""
     return Model(evaluation_address(kind), ML.P_SEGMENT_START, p, ip, matrices, scratch)
 
 

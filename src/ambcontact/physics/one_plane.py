@@ -171,9 +171,9 @@ def is_one_plane(ip: np.ndarray, matrices: np.ndarray, p: np.ndarray) -> bool:
         return False
     if max(ip[ML.IP_SPIN], ip[ML.IP_GRAVITY], ip[ML.IP_SHOCK]) >= 0:
         return False
-    if p[ML.P_FAIL_TIME] != np.inf or p[ML.P_SHOCK_DURATION] > 0.0:
+    if p[ML.P_FAIL_TIME] != np.inf:
         return False
-    if (ip[ML.IP_KIND_MINV] != ML.KIND_DIAGONAL or ip[ML.IP_WHIRL_TDB] not in (-1, 0)
+    if (ip[ML.IP_KIND_MINV] != ML.KIND_DIAGONAL
             or any(ip[k] != ML.KIND_ZERO for k in (ML.IP_KIND_C, ML.IP_KIND_G, ML.IP_KIND_K))):
         return False
     amb, tdb = ip[ML.IP_AMB_START], ip[ML.IP_TDB_START]
