@@ -26,7 +26,7 @@ from ambcontact.physics import models
 
 def _scenario(name: str):
     """The paper's case ``name``, or one of its variants: a rigid TDB, Hertz's contact, a
-    filtered PID, the unbalance at 40 deg."""
+    filtered PID, the unbalance at 40 deg, the unbalance stepping in at 0.05 s."""
     case, _, variant = name.partition(":")
     scenario = presets.paper(case).with_solver(t_end=0.25)
     system = scenario.system
@@ -38,6 +38,8 @@ def _scenario(name: str):
         system = system.replace(amb=NonlinearAMB(derivative_filter_time=5e-5))
     elif variant == "phase":
         system = system.replace(rotor=system.rotor.replace(unbalance_phase_deg=40.0))
+    elif variant == "late":
+        system = system.replace(rotor=system.rotor.replace(unbalance_on_time=0.05))
     return scenario.replace(system=system)
 
 
@@ -61,7 +63,7 @@ def _evaluated(packed, kind: str, t: np.ndarray, states: np.ndarray):
 
 
 CASES = ["fig1", "fig3", "fig4", "fig5", "fig8", "fig4:rigid", "fig4:hertz", "fig4:filter",
-         "fig5:phase"]
+         "fig5:phase", "fig4:late"]
 
 
 @pytest.mark.parametrize("name", CASES)
@@ -82,8 +84,9 @@ def test_the_one_plane_evaluation_is_the_general_one_on_a_runs_states(name):
     assert np.array_equal(one_plane[1], general[1])
 
 
-def test_a_one_plane_run_is_the_general_run_to_the_bit(monkeypatch):
-    machine, run = disk_machine(presets.paper("fig5").with_solver(t_end=0.3))
+@pytest.mark.parametrize("name", ["fig5", "fig5:late"])
+def test_a_one_plane_run_is_the_general_run_to_the_bit(monkeypatch, name):
+    machine, run = disk_machine(_scenario(name).with_solver(t_end=0.3))
     one_plane = simulate_machine(machine, run)
     monkeypatch.setattr(PackedMachine, "evaluation_kind", property(lambda self: "machine"))
     general = simulate_machine(machine, run)

@@ -84,12 +84,35 @@ def test_the_phases_of_a_disk_scenario_are_the_machines():
     assert np.max(np.abs(r.tdbs[0].position - disk.rotor_position)) < 1e-7 * c_r
 
 
-def test_a_disk_scenario_with_what_a_machine_lacks_is_refused():
-    case = presets.paper("fig4")
-    late = case.replace(system=case.system.replace(
-        rotor=case.system.rotor.replace(unbalance_on_time=0.1)))
-    with pytest.raises(ParameterError, match=r"rotor\.unbalance_on_time"):
-        disk_machine(late)
+def test_an_unbalance_stepped_in_late_and_a_ring_started_off_its_base_move_as_on_the_disk():
+    """Fig 1 with its unbalance stepping in at 0.0123 s and the TDB ring started off its
+    base and moving: the adapter carries both, and the two engines agree as on the paper's
+    cases."""
+    case = presets.paper("fig1").with_solver(rtol=1e-10, t_end=0.05)
+    case = case.replace(
+        system=case.system.replace(rotor=case.system.rotor.replace(unbalance_on_time=0.0123)),
+        initial=case.initial.replace(tdb_offset=(2e-5, -1e-5), tdb_velocity=(0.01, 0.02)))
+    machine, run = disk_machine(case)
+    assert machine.unbalances[0].on_time == 0.0123
+    assert run.initial.ring_offset == (2e-5, -1e-5)
+    disk, r = simulate(case), simulate_machine(machine, run)
+    c_r = case.system.tdb.clearance
+    trace = r.tdbs[0]
+    assert np.max(np.abs(trace.position - disk.rotor_position)) < 1e-9 * c_r
+    assert np.max(np.abs(trace.ring_position - disk.tdb_position)) < 1e-9 * c_r
+    assert len(trace.episodes) == len(disk.episodes) > 0
+    # the counter-check: the same machine with its unbalance on from the start parts from it
+    early = simulate_machine(machine.replace(unbalances=(machine.unbalances[0].replace(
+        on_time=0.0),)), run)
+    assert np.max(np.abs(early.tdbs[0].position - trace.position)) > 1e-2 * c_r
+
+
+def test_a_ring_start_at_a_rigid_tdb_is_refused():
+    machine, run = disk_machine(presets.paper("fig1"))
+    rigid = machine.replace(tdbs=(machine.tdbs[0].replace(ring_mass=0.0),))
+    moved = run.replace(initial=run.initial.replace(ring_offset=(1e-5, 0.0)))
+    with pytest.raises(ParameterError, match=r"initial\.ring_station.*not rigid"):
+        pack_machine(rigid, moved)
 
 
 def _symmetric_body(unbalances, n_planes=2):

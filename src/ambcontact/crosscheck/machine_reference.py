@@ -329,6 +329,8 @@ def reference_machine_rhs(machine: Machine, run: MachineRun,
         else:
             power["drive_work"] = -torque * omega
         for u in machine.unbalances:
+            if t < u.on_time:      # not stepped in yet
+                continue
             f = u.magnitude * (omega**2 + 1j * accel) * np.exp(
                 1j * (angle + math.radians(u.phase_deg)))
             b_u = rotor.displacement_map(u.position)

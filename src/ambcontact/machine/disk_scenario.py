@@ -28,7 +28,6 @@ Examples
 from __future__ import annotations
 
 from ..engine.model import LinearAMB, Scenario
-from ..errors import ParameterError
 from .machine import Machine
 from .rotors import RigidDiskRotor
 from .run import MachineInitial, MachineRun, StationForce, StationWhirl
@@ -68,32 +67,11 @@ def _tdb(scenario: Scenario) -> TDBStation:
                       journal_radius=t.rotor_radius, slip_regularisation=c.slip_regularisation)
 
 
-def _refuse_what_a_machine_lacks(scenario: Scenario) -> None:
-    """A scenario's fields that a machine has no counterpart for yet, when they are set."""
-    initial = scenario.initial
-    for name, value, given in (
-            ("rotor.unbalance_on_time", scenario.system.rotor.unbalance_on_time,
-             scenario.system.rotor.unbalance_on_time != 0.0),
-            ("initial.tdb_offset", initial.tdb_offset, any(initial.tdb_offset)),
-            ("initial.tdb_velocity", initial.tdb_velocity, any(initial.tdb_velocity))):
-        if given:
-            raise ParameterError(name, value, "0 for the paper's disk as a machine (a machine "
-                                              "has no counterpart yet)")
-
-
 def disk_machine(scenario: Scenario) -> tuple[Machine, MachineRun]:
-    """``scenario`` as a one-disk machine and its run (module docstring).
-
-    Raises
-    ------
-    ambcontact.errors.ParameterError
-        For a scenario field a machine has no counterpart for, when set
-        (the unbalance's on-time, a start of the TDB ring off its base).
-    """
-    _refuse_what_a_machine_lacks(scenario)
+    """``scenario`` as a one-disk machine and its run (module docstring)."""
     rotor = scenario.system.rotor
     unbalance = Unbalance(magnitude=rotor.unbalance_force / rotor.speed**2,
-                          phase_deg=rotor.unbalance_phase_deg)
+                          phase_deg=rotor.unbalance_phase_deg, on_time=rotor.unbalance_on_time)
     machine = Machine(name=MACHINE_NAME, rotor=RigidDiskRotor(mass=rotor.mass),
                       ambs=(_amb(scenario),), tdbs=(_tdb(scenario),), unbalances=(unbalance,),
                       speed=rotor.speed, max_speed=rotor.speed)
@@ -102,7 +80,9 @@ def disk_machine(scenario: Scenario) -> tuple[Machine, MachineRun]:
                          ramp_start=f.ramp_start, ramp_time=f.ramp_time)
     whirl = StationWhirl(station=TDB_NAME, radius=w.radius, phase_deg=w.phase_deg,
                          ramp_start=w.ramp_start, ramp_time=w.ramp_time)
-    start = MachineInitial(rotor_position=scenario.initial.rotor_position,
-                           rotor_velocity=scenario.initial.rotor_velocity)
+    initial = scenario.initial
+    start = MachineInitial(rotor_position=initial.rotor_position,
+                           rotor_velocity=initial.rotor_velocity, ring_station=TDB_NAME,
+                           ring_offset=initial.tdb_offset, ring_velocity=initial.tdb_velocity)
     run = MachineRun(solver=scenario.solver, amb_force=force, tdb_whirl=whirl, initial=start)
     return machine, run

@@ -355,7 +355,7 @@ def _pack_params(machine: Machine, run: MachineRun, layout: StateLayout,
     for k, unb in enumerate(machine.unbalances):
         phase = math.radians(unb.phase_deg)
         p[po:po + ML.UNB_SIZE] = (unb.magnitude * speed**2, math.cos(phase), math.sin(phase),
-                                  unb.magnitude)
+                                  unb.magnitude, unb.on_time)
         rec = ip[ML.IP_UNB_START] + k * ML.IU_SIZE
         ip[rec:rec + ML.IU_SIZE] = (po, rows[("unbalance", k)])
         po += ML.UNB_SIZE
@@ -594,7 +594,8 @@ def _initial_state(machine: Machine, run: MachineRun, layout: StateLayout) -> np
     Under gravity the rotor and its controllers start from their levitated rest
     (:func:`levitated_under_gravity`), ``run.initial`` added to it. A free
     spin starts at the running speed, the key mark at ``x``. A whirl stepped
-    in at ``t = 0`` starts its ring on the moving base, as the disk's does.
+    in at ``t = 0`` starts its ring on the moving base, as the disk's does;
+    ``run.initial`` may move one ring from there.
     """
     y0 = np.zeros(layout.size)
     if run.gravity.active:
@@ -606,7 +607,12 @@ def _initial_state(machine: Machine, run: MachineRun, layout: StateLayout) -> np
             base = whirl.radius * np.exp(1j * np.radians(whirl.phase_deg))
             velocity = 1j * machine.speed * base
             y0[k:k + 4] = base.real, base.imag, velocity.real, velocity.imag
-    q, dq = run.initial.coordinates(machine.rotor)
+    initial = run.initial
+    if initial.ring_moved:
+        k = layout.offset(f"{initial.ring_station}:ring")
+        y0[k:k + 2] += initial.ring_offset
+        y0[k + 2:k + 4] += initial.ring_velocity
+    q, dq = initial.coordinates(machine.rotor)
     n = layout.n_coordinates
     y0[:n] += q
     y0[n:2 * n] += dq
@@ -620,9 +626,9 @@ def _initial_state(machine: Machine, run: MachineRun, layout: StateLayout) -> np
     return y0
 
 
-def _breakpoints(run: MachineRun) -> np.ndarray:
+def _breakpoints(machine: Machine, run: MachineRun) -> np.ndarray:
     """Times where an input jumps or kinks: the integrator stops on each."""
-    times = []
+    times = [unb.on_time for unb in machine.unbalances]
     for inp, size in ((run.amb_force, run.amb_force.amplitude),
                       (run.tdb_whirl, run.tdb_whirl.radius)):
         if size > 0.0:
@@ -672,7 +678,7 @@ def pack_machine(machine: Machine, run: MachineRun, *, check_cost: bool = True) 
         # the generalised forces, the rotor's rows, the diagnostics, the products' work
         scratch=np.zeros(5 * layout.n_coordinates + n_diag), y0=y0,
         atol=run.solver.rtol * _scales(machine, layout, station_maps, fastest),
-        breakpoints=_breakpoints(run),
+        breakpoints=_breakpoints(machine, run),
         max_step=max_step,
         layout=layout,
         # a free spin has no synchronous fixed point to turn with (docs/design.md#rotor-drop)

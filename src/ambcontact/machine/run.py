@@ -23,7 +23,8 @@ from .stations import station_name
 
 @dataclass(frozen=True)
 class MachineInitial(Validated):
-    """The rotor's state at ``t = 0``: a translation and, for a rigid body, a tilt.
+    """The rotor's state at ``t = 0``: a translation and, for a rigid body, a tilt; one TDB's
+    ring may start off its base (``ring_station``, ``ring_offset``, ``ring_velocity``).
 
     Examples
     --------
@@ -42,6 +43,29 @@ class MachineInitial(Validated):
                                       "tilts (theta_x, theta_y) of a rigid body", "rad")
     tilt_rate: tuple[float, float] = param((0.0, 0.0), point("rad/s", 1e3),
                                            "tilt rates of a rigid body", "rad/s")
+    ring_station: str = param("", lambda path, v: station_name(path, v) if v != "" else None,
+                              "name of the TDB whose ring starts off its base")
+    ring_offset: tuple[float, float] = param((0.0, 0.0), point("m", 1.0),
+                                             "that ring's start off its base (x, y)", "m")
+    ring_velocity: tuple[float, float] = param((0.0, 0.0), point("m/s", 100.0),
+                                               "that ring's velocity at t = 0 (vx, vy)", "m/s")
+
+    @property
+    def ring_moved(self) -> bool:
+        """Whether a ring starts off its base or moving."""
+        return any(self.ring_offset) or any(self.ring_velocity)
+
+    def check_ring(self, machine: Machine) -> None:
+        """Refuse a ring start at a TDB that has no ring of its own (a rigid one moves with
+        its base)."""
+        if not self.ring_moved:
+            return
+        rings = [t.name for t in machine.tdbs if not t.rigid]
+        if self.ring_station not in rings:
+            raise ParameterError("initial.ring_station", self.ring_station,
+                                 "the name of a TDB whose ring is not rigid: "
+                                 + ", ".join(rings) if rings else
+                                 "a TDB whose ring is not rigid (every TDB's is)")
 
     def coordinates(self, rotor) -> tuple[np.ndarray, np.ndarray]:
         """``(q, q')`` of ``rotor`` at ``t = 0``: a flexible rotor moved as a rigid body
@@ -145,6 +169,7 @@ class MachineRun(Validated):
                                  "the name of one of the machine's TDBs: " + ", ".join(tdbs)
                                  if tdbs else "a TDB station (the machine has none)")
         self.initial.coordinates(machine.rotor)
+        self.initial.check_ring(machine)
         self.failure.check_stations(names)
         if self.spin.free and machine.rotor.polar_inertia <= 0.0:
             raise ParameterError("rotor.polar_inertia", machine.rotor.polar_inertia,

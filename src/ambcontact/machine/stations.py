@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING, Any
 from ..engine.validation import (
     MAX_LENGTH,
     MAX_STIFFNESS,
+    MAX_TIME,
     Validated,
     between,
     finite,
@@ -457,10 +458,13 @@ class Unbalance(Validated):
     """A mass unbalance: ``magnitude`` (mass times eccentricity) at an axial position.
 
     Several make static, couple and dynamic unbalance: equal phases at two
-    planes are static, opposite phases a couple.
+    planes are static, opposite phases a couple. An ``on_time`` steps the
+    unbalance in during the run (a breakpoint: the integrator stops on it).
     """
 
     section = "unbalance"
     position: float = param(0.0, between(0.0, MAX_LENGTH, "m"), "axial position", "m")
     magnitude: float = param(0.0, nonnegative("kg m"), "mass times eccentricity", "kg m")
     phase_deg: float = param(0.0, finite("deg"), "angle of the unbalance at t = 0", "deg")
+    on_time: float = param(0.0, between(0.0, MAX_TIME, "s"),
+                           "time the unbalance steps in (0: present from the start)", "s")

@@ -135,7 +135,8 @@ U_FORCE = 0  # m e Omega^2 (N)
 U_COS = 1
 U_SIN = 2
 U_MASS_ECCENTRICITY = 3  # m e (kg m): a free spin's force is m e Omega^2 at the state's speed
-UNB_SIZE = 4
+U_ON = 4  # the time it steps in (s), a breakpoint; 0: from the start
+UNB_SIZE = 5
 
 # --- ip header ---
 IP_N_Q = 0  # rotor coordinates n

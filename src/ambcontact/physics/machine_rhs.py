@@ -378,6 +378,15 @@ def _ambs(t, at, n, record):
 
 
 @njit(**INLINE)
+def unbalance_off(p, po):
+    """Whether the unbalance whose record starts at ``p[po]`` has not stepped in yet: its
+    on-time, a breakpoint, is after the segment's start (0: on from the start, even before
+    ``t = 0``)."""
+    on = p[po + ML.U_ON]
+    return on > 0.0 and p[ML.P_SEGMENT_START] < on
+
+
+@njit(**INLINE)
 def tdb_base(t, c, s, speed, p, ip, k):
     """Position and velocity of TDB ``k``'s base: its ramped synchronous whirl, or at rest."""
     if k != ip[ML.IP_WHIRL_TDB]:
@@ -580,6 +589,8 @@ def _inputs(t, c, s, speed, free, at, n):
     for u in range(ip[ML.IP_N_UNB]):
         rec = start + u * ML.IU_SIZE
         po = ip[rec + ML.IU_P]
+        if unbalance_off(p, po):
+            continue
         amp = p[po + ML.U_MASS_ECCENTRICITY] * speed * speed if free else p[po + ML.U_FORCE]
         fx, fy = synchronous(amp, c, s, p[po + ML.U_COS], p[po + ML.U_SIN])
         _apply(mat, ip[rec + ML.IU_ROW], fx, fy, forces, n)
@@ -651,6 +662,8 @@ def _spin(t, c, s, speed, friction_torque, at, n):
     for u in range(ip[ML.IP_N_UNB]):
         rec = start + u * ML.IU_SIZE
         po = ip[rec + ML.IU_P]
+        if unbalance_off(p, po):
+            continue
         # i e^{i phi}: the key mark a quarter turn on, cos -> -sin, sin -> cos
         fx, fy = synchronous(p[po + ML.U_MASS_ECCENTRICITY] * accel, -s, c, p[po + ML.U_COS],
                              p[po + ML.U_SIN])

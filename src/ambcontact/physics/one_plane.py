@@ -29,6 +29,7 @@ from .machine_rhs import (
     pid_law,
     record_contact,
     tdb_base,
+    unbalance_off,
 )
 
 
@@ -41,6 +42,8 @@ def _inputs(t, c, s, p, ip, y, dydt, k_audit):
     vx, vy = y[2], y[3]
     for u in range(ip[ML.IP_N_UNB]):
         po = ip[start + u * ML.IU_SIZE + ML.IU_P]
+        if unbalance_off(p, po):
+            continue
         ux, uy = synchronous(p[po + ML.U_FORCE], c, s, p[po + ML.U_COS], p[po + ML.U_SIN])
         fx += ux
         fy += uy
