@@ -1,8 +1,9 @@
 """The paper's cases on the machine engine against the disk engine, in one run: the one-engine gap.
 
-Each paper case runs twice in this process, warm: ``simulate(case)`` on the
-disk's own engine, and ``simulate_machine`` of the same case read as the
-one-disk ``paper-disk`` machine (``machine/disk_scenario.py``), the two
+Each paper case runs twice in this process, warm: ``simulate_disk(case)`` on the
+disk's own engine, and ``ambcontact.simulate(case)``: the same case read as the
+one-disk ``paper-disk`` machine (``machine/disk_scenario.py``), run on the machine
+engine and returned as the scenario's result (``machine/scenario_run.py``), the two
 alternating for ``--rounds`` rounds, best of ``--repeats`` runs each. The
 figure is the machine's time over the disk's, the median of the rounds'
 (the target of the one engine is at most 1.05). Beside it, for each engine: steps, right-hand-side
@@ -46,6 +47,7 @@ from numba import njit
 from ambcontact import presets, simulate
 from ambcontact.engine import integration
 from ambcontact.engine.packing import Packed, pack
+from ambcontact.engine.simulate import simulate_disk
 from ambcontact.machine.disk_scenario import disk_machine
 from ambcontact.machine.packing import pack_machine
 from ambcontact.machine.transient import simulate_machine
@@ -145,7 +147,7 @@ def measure(case: str, rounds: int, repeats: int) -> dict:
     """
     scenario = presets.paper(case)
     machine, run = disk_machine(scenario)
-    disk, whole = simulate(scenario), simulate_machine(machine, run)
+    disk, whole = simulate_disk(scenario), simulate_machine(machine, run)
     clearance = scenario.system.tdb.clearance
     gap = abs(disk.rotor_position[-1] - whole.tdbs[0].position[-1]) / clearance
     packed_disk, packed_machine = pack(scenario), pack_machine(machine, run)
@@ -155,15 +157,15 @@ def measure(case: str, rounds: int, repeats: int) -> dict:
     disk_states = whole.states[:, [names.index(name) for name in disk.layout.names]]
     speed = scenario.system.rotor.speed
     with _careful_disk():
-        careful_steps = simulate(scenario).stats.steps
+        careful_steps = simulate_disk(scenario).stats.steps
     ratios, careful_ratios = [], []
     splits = {"disk": [], "machine": []}
     ns = {"disk": [], "machine": []}
     for _ in range(rounds):
-        d = _split(lambda: simulate(scenario), repeats)
-        m = _split(lambda: simulate_machine(machine, run), repeats)
+        d = _split(lambda: simulate_disk(scenario), repeats)
+        m = _split(lambda: simulate(scenario), repeats)
         with _careful_disk():
-            c = _split(lambda: simulate(scenario), repeats)
+            c = _split(lambda: simulate_disk(scenario), repeats)
         splits["disk"].append(d)
         splits["machine"].append(m)
         ratios.append(m[0] / d[0])

@@ -37,7 +37,7 @@ print(f"Omega = {rotor.speed} rad/s, f_u = {rotor.unbalance_force} N, "
 # %%
 # Simulate
 # --------
-# :func:`ambcontact.simulate <ambcontact.engine.simulate.simulate>`
+# :func:`ambcontact.simulate <ambcontact.machine.scenario_run.simulate>`
 # integrates the scenario with the compiled DOP853 engine (contact onsets
 # and losses located as events) and returns a
 # :class:`~ambcontact.engine.result.Result`: time histories in the fixed

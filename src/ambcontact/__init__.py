@@ -39,7 +39,7 @@ _NAMES = {
                      "Scenario", "Solver", "SynchronousAMBForce", "System", "TDBWhirl"],
                     ".engine.model"),
     **dict.fromkeys(["ContactEpisode", "Result", "Status"], ".engine.result"),
-    "simulate": ".engine.simulate",
+    "simulate": ".machine.scenario_run",
 }
 #: Short names of modules, loaded on first use (``ambcontact.plotting``
 #: would otherwise import matplotlib with the package).
@@ -72,7 +72,7 @@ if TYPE_CHECKING:  # what the names are, for type checkers and editors
         TDBWhirl,
     )
     from .engine.result import ContactEpisode, Result, Status
-    from .engine.simulate import simulate
+    from .machine.scenario_run import simulate
 
 __all__ = [
     "TDB",

@@ -46,8 +46,9 @@ print(misses, hits)
 #: the paper's disk as a one-plane machine.
 RUNS = {
     "disk": """
-from ambcontact import presets, simulate
-simulate(presets.paper("fig4").with_solver(t_end=1e-3))
+from ambcontact import presets
+from ambcontact.engine.simulate import simulate_disk
+simulate_disk(presets.paper("fig4").with_solver(t_end=1e-3))
 """,
     "machine": """
 from ambcontact import Solver, presets
@@ -58,8 +59,8 @@ simulate_machine(presets.machine("rigid-body"), kick)
 drop = MachineRun(solver=Solver(t_end=2e-3), failure=AMBFailure(stations="all"),
                   gravity=Gravity(acceleration=(0.0, -9.81)), spin=Spin(free=True))
 simulate_machine(presets.machine("rigid-body-ball"), drop)
-disk, run = presets.paper_machine("fig4")   # a one-plane machine: an evaluation of its own
-simulate_machine(disk, run.replace(solver=run.solver.replace(t_end=1e-3)))
+from ambcontact import simulate   # the paper's disk, a one-plane machine: an evaluation of its own
+simulate(presets.paper("fig4").with_solver(t_end=1e-3))
 """,
 }
 

@@ -68,7 +68,7 @@ def test_every_public_name_is_there_when_reached_for():
     assert set(ambcontact.__all__) <= set(dir(ambcontact))
     from ambcontact import plotting, presets, simulate  # noqa: F401  (aliases and names)
 
-    assert simulate.__module__ == "ambcontact.engine.simulate"
+    assert simulate.__module__ == "ambcontact.machine.scenario_run"
     with pytest.raises(AttributeError, match="no attribute 'nothing'"):
         ambcontact.nothing  # noqa: B018
 
@@ -114,7 +114,7 @@ sys.exit(main({argv!r}))
 
 @pytest.mark.parametrize("module, argv", [("ambcontact.cli.commands", ["--help"]),
                                           ("numpy", ["preset", "--list"]),
-                                          ("ambcontact.engine.simulate", ["simulate"])])
+                                          ("ambcontact.machine.scenario_run", ["simulate"])])
 def test_ctrl_c_while_the_modules_load_is_one_line_and_exit_130(module, argv):
     done = _fresh(_CTRL_C_AT.format(module=module, argv=argv))
     assert done.returncode == 130

@@ -9,21 +9,22 @@ a process that finds the kernels in numba's cache loads them all from it.
 import subprocess
 import sys
 
-from ambcontact import presets, simulate
+from ambcontact import presets
 from ambcontact.engine import core
 from ambcontact.engine import integrator as I
 from ambcontact.engine.model import Solver
+from ambcontact.engine.simulate import simulate_disk
 from ambcontact.machine import MachineRun, simulate_machine
 
 # a short run of each kind, run here and (as source) in the second process
 _RUNS = """
 from ambcontact import presets, simulate
 from ambcontact.engine.model import Solver
+from ambcontact.engine.simulate import simulate_disk
 from ambcontact.machine import MachineRun, simulate_machine
-simulate(presets.paper("fig4").with_solver(t_end=0.002))
+simulate_disk(presets.paper("fig4").with_solver(t_end=0.002))
 simulate_machine(presets.machine("rigid-body"), MachineRun(solver=Solver(t_end=0.002)))
-disk, run = presets.paper_machine("fig4")
-simulate_machine(disk, run.replace(solver=Solver(t_end=0.002)))
+simulate(presets.paper("fig4").with_solver(t_end=0.002))   # a one-plane machine
 """
 _PROBE = _RUNS + """
 from ambcontact.engine import integrator as I
@@ -35,7 +36,7 @@ print(sum(sum(k.stats.cache_misses.values()) for k in kernels),
 
 
 def test_the_disk_and_a_machine_run_on_one_compiled_stepping_loop():
-    simulate(presets.paper("fig4").with_solver(t_end=0.002))
+    simulate_disk(presets.paper("fig4").with_solver(t_end=0.002))
     simulate_machine(presets.machine("rigid-body"), MachineRun(solver=Solver(t_end=0.002)))
     assert len(I.march.signatures) == 1
 

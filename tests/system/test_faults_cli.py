@@ -194,7 +194,7 @@ def test_simulate_refuses_bad_output_paths_before_running(bad_places, monkeypatc
                                                           words, option, suffix):
     """Would have caught: a 30 s run (here: one that fails the test if it starts) whose
     results then cannot be written, and "Permission denied" shown for a missing folder."""
-    monkeypatch.setattr("ambcontact.engine.simulate.simulate", _never("simulate"))
+    monkeypatch.setattr("ambcontact.machine.scenario_run.simulate", _never("simulate"))
     path = bad_places / (place if place == "a_dir" else place + suffix)
     code, _, err = run(["simulate", "--t-end", "30", "--quiet", option, str(path)])
     assert code == 2 and words in one_error_line(err)
@@ -208,7 +208,7 @@ def test_simulate_refuses_bad_output_paths_before_running(bad_places, monkeypatc
 ])
 def test_simulate_refuses_unknown_formats_before_running(tmp_path, monkeypatch, option, name,
                                                          words):
-    monkeypatch.setattr("ambcontact.engine.simulate.simulate", _never("simulate"))
+    monkeypatch.setattr("ambcontact.machine.scenario_run.simulate", _never("simulate"))
     code, _, err = run(["simulate", "--quiet", option, str(tmp_path / name)])
     assert code == 2 and words in one_error_line(err)
 
@@ -250,7 +250,7 @@ def test_every_command_checks_its_outputs_first(bad_places, monkeypatch):
 
 
 def test_read_only_file_system_is_named(tmp_path, monkeypatch):
-    monkeypatch.setattr("ambcontact.engine.simulate.simulate", _never("simulate"))
+    monkeypatch.setattr("ambcontact.machine.scenario_run.simulate", _never("simulate"))
     with tmpfs(tmp_path / "ro", "ro", "size=64k") as ro:
         code, _, err = run(["simulate", "--quiet", "--out", str(ro / "x.nc")])
         assert code == 2 and "read-only file system" in one_error_line(err)
@@ -261,7 +261,7 @@ def test_read_only_file_system_is_named(tmp_path, monkeypatch):
 @pytest.mark.skipif(os.geteuid() == 0, reason="root bypasses directory permissions; the "
                     "message logic is tested with a read-only mount and a refused create")
 def test_permission_denied_is_named(tmp_path, monkeypatch):
-    monkeypatch.setattr("ambcontact.engine.simulate.simulate", _never("simulate"))
+    monkeypatch.setattr("ambcontact.machine.scenario_run.simulate", _never("simulate"))
     locked = tmp_path / "locked"
     locked.mkdir(mode=0o555)
     try:

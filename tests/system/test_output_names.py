@@ -56,7 +56,7 @@ def test_a_non_utf8_name_from_a_real_command_line_exits_2_before_the_run(tmp_pat
     ["modes", "--campbell", "{dir}/" + BAD + ".png"],
 ])
 def test_every_command_refuses_a_non_utf8_output_name_first(tmp_path, monkeypatch, argv):
-    monkeypatch.setattr("ambcontact.engine.simulate.simulate", _never)
+    monkeypatch.setattr("ambcontact.machine.scenario_run.simulate", _never)
     monkeypatch.setattr(drop_cli, "_machine_and_run", _never)
     monkeypatch.setattr(sweep_cli, "run_cli_study", _never)
     monkeypatch.setattr("ambcontact.machine.modes", _never)

@@ -39,7 +39,7 @@ ALLOWED = {
                "control", "errors", "_version"},
     "cli": {"engine", "machine", "theory", "presets", "files", "sweep", "control", "report",
             "coastdown", "errors", "_version"},
-    "__init__": {"engine", "presets", "_version", "_lazy"},
+    "__init__": {"engine", "machine", "presets", "_version", "_lazy"},
 }
 
 #: The only layers that may draw.

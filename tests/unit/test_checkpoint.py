@@ -8,9 +8,10 @@ import numpy as np
 import pytest
 
 from ambcontact import presets, simulate
-from ambcontact.engine.checkpoint import checkpoint, history_of, split_time
+from ambcontact.engine.checkpoint import history_of, split_time
 from ambcontact.engine.model import SynchronousAMBForce, TDBWhirl
 from ambcontact.errors import ParameterError
+from ambcontact.machine.scenario_run import checkpoint
 
 FIELDS = ("rotor_position", "rotor_velocity", "tdb_position", "normal_force", "amb_force",
           "penetration")

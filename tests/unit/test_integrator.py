@@ -15,6 +15,7 @@ from ambcontact import Status, presets, simulate
 from ambcontact.engine import analysis, integration
 from ambcontact.engine import integrator as I
 from ambcontact.engine.packing import pack
+from ambcontact.engine.simulate import simulate_disk
 from ambcontact.physics import layout as L
 from ambcontact.physics.rhs import penetration_of
 
@@ -52,11 +53,13 @@ def test_status_codes_are_the_integrators():
 @pytest.mark.parametrize("scheme", ["DOP853", "DOPRI5"])
 def test_contact_events_are_located_on_the_boundary(scheme):
     """At every onset and loss time the penetration is zero to 1e-2 rtol c_r (plus rounding),
-    by either scheme (DOPRI5's with the careful location, engine/packing.py)."""
+    by either scheme (DOPRI5's with the careful location, engine/packing.py); on the disk
+    engine, whose packing re-integrates the run (the one engine's events:
+    tests/validation/test_machine_transient.py)."""
     case = presets.paper("fig4").with_solver(t_end=0.05, scheme=scheme)
     packed = pack(case)
     assert packed.scheme == I.SCHEMES[scheme]
-    r = simulate(case)
+    r = simulate_disk(case)
     times = sorted({t for e in r.episodes for t in (e.start, e.end) if t is not None})
     assert len(times) >= 5
     p = packed.p.copy()

@@ -12,6 +12,7 @@ import xarray as xr
 
 from ambcontact import LinearAMB, Scenario, Solver, System, presets, simulate
 from ambcontact.engine.result import Status
+from ambcontact.engine.simulate import simulate_disk
 from ambcontact.errors import AmbContactError, ParameterError
 from ambcontact.files.results import (
     MAGNETS,
@@ -58,6 +59,7 @@ def assert_same_result(a, b):
     else:
         np.testing.assert_array_equal(a.coil_currents, b.coil_currents)
     assert a.scenario == b.scenario
+    assert a.layout == b.layout
     assert a.episodes == b.episodes
     assert a.stats == b.stats
     assert a.status is b.status
@@ -240,3 +242,19 @@ def test_wrong_types_raise_parameter_error(d, field):
 def test_partial_dict_takes_defaults():
     s = scenario_from_dict({"amb": {"model": "linear"}, "solver": {"t_end": 0.1}})
     assert s == Scenario(system=System(amb=LinearAMB()), solver=Solver(t_end=0.1))
+
+
+def test_a_file_of_the_disk_engine_reads_with_the_disks_layout(tmp_path):
+    """A results file written by the disk engine (before the scenarios ran on the one
+    engine) keeps its final state in the disk's layout; the one engine's, in its
+    machine's; one whose state names are neither is refused."""
+    case = presets.paper("fig4").with_solver(t_end=0.01)
+    disk, one = simulate_disk(case), simulate(case)
+    assert disk.layout != one.layout
+    for result in (disk, one):
+        save_netcdf(result, tmp_path / "r.nc")
+        assert_same_result(result, load_netcdf(tmp_path / "r.nc"))
+    ds = to_dataset(one).assign_coords(state=[f"s{k}" for k in range(one.layout.size)])
+    ds.to_netcdf(tmp_path / "odd.nc")
+    with pytest.raises(ResultsFileError, match="neither the scenario's machine's nor its disk"):
+        load_netcdf(tmp_path / "odd.nc")

@@ -1,5 +1,10 @@
 """Cross-checks of the compiled engine against the independent reference model.
 
+The engine is the one engine's run of a scenario (``ambcontact.simulate``,
+the paper's disk as a machine); the right-hand side checks below are the
+disk engine's kernel (``physics/rhs.py``), which the supervisor's closed
+loop runs on.
+
 The reference is :mod:`ambcontact.crosscheck.reference`: the equations of
 docs/design.md#equations-of-motion written again in plain Python with
 complex arithmetic and integrated with :func:`scipy.integrate.solve_ivp`
@@ -37,7 +42,7 @@ from ambcontact.engine.model import (
     System,
     TDBWhirl,
 )
-from ambcontact.engine.packing import pack, pack_params
+from ambcontact.engine.packing import disk_layout, pack, pack_params
 from ambcontact.physics import layout as L
 from ambcontact.physics.rhs import rhs as compiled_rhs
 
@@ -95,6 +100,13 @@ def test_runs_cross_several_contacts(pair):
     assert ref.t_final == pytest.approx(T_END, abs=0.0)
 
 
+def _disk_ordered(result, scenario) -> np.ndarray:
+    """The final state of the one engine's run in the disk's order, the reference's: its
+    blocks by name (the machine's energy and audit integrals left out)."""
+    blocks = (result.layout.block(b.name) for b in disk_layout(scenario).blocks)
+    return np.concatenate([result.final_state[b.start:b.stop] for b in blocks])
+
+
 def test_final_state_agrees(pair):
     """Final rotor/TDB/controller state: engine vs solve_ivp DOP853 on the reference RHS.
 
@@ -104,7 +116,7 @@ def test_final_state_agrees(pair):
     """
     case, scenario, result, ref = pair
     scale = pack(scenario).atol / RTOL
-    err = np.abs(result.final_state - ref.y_final) / scale
+    err = np.abs(_disk_ordered(result, scenario) - ref.y_final) / scale
     assert np.max(err) <= BOUNDS[case] * RTOL, err / RTOL
 
 
@@ -159,15 +171,15 @@ def test_rotating_frame_reference_takes_the_engines_steps():
     """solve_ivp DOP853 on the rotating-frame reference (numpy change of variables) vs the engine.
 
     The same scheme on the same equations in the same coordinates: the step
-    counts agree to 10 % (measured 3,156 for solve_ivp and 3,049 for the
-    engine over 0.1 s of Fig 1's kick and rub, linear AMB) and the final
-    states to ``BOUNDS`` (fig1).
+    counts agree to 10 % (measured 3,156 for solve_ivp, 3,060 for the one
+    engine and 3,049 for the disk engine over 0.1 s of Fig 1's kick and rub,
+    linear AMB) and the final states to ``BOUNDS`` (fig1).
     """
     scenario = presets.paper("fig1").with_solver(t_end=0.1, rtol=RTOL)
     ref = solve_reference(scenario, rtol=RTOL, frame="rotating")
     result = simulate(scenario)
     assert ref.success and result.stats.steps == pytest.approx(ref.n_steps, rel=0.1)
-    err = np.abs(result.final_state - ref.y_final) / (pack(scenario).atol / RTOL)
+    err = np.abs(_disk_ordered(result, scenario) - ref.y_final) / (pack(scenario).atol / RTOL)
     assert np.max(err) <= BOUNDS["fig1"] * RTOL
 
 

@@ -21,6 +21,7 @@ from ambcontact import presets, simulate
 from ambcontact.crosscheck.machine_reference import reference_machine_rhs
 from ambcontact.engine import integration
 from ambcontact.engine.model import Solver
+from ambcontact.engine.simulate import simulate_disk
 from ambcontact.errors import ParameterError
 from ambcontact.machine import (
     AMBStation,
@@ -49,7 +50,7 @@ def test_a_disk_machine_moves_as_the_disk_engine(name):
     the station, which ends the rub.
     """
     case = presets.paper(name).with_solver(rtol=1e-10)
-    disk = simulate(case)
+    disk = simulate_disk(case)
     machine, run = disk_machine(case)
     r = simulate_machine(machine, run)
     c_r = case.system.tdb.clearance
@@ -79,7 +80,7 @@ def test_the_phases_of_a_disk_scenario_are_the_machines():
     machine, run = disk_machine(case)
     assert run.amb_force.phase_deg == case.amb_force.phase_deg
     assert machine.unbalances[0].phase_deg == 40.0
-    disk, r = simulate(case), simulate_machine(machine, run)
+    disk, r = simulate_disk(case), simulate_machine(machine, run)
     c_r = case.system.tdb.clearance
     assert np.max(np.abs(r.tdbs[0].position - disk.rotor_position)) < 1e-7 * c_r
 
@@ -95,7 +96,7 @@ def test_an_unbalance_stepped_in_late_and_a_ring_started_off_its_base_move_as_on
     machine, run = disk_machine(case)
     assert machine.unbalances[0].on_time == 0.0123
     assert run.initial.ring_offset == (2e-5, -1e-5)
-    disk, r = simulate(case), simulate_machine(machine, run)
+    disk, r = simulate_disk(case), simulate_machine(machine, run)
     c_r = case.system.tdb.clearance
     trace = r.tdbs[0]
     assert np.max(np.abs(trace.position - disk.rotor_position)) < 1e-9 * c_r
@@ -376,3 +377,43 @@ def test_the_kernel_matches_the_numpy_reference_on_a_damped_shaft(reduced):
         dydt, _ = integration.evaluate_fixed(t, y, packed.model(), machine.speed, packed.n_contacts)
         expected = ref(t, y)
         np.testing.assert_allclose(dydt, expected, rtol=1e-9, atol=1e-11 * np.abs(expected).max())
+
+
+_RESULT_FIELDS = ("rotor_position", "rotor_velocity", "tdb_position", "tdb_velocity",
+                  "base_position", "penetration")
+
+
+@pytest.mark.parametrize("name", ["fig5", "fig8"])
+def test_a_scenarios_result_on_the_one_engine_is_the_disk_engines(name):
+    """``ambcontact.simulate`` (the one engine, machine/scenario_run.py) against the disk
+    engine: every time history of the scenario's Result, the forces, coil currents and
+    episodes (Fig 5: the AMB force; Fig 8: the TDB whirl, the ring on its mount)."""
+    scenario = presets.paper(name).with_solver(rtol=1e-10, t_end=0.3)
+    one, disk = simulate(scenario), simulate_disk(scenario)
+    c_r = scenario.system.tdb.clearance
+    speed = scenario.system.rotor.speed
+    for field in _RESULT_FIELDS:
+        scale = c_r * (speed if "velocity" in field else 1.0)
+        assert np.max(np.abs(getattr(one, field) - getattr(disk, field))) < 1e-6 * scale, field
+    # forces: the contact's stiffness turns the positions' 1e-8 c_r into some 1e-4 N
+    for field in ("normal_force", "friction_force", "amb_force"):
+        assert np.max(np.abs(getattr(one, field) - getattr(disk, field))) < 1e-2, field
+    assert np.max(np.abs(one.coil_currents - disk.coil_currents)) < 1e-6
+    assert [e.start for e in one.episodes] == pytest.approx([e.start for e in disk.episodes],
+                                                            abs=1e-9)
+    assert one.layout.names[:4] == ("q:x", "q:y", "dq:x", "dq:y")
+    assert one.final_state.size == one.layout.size
+
+
+def test_a_rigid_rings_velocity_is_its_whirling_bases():
+    """Fig 8 with a rigid TDB: the ring is its base, and the one engine's Result takes its
+    velocity from the ramped whirl, ``(a'/a + i Omega) z_b`` (reference: the disk engine's,
+    the whirl's derivative evaluated in the kernel), over the ramp and after it."""
+    scenario = presets.paper("fig8").with_solver(rtol=1e-10, t_end=0.2)
+    scenario = scenario.replace(system=scenario.system.replace(
+        tdb=scenario.system.tdb.replace(rigid=True)))
+    one, disk = simulate(scenario), simulate_disk(scenario)
+    scale = scenario.system.tdb.clearance * scenario.system.rotor.speed
+    assert np.max(np.abs(disk.tdb_velocity)) > 0.5 * 1e-4 * scenario.system.rotor.speed
+    assert np.max(np.abs(one.tdb_velocity - disk.tdb_velocity)) < 1e-12 * scale
+    assert np.max(np.abs(one.tdb_position - one.base_position)) == 0.0

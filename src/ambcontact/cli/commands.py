@@ -584,7 +584,6 @@ def _check_simulate_outputs(args: argparse.Namespace) -> None:
 def _run_simulate(args: argparse.Namespace) -> int:
     from ..engine.analysis import summary
     from ..engine.core import prepare_loudly
-    from ..engine.simulate import simulate
     from ..files.json_safe import to_json
     from ..files.machine_file import is_machine_file
 
@@ -601,9 +600,11 @@ def _run_simulate(args: argparse.Namespace) -> int:
     if args.shapes is not None:
         raise ParameterError("--shapes", args.shapes,
                              "given with a machine file only (the disk has no axial shape)")
+    from ..machine.scenario_run import evaluation_kind, simulate
+
     _check_simulate_outputs(args)
     scenario = scenario_from_args(args)
-    prepare_loudly("disk", args.quiet)
+    prepare_loudly(evaluation_kind(scenario), args.quiet)
     bar = progress_bar(args.quiet)
     with bar:
         result, stop = kept_on_interrupt(

@@ -32,7 +32,6 @@ import math
 import numpy as np
 
 from ..engine.model import InitialState, Solver
-from ..engine.simulate import simulate
 from ..errors import ParameterError
 from ..machine import (
     Machine,
@@ -43,6 +42,7 @@ from ..machine import (
     Unbalance,
     simulate_machine,
 )
+from ..machine.scenario_run import simulate
 from ..presets import paper
 from ..theory.machine_rub import synchronous_receptance, synchronous_state, unbalance_response
 from ..theory.orbit import contact_free_orbit, dynamic_stiffness

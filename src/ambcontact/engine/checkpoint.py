@@ -3,52 +3,22 @@
 A study that varies only the control inputs (the AMB force or the TDB
 whirl of a recovery map) repeats the same run up to the moment the inputs
 switch on. :func:`history_of` names that common part: the scenario with
-its inputs removed, ending at the earliest ramp start. :func:`checkpoint`
-runs it once, and ``simulate(case, start=checkpoint)`` continues from
-there. The integrator stops exactly on every input breakpoint and restarts
-its derivative there, so the continued run takes the same steps as a run
-from ``t = 0``: the results are identical, not merely close.
+its inputs removed, ending at the earliest ramp start.
+:func:`ambcontact.machine.scenario_run.checkpoint` runs it once, and
+``simulate(case, start=checkpoint)`` continues from there. The integrator
+stops exactly on every input breakpoint and restarts its derivative there,
+so the continued run takes the same steps as a run from ``t = 0``: the
+results are identical, not merely close.
 
->>> from ambcontact import presets, simulate
+>>> from ambcontact import presets
 >>> case = presets.paper("fig5").with_solver(t_end=0.25)
 >>> history_of(case).solver.t_end  # the AMB force ramp starts at 0.1 s
 0.1
->>> whole = simulate(case)
->>> resumed = simulate(case, start=checkpoint(history_of(case)))
->>> bool((whole.rotor_position == resumed.rotor_position).all())
-True
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
-from ..errors import ParameterError
 from .model import Scenario, SynchronousAMBForce, TDBWhirl
-from .packing import pack
-from .runs import RunState, output_times, run_segments
-
-
-@dataclass(frozen=True, eq=False)
-class Checkpoint:
-    """A run stopped at the end of ``history``, ready to be continued.
-
-    Attributes
-    ----------
-    history : Scenario
-        What was run: a scenario with no control inputs, ending where they
-        begin in the scenarios that continue it.
-    run : RunState
-        The integrator's state and the output so far.
-    """
-
-    history: Scenario
-    run: RunState
-
-    @property
-    def t(self) -> float:
-        """Time the checkpoint was taken (s)."""
-        return float(self.run.t_final)
 
 
 def input_starts(scenario: Scenario) -> list[float]:
@@ -77,26 +47,3 @@ def history_of(scenario: Scenario) -> Scenario | None:
         return None
     return scenario.replace(amb_force=SynchronousAMBForce(),
                             tdb_whirl=TDBWhirl()).with_solver(t_end=t)
-
-
-def checkpoint(history: Scenario) -> Checkpoint:
-    """Run ``history`` (from :func:`history_of`) and keep where it ended."""
-    if not isinstance(history, Scenario):
-        raise TypeError(f"checkpoint() takes a Scenario, not {type(history).__name__}")
-    if history.has_control_inputs:
-        raise ParameterError("history", "a scenario with control inputs",
-                             "a history without them (see history_of)")
-    t_out = output_times(history)
-    t_out = t_out[t_out <= history.solver.t_end]
-    return Checkpoint(history=history, run=run_segments(pack(history), history, t_out, None))
-
-
-def continued_run(scenario: Scenario, start: Checkpoint) -> RunState:
-    """The run state ``simulate(scenario, start=...)`` continues from, after checking it fits."""
-    if not isinstance(start, Checkpoint):
-        raise TypeError(f"start must be a Checkpoint, not {type(start).__name__}")
-    if history_of(scenario) != start.history:
-        raise ParameterError("start", f"a checkpoint at t = {start.t} s",
-                             "the checkpoint of this scenario's own history "
-                             "(history_of(scenario))")
-    return start.run.copy()

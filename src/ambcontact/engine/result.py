@@ -17,7 +17,6 @@ import numpy as np
 
 from .integrator import ST_INTERRUPTED, ST_MAX_STEPS, ST_NON_FINITE, ST_STEP_UNDERFLOW, ST_SUCCESS
 from .model import Scenario
-from .packing import disk_layout
 from .state_layout import StateLayout
 
 
@@ -100,6 +99,9 @@ class Result:
     stats : SolverStats
     final_state : ndarray
         The full state vector at ``t_final``, laid out as :attr:`layout`.
+    layout : StateLayout
+        The named blocks of the state vector: the machine's the one engine
+        ran (:func:`ambcontact.machine.layout.state_layout`).
     """
 
     scenario: Scenario
@@ -119,11 +121,7 @@ class Result:
     episodes: tuple[ContactEpisode, ...]
     stats: SolverStats
     final_state: np.ndarray = field(repr=False)
-
-    @property
-    def layout(self) -> StateLayout:
-        """The named blocks of the state vector (:func:`~.packing.disk_layout`)."""
-        return disk_layout(self.scenario)
+    layout: StateLayout = field(repr=False)
 
     @property
     def revolution(self) -> float:

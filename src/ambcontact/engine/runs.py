@@ -299,5 +299,5 @@ def collect(scenario: Scenario, packed: Packed, t_out: np.ndarray, run: RunState
         episodes=episodes(run),
         stats=SolverStats(steps=n_steps, rejected_steps=n_rej, rhs_evaluations=n_rhs,
                           events=int(run.ev_time.size), wall_time_s=wall),
-        final_state=np.asarray(run.y_final).copy(),
+        final_state=np.asarray(run.y_final).copy(), layout=packed.layout,
     )

@@ -1,10 +1,14 @@
-"""Run a scenario through the compiled integrator and collect a :class:`Result`.
+"""The disk engine: a scenario through the disk's own compiled evaluation (physics/rhs.py).
 
->>> from ambcontact import presets, simulate
->>> case = presets.paper("fig3")
->>> result = simulate(case)
->>> result.status.ok, result.in_contact_at_end
-(True, False)
+The scenarios run on the one engine (:func:`ambcontact.machine.scenario_run.simulate`,
+``ambcontact.simulate``); the disk engine stays while the recovery supervisor's closed
+loop (:mod:`ambcontact.control.closed_loop`) runs on it, and as the reference the tests
+compare the one engine with (``tests/validation/test_machine_transient.py``).
+
+>>> from ambcontact import presets
+>>> result = simulate_disk(presets.paper("fig3"))
+>>> result.status.ok, result.in_contact_at_end, [b.name for b in result.layout.blocks]
+(True, False, ['q', 'dq', 'tdb:ring'])
 """
 
 from __future__ import annotations
@@ -14,7 +18,6 @@ import time
 
 from ..errors import Interrupted
 from . import core
-from .checkpoint import Checkpoint, continued_run
 from .model import Scenario
 from .packing import pack
 from .result import Result
@@ -23,26 +26,10 @@ from .runs import collect, output_times, run_segments
 log = logging.getLogger(__name__)
 
 
-def simulate(scenario: Scenario, *, progress=None, start: Checkpoint | None = None) -> Result:
-    """Simulate ``scenario`` and return its :class:`~ambcontact.engine.result.Result`.
-
-    Parameters
-    ----------
-    scenario : Scenario
-        The system, initial state, inputs and solver settings.
-    progress : callable, optional
-        Called with the fraction done (0 to 1) as the run proceeds; the run
-        is the same to the bit with it and without it.
-    start : Checkpoint, optional
-        Continue from the end of this scenario's history (see
-        :mod:`ambcontact.engine.checkpoint`) instead of running it again; the
-        result is the same as without it.
-
-    Returns
-    -------
-    Result
-        Its ``status`` says whether the end time was reached; samples
-        after a failure are NaN.
+def simulate_disk(scenario: Scenario, *, progress=None) -> Result:
+    """Simulate ``scenario`` on the disk engine and return its
+    :class:`~ambcontact.engine.result.Result` (its final state in the disk's layout,
+    :func:`~.packing.disk_layout`).
 
     Raises
     ------
@@ -51,14 +38,13 @@ def simulate(scenario: Scenario, *, progress=None, start: Checkpoint | None = No
         result of the run so far (status ``INTERRUPTED``).
     """
     if not isinstance(scenario, Scenario):
-        raise TypeError(f"simulate() takes a Scenario, not {type(scenario).__name__}")
+        raise TypeError(f"simulate_disk() takes a Scenario, not {type(scenario).__name__}")
     packed = pack(scenario)
     t_out = output_times(scenario)
     core.prepare("disk")  # before the clock: a first run's compile is not the run's time
     clock = time.perf_counter()
-    begun = None if start is None else continued_run(scenario, start)
     try:
-        run = run_segments(packed, scenario, t_out, progress, begun)
+        run = run_segments(packed, scenario, t_out, progress)
     except Interrupted as stop:
         # the run so far, as a result whose status says it was interrupted
         raise stop.carrying(collect(scenario, packed, t_out, stop.partial,

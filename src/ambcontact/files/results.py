@@ -34,8 +34,12 @@ import numpy as np
 import xarray as xr
 
 from .._version import __version__
+from ..engine.packing import disk_layout
 from ..engine.result import ContactEpisode, Result, SolverStats, Status
+from ..engine.state_layout import StateLayout
 from ..errors import AmbContactError
+from ..machine.disk_scenario import disk_machine
+from ..machine.layout import state_layout
 from .atomic import WriteError, atomic_write, reason
 from .interrupts import interrupt_deferred
 from .serialize import scenario_from_dict, scenario_to_dict
@@ -142,7 +146,7 @@ def to_dataset(result: Result) -> xr.Dataset:
         "time": ("time", np.asarray(result.t, float), {"units": "s", "long_name": "time"}),
         "state": ("state", np.array(result.layout.names, dtype=str),
                   {"units": "1", "long_name": "state name (block:component, "
-                                             "engine.packing.disk_layout)"}),
+                                             "machine.layout.state_layout)"}),
         "episode": ("episode", np.arange(len(result.episodes)),
                     {"units": "1", "long_name": "contact episode number"}),
     }
@@ -354,8 +358,19 @@ def _result_from_dataset(ds: xr.Dataset) -> Result:
         episodes=episodes,
         stats=stats,
         final_state=np.asarray(ds["final_state"].values, float),
+        layout=_layout_named(scenario, tuple(str(n) for n in ds["state"].values)),
         **fields,
     )
+
+
+def _layout_named(scenario, names: tuple[str, ...]) -> StateLayout:
+    """The layout whose state names a file holds: the one engine's machine, or the disk
+    engine's of a file written before the scenarios ran on the one engine."""
+    for layout in (state_layout(disk_machine(scenario)[0]), disk_layout(scenario)):
+        if layout.names == names:
+            return layout
+    raise ValueError(f"its states ({', '.join(names)}) are neither the scenario's "
+                     "machine's nor its disk's")
 
 
 def _csv_unit(units: str) -> str:

@@ -21,6 +21,7 @@ frame; ``rotating_position`` and the JSON summary use the key-mark frame
 
 from __future__ import annotations
 
+import logging
 import math
 import time
 from collections.abc import Callable
@@ -40,6 +41,8 @@ from .machine import Machine
 from .modes import check_levitation
 from .packing import PackedMachine, pack_machine, run_scheme
 from .run import MachineRun
+
+log = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True, eq=False)
@@ -345,7 +348,12 @@ def simulate_machine(machine: Machine, run: MachineRun | None = None, *,
         # the run so far, as a result whose status says it was interrupted
         raise stop.carrying(_collected(machine, run, packed, p, t_out, stop.partial,
                                        time.perf_counter() - wall)) from None
-    return _collected(machine, run, packed, p, t_out, state, time.perf_counter() - wall)
+    result = _collected(machine, run, packed, p, t_out, state, time.perf_counter() - wall)
+    log.info("%s at t = %.6g s: %d steps (%d rejected), %d contact episodes, %.3f s",
+             result.status.value, result.t_final, result.stats.steps,
+             result.stats.rejected_steps, sum(len(t.episodes) for t in result.tdbs),
+             result.stats.wall_time_s)
+    return result
 
 
 def evaluation_kind(machine: Machine, run: MachineRun) -> str:

@@ -103,7 +103,7 @@ class Study:
         (module-level function; not beside a ``runner`` of one's own).
     runner : callable, optional
         ``runner(scenario, values) -> {outcome: value}`` in place of
-        :func:`~ambcontact.engine.simulate.simulate` and the standard outcomes (e.g. a
+        :func:`~ambcontact.machine.scenario_run.simulate` and the standard outcomes (e.g. a
         closed-loop run); outcomes it leaves out are recorded as missing. A
         machine study's default is
         :func:`~ambcontact.sweep.machines.run_machine_case`.

@@ -3,7 +3,7 @@
 A batch is a few dozen cases, so that the cost of shipping a task stays
 small beside the simulations. Cases whose control inputs start after
 ``t = 0`` share the run up to that moment: each worker keeps the last few
-:class:`~ambcontact.engine.checkpoint.Checkpoint` objects and continues every case
+:class:`~ambcontact.machine.scenario_run.Checkpoint` objects and continues every case
 from its history's checkpoint (identical results, see
 :mod:`ambcontact.engine.checkpoint`).
 """
@@ -18,10 +18,10 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from ..engine.checkpoint import Checkpoint, checkpoint, history_of
+from ..engine.checkpoint import history_of
 from ..engine.model import Scenario
-from ..engine.simulate import simulate
 from ..errors import ParameterError
+from ..machine.scenario_run import Checkpoint, checkpoint, simulate
 from .outcomes import (
     STATUS_ERROR,
     STATUS_INVALID,

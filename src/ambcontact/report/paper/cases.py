@@ -15,7 +15,7 @@ from ... import presets, theory
 from ...engine import analysis
 from ...engine.model import Scenario
 from ...engine.result import Result
-from ...engine.simulate import simulate
+from ...machine.scenario_run import simulate
 
 #: the numbers the paper quotes (Figs 3-8)
 PAPER_NUMBERS = {

@@ -34,10 +34,12 @@ def run_paper(out: str | Path, quiet: bool = False) -> int:
     """
     from tqdm import tqdm
 
+    from ... import presets
     from ...engine.core import prepare_loudly
+    from ...machine.scenario_run import evaluation_kind
 
     out = check_output_folder(out, "--out", files=("summary.json", "report.md", "report.html"))
-    prepare_loudly("disk", quiet)
+    prepare_loudly(evaluation_kind(presets.paper("fig4")), quiet)   # every case's
     with tqdm(total=N_RUNS, desc="paper", disable=True if quiet else None, unit="run",
               leave=False) as bar:
         def tick(label: str) -> None:
