@@ -27,6 +27,8 @@ MAX_TIME = 1e6
 
 def _is_real(value: Any) -> bool:
     """A real number (numpy's scalars too), not a bool."""
+    if type(value) is float or type(value) is int:    # the common case, without the ABC
+        return True
     return (isinstance(value, numbers.Real) and not isinstance(value, bool)
             and type(value).__name__ != "bool")
 
