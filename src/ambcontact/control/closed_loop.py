@@ -9,6 +9,13 @@ signal generator). Each sample is a restart of the integrator (its
 derivative is evaluated afresh), so no Runge-Kutta step straddles a change
 of command. Works for both AMB models.
 
+A scenario runs on the one engine, as its machine
+(:func:`~ambcontact.machine.disk_scenario.disk_machine`): :func:`supervised_loop` is the
+loop of every machine's closed loop (:mod:`~ambcontact.control.machine_loop`), here with
+the disk's supervisor and estimator (:mod:`~ambcontact.control.estimator`), acting at the
+disk's one AMB or its one TDB; the result is the scenario's
+:class:`~ambcontact.engine.result.Result`.
+
 >>> from ambcontact import presets
 >>> from ambcontact.control import amb_phase_choosing
 >>> run = simulate_supervised(presets.paper("fig4").with_solver(t_end=0.6),
@@ -29,18 +36,22 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
-from ..engine import integrator
+from ..engine import integration, integrator
 from ..engine.model import MAX_OUTPUT_SAMPLES, Scenario
-from ..engine.packing import Packed, pack
 from ..engine.result import Result
-from ..engine.runs import RunBuilder, RunState, advance, collect, fresh_start, output_times
+from ..engine.runs import RunBuilder, RunState, start_state
 from ..errors import ParameterError
-from ..physics import layout as L
-from ..physics.rhs import diagnostics
+from ..machine import Machine, MachineRun
+from ..machine.disk_scenario import TDB_NAME, disk_machine
+from ..machine.packing import PackedMachine, pack_machine
+from ..machine.scenario_run import scenario_result
+from ..machine.transient import advance, output_times, result_of
+from ..physics import machine_layout as ML
 from .detector import ContactDetector
 from .estimator import MachineModel
+from .machine_estimator import find_station
 from .policies import RecoveryPolicy
-from .sensors import Sensors
+from .sensors import Measurement, Sensors
 from .supervisor import Supervisor, commanded_inputs
 
 log = logging.getLogger(__name__)
@@ -149,55 +160,97 @@ def simulate_supervised(scenario: Scenario, policy: RecoveryPolicy, sensors: Sen
         log.warning(slow)  # before the run; a command line prints sample_rate_warning()
     model = MachineModel.from_system(scenario.system) if model is None else model
     supervisor = Supervisor(model, policy, detector)
-    packed = pack(scenario)
+    machine, run = disk_machine(scenario)
+    # the disk has one AMB and one TDB: the policy's actuator acts at its one station
+    packed = pack_machine(machine, run).acting_at(policy.actuator, 0)
     clock = time.perf_counter()
-    run, columns_of_run = _loop(scenario, packed, sensors, supervisor, progress)
-    wall = time.perf_counter() - clock
-    result = collect(scenario, packed, output_times(scenario), run, wall)
+    state, columns_of_run = supervised_loop(machine, run, packed, sensors, supervisor,
+                                            TDB_NAME, progress)
+    result = scenario_result(scenario, result_of(machine, run, packed, state, state.diag,
+                                                 time.perf_counter() - clock))
     timeline_ds = timeline(columns_of_run, policy)
     return SupervisedRun(result, timeline_ds, tuple(supervisor.events),
                          recovery_summary(result, supervisor))
 
 
-def _loop(scenario: Scenario, packed: Packed, sensors: Sensors, supervisor: Supervisor,
-          progress: Callable[[float], None] | None = None) -> tuple[RunState, dict]:
+class Probe:
+    """What the sensors see of a state: the rotor at the watched plane, the nearest AMB's force."""
+
+    def __init__(self, machine: Machine, packed: PackedMachine, watch: str):
+        tdb = find_station(machine.tdbs, watch, "--watch", "TDB")
+        self.map = machine.rotor.displacement_map(tdb.position)
+        self.n = packed.layout.n_coordinates
+        self.speed = machine.speed
+        self.packed = packed
+        self.amb = None
+        if machine.ambs:
+            self.amb = min(range(len(machine.ambs)),
+                           key=lambda k: abs(machine.ambs[k].position - tdb.position))
+            self.nonlinear = machine.ambs[self.amb].model == "nonlinear"
+
+    def measure(self, sensors: Sensors, p: np.ndarray, t: float, y: np.ndarray) -> Measurement:
+        x, yy = self.map @ y[: self.n]
+        force, currents = (0.0, 0.0), None
+        if self.amb is not None:
+            d = diagnostics(self.packed, p, np.array([t]), y[None, :])[0]
+            d = d[self.amb * ML.N_DA:(self.amb + 1) * ML.N_DA]
+            force = (d[ML.DA_FX], d[ML.DA_FY])
+            if self.nonlinear:
+                currents = d[ML.DA_I_XP:ML.DA_I_YM + 1]
+        return sensors.measure(t, float(x), float(yy), force, self.speed, currents)
+
+
+def diagnostics(packed: PackedMachine, p: np.ndarray, t: np.ndarray, y: np.ndarray
+                ) -> np.ndarray:
+    """Every station's diagnostics at the samples ``(t, y)`` with the inputs ``p`` (fixed frame)."""
+    d0 = int(packed.ip[ML.IP_DIAG])
+    return integration.scratch_samples(t, np.nan_to_num(y), packed.model(p.copy()),
+                                      float(p[ML.P_SPEED]), packed.n_contacts, d0,
+                                      packed.scratch.size - d0)
+
+
+_COLUMNS = ("t", "state", "mode", "amplitude", "phase", "force_estimate")
+
+
+def supervised_loop(machine: Machine, run: MachineRun, packed: PackedMachine, sensors: Sensors,
+                    supervisor: Supervisor, watch: str,
+                    progress: Callable[[float], None] | None) -> tuple[RunState, dict]:
+    """Integrate ``run`` of ``machine`` from supervisor sample to sample, the supervisor's
+    commands held between them (the module notes); the run's state with every sample's
+    diagnostics, and the timeline's columns."""
     p = packed.p.copy()
     commanded_inputs(packed, p)
-    ip = packed.ip
-    t_end = scenario.solver.t_end
-    t_out = output_times(scenario)
+    t_end = run.solver.t_end
+    t_out = output_times(machine, run)
     n = max(1, math.ceil(t_end / sensors.interval - 1e-9))
     samples = np.minimum(np.arange(1, n + 1) * sensors.interval, t_end)
-    run = RunBuilder(fresh_start(packed, scenario), t_out.size)
-    columns = {k: np.full(n, np.nan) for k in ("t", "state", "mode", "amplitude", "phase",
-                                               "force_estimate")}
+    solver = run.solver
+    builder = RunBuilder(start_state(packed.y0, packed.model(), packed.frame, packed.n_contacts,
+                                     solver.rtol, packed.atol, packed.max_step), t_out.size)
+    probe = Probe(machine, packed, watch)
+    columns = {k: np.full(n, np.nan) for k in _COLUMNS}
     lo = 0
-    speed = scenario.system.rotor.speed
-    nonlinear = ip[L.IP_AMB_MODEL] == L.AMB_NONLINEAR
     tick_every = math.ceil(n / 200)
     for k, t_next in enumerate(samples):
         hi = int(np.searchsorted(t_out, t_next, side="right"))
-        now = run.state
-        seg = advance(packed, p, now, t_next, scenario, t_out[lo:hi])
-        run.add(seg, diagnostics(t_out[lo:hi], np.nan_to_num(seg.y_out), p, ip))
+        seg = advance(packed, p, builder.state, t_next, run, t_out[lo:hi])
+        builder.add(seg, diagnostics(packed, p, t_out[lo:hi], seg.y_out))
         lo = hi
         if seg.status != integrator.ST_SUCCESS:
             break
-        t, y = seg.t, seg.y
-        at_sample = diagnostics(np.array([t]), y[None, :], p, ip)[0]
-        currents = at_sample[L.D_CURRENT_XP:L.D_CURRENT_YM + 1] if nonlinear else None
-        m = sensors.measure(t, y[L.X], y[L.Y], (at_sample[L.D_AMB_FX], at_sample[L.D_AMB_FY]),
-                            speed, currents)
-        cmd = supervisor.step(m)
-        cmd.apply_to(packed, p)
-        for name, value in (("t", t), ("state", int(supervisor.detector.state)),
-                            ("mode", int(supervisor.mode)), ("amplitude", supervisor.amplitude),
-                            ("phase", supervisor.phase_deg),
-                            ("force_estimate", supervisor.force_estimate)):
-            columns[name][k] = value
+        supervisor.step(probe.measure(sensors, p, seg.t, seg.y)).apply_to(packed, p)
+        _record(columns, k, seg.t, supervisor)
         if progress is not None and ((k + 1) % tick_every == 0 or k + 1 == n):
             progress((k + 1) / n)
-    return run.finish(), columns
+    return builder.finish(), columns
+
+
+def _record(columns: dict, k: int, t: float, supervisor: Supervisor) -> None:
+    for name, value in (("t", t), ("state", int(supervisor.detector.state)),
+                        ("mode", int(supervisor.mode)), ("amplitude", supervisor.amplitude),
+                        ("phase", supervisor.phase_deg),
+                        ("force_estimate", supervisor.force_estimate)):
+        columns[name][k] = value
 
 
 def timeline(columns: dict, policy: RecoveryPolicy, **attrs: str) -> xr.Dataset:

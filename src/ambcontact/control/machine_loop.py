@@ -39,16 +39,19 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
-from ..engine import integration, integrator
 from ..engine.result import ContactEpisode, Status
-from ..engine.runs import RunBuilder, RunState, start_state
 from ..errors import ParameterError
 from ..machine import Machine, MachineResult, MachineRun, check_levitation
 from ..machine.packing import PackedMachine, pack_machine
-from ..machine.transient import advance, output_times, result_of
-from ..physics import machine_layout as ML
+from ..machine.transient import result_of
 from ..theory.machine_rub import synchronous_receptance
-from .closed_loop import check_sample_count, recovery_summary, sample_rate_warning, timeline
+from .closed_loop import (
+    check_sample_count,
+    recovery_summary,
+    sample_rate_warning,
+    supervised_loop,
+    timeline,
+)
 from .detector import ContactDetector
 from .machine_estimator import (
     PlaneModel,
@@ -58,8 +61,8 @@ from .machine_estimator import (
     find_station,
 )
 from .policies import RecoveryPolicy
-from .sensors import Measurement, Sensors
-from .supervisor import Supervisor, commanded_inputs
+from .sensors import Sensors
+from .supervisor import Supervisor
 
 log = logging.getLogger(__name__)
 
@@ -231,7 +234,7 @@ def simulate_supervised_machine(machine: Machine, policy: RecoveryPolicy,
     supervisor = MachineSupervisor(model, policy, detector)
     packed = _acting(pack_machine(machine, run), machine, model)
     clock = time.perf_counter()
-    state, columns = _loop(machine, run, packed, sensors, supervisor, progress)
+    state, columns = supervised_loop(machine, run, packed, sensors, supervisor, watch, progress)
     result = result_of(machine, run, packed, state, state.diag, time.perf_counter() - clock)
     plane = WatchedPlane.of(result, watch)
     summary = {**recovery_summary(plane, supervisor), "watch": watch, "station": station,
@@ -246,83 +249,6 @@ def _acting(packed: PackedMachine, machine: Machine, model: PlaneModel) -> Packe
     """``packed`` with its synchronous AMB force or TDB whirl addressed to the acting station."""
     stations = machine.ambs if model.actuator == "amb" else machine.tdbs
     return packed.acting_at(model.actuator, [s.name for s in stations].index(model.station))
-
-
-class _Probe:
-    """What the sensors see of a state: the rotor at the watched plane, the nearest AMB's force."""
-
-    def __init__(self, machine: Machine, packed: PackedMachine, watch: str):
-        tdb = find_station(machine.tdbs, watch, "--watch", "TDB")
-        self.map = machine.rotor.displacement_map(tdb.position)
-        self.n = packed.layout.n_coordinates
-        self.speed = machine.speed
-        self.packed = packed
-        self.amb = None
-        if machine.ambs:
-            self.amb = min(range(len(machine.ambs)),
-                           key=lambda k: abs(machine.ambs[k].position - tdb.position))
-            self.nonlinear = machine.ambs[self.amb].model == "nonlinear"
-
-    def measure(self, sensors: Sensors, p: np.ndarray, t: float, y: np.ndarray) -> Measurement:
-        x, yy = self.map @ y[: self.n]
-        force, currents = (0.0, 0.0), None
-        if self.amb is not None:
-            d = diagnostics(self.packed, p, np.array([t]), y[None, :])[0]
-            d = d[self.amb * ML.N_DA:(self.amb + 1) * ML.N_DA]
-            force = (d[ML.DA_FX], d[ML.DA_FY])
-            if self.nonlinear:
-                currents = d[ML.DA_I_XP:ML.DA_I_YM + 1]
-        return sensors.measure(t, float(x), float(yy), force, self.speed, currents)
-
-
-def diagnostics(packed: PackedMachine, p: np.ndarray, t: np.ndarray, y: np.ndarray
-                ) -> np.ndarray:
-    """Every station's diagnostics at the samples ``(t, y)`` with the inputs ``p`` (fixed frame)."""
-    d0 = int(packed.ip[ML.IP_DIAG])
-    return integration.scratch_samples(t, np.nan_to_num(y), packed.model(p.copy()),
-                                      float(p[ML.P_SPEED]), packed.n_contacts, d0,
-                                      packed.scratch.size - d0)
-
-
-_COLUMNS = ("t", "state", "mode", "amplitude", "phase", "force_estimate")
-
-
-def _loop(machine: Machine, run: MachineRun, packed: PackedMachine, sensors: Sensors,
-          supervisor: Supervisor, progress: Callable[[float], None] | None
-          ) -> tuple[RunState, dict]:
-    p = packed.p.copy()
-    commanded_inputs(packed, p)
-    t_end = run.solver.t_end
-    t_out = output_times(machine, run)
-    n = max(1, math.ceil(t_end / sensors.interval - 1e-9))
-    samples = np.minimum(np.arange(1, n + 1) * sensors.interval, t_end)
-    solver = run.solver
-    builder = RunBuilder(start_state(packed.y0, packed.model(), packed.frame, packed.n_contacts,
-                                     solver.rtol, packed.atol, packed.max_step), t_out.size)
-    probe = _Probe(machine, packed, supervisor.model.tdb)
-    columns = {k: np.full(n, np.nan) for k in _COLUMNS}
-    lo = 0
-    tick_every = math.ceil(n / 200)
-    for k, t_next in enumerate(samples):
-        hi = int(np.searchsorted(t_out, t_next, side="right"))
-        seg = advance(packed, p, builder.state, t_next, run, t_out[lo:hi])
-        builder.add(seg, diagnostics(packed, p, t_out[lo:hi], seg.y_out))
-        lo = hi
-        if seg.status != integrator.ST_SUCCESS:
-            break
-        supervisor.step(probe.measure(sensors, p, seg.t, seg.y)).apply_to(packed, p)
-        _record(columns, k, seg.t, supervisor)
-        if progress is not None and ((k + 1) % tick_every == 0 or k + 1 == n):
-            progress((k + 1) / n)
-    return builder.finish(), columns
-
-
-def _record(columns: dict, k: int, t: float, supervisor: Supervisor) -> None:
-    for name, value in (("t", t), ("state", int(supervisor.detector.state)),
-                        ("mode", int(supervisor.mode)), ("amplitude", supervisor.amplitude),
-                        ("phase", supervisor.phase_deg),
-                        ("force_estimate", supervisor.force_estimate)):
-        columns[name][k] = value
 
 
 def timeline_dataset(columns: dict, policy: RecoveryPolicy, model: PlaneModel) -> xr.Dataset:
