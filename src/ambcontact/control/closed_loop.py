@@ -202,9 +202,12 @@ class Probe:
 
 def diagnostics(packed: PackedMachine, p: np.ndarray, t: np.ndarray, y: np.ndarray
                 ) -> np.ndarray:
-    """Every station's diagnostics at the samples ``(t, y)`` with the inputs ``p`` (fixed frame)."""
+    """Every station's diagnostics at the samples ``(t, y)`` with the inputs ``p`` (fixed frame;
+    a failed run's NaN states evaluated as zeros)."""
     d0 = int(packed.ip[ML.IP_DIAG])
-    return integration.scratch_samples(t, np.nan_to_num(y), packed.model(p.copy()),
+    if not np.isfinite(y).all():   # nan_to_num copies, and costs more than a sample's step
+        y = np.nan_to_num(y)
+    return integration.scratch_samples(t, y, packed.model(p.copy()),
                                       float(p[ML.P_SPEED]), packed.n_contacts, d0,
                                       packed.scratch.size - d0)
 

@@ -17,6 +17,7 @@ The disk's is :func:`ambcontact.engine.packing.disk_layout`, a machine's
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 #: What each kind of block holds; the tolerances scale by kind. Scalars: ``energy``
 #: (the heat each TDB's friction has dissipated), ``race`` (a ball TDB's race speed and
@@ -69,11 +70,12 @@ class StateLayout:
     def size(self) -> int:
         return self.blocks[-1].stop if self.blocks else 0
 
-    @property
+    # cached: a closed loop's integrator asks at every supervisor sample
+    @cached_property
     def names(self) -> tuple[str, ...]:
         return tuple(n for b in self.blocks for n in b.names)
 
-    @property
+    @cached_property
     def turned(self) -> int:
         """How many leading states the rotating frame turns (the planar blocks' states)."""
         return sum(b.size for b in self.blocks if b.planar)
