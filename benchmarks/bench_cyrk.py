@@ -74,10 +74,12 @@ from numba import njit
 from scipy.integrate import solve_ivp
 
 from ambcontact import presets, simulate
-from ambcontact.crosscheck.reference import pid_gains, turned
+from ambcontact.crosscheck.reference import borrowed_packing, in_disk_order, pid_gains, turned
 from ambcontact.engine.model import NonlinearAMB
-from ambcontact.engine.packing import pack
-from ambcontact.physics import layout as L
+from ambcontact.engine.state_layout import disk_layout
+from ambcontact.machine.disk_scenario import disk_machine
+from ambcontact.machine.packing import pack_machine
+from ambcontact.physics import machine_layout as ML
 from ambcontact.physics.models import evaluation_at
 from ambcontact.physics.views import addresses
 
@@ -237,7 +239,7 @@ def rhs_array(t, y, a):
 
 def run_cyrk(address, case, rtol, t_eval, args):
     """One CyRK run; returns (fixed-frame states at ``t_eval``, accepted steps, args after)."""
-    packed = pack(case.with_solver(rtol=rtol))
+    packed = borrowed_packing(case.with_solver(rtol=rtol))
     sol = nbsolve2_ivp(address, (0.0, case.solver.t_end), packed.y0.copy(), method="DOP853",
                        t_eval=t_eval, rtol=rtol, atols=packed.atol, args=args,
                        max_step=packed.max_step, expected_size=t_eval.size)
@@ -298,7 +300,7 @@ def main(argv: list[str] | None = None) -> int:
     i_early = int(np.argmin(np.abs(t_s - T_EARLY)))
     t_eval = np.append(t_s, t_end) if t_s[-1] < t_end else t_s.copy()
     ref_early = np.array([ref.rotor_position[i_early], ref.tdb_position[i_early]])
-    ref_end = _positions(ref.final_state)[0]
+    ref_end = _positions(in_disk_order(ref))[0]
     ref_all = np.stack([ref.rotor_position, ref.tdb_position], axis=1)
 
     def errors(pos_samples, pos_end):
@@ -308,7 +310,7 @@ def main(argv: list[str] | None = None) -> int:
 
     def engine_errors(res):
         pos = np.stack([res.rotor_position, res.tdb_position], axis=1)
-        return errors(pos, _positions(res.final_state)[0])
+        return errors(pos, _positions(in_disk_order(res))[0])
 
     def cyrk_errors(y):
         pos = _positions(y)
@@ -316,7 +318,7 @@ def main(argv: list[str] | None = None) -> int:
 
     # the reference checked: solve_ivp DOP853 at 1e-12 on the RHS written here
     print("check: solve_ivp DOP853 at rtol 1e-12 on the CyRK right-hand side ...", flush=True)
-    packed = pack(case.with_solver(rtol=REFERENCE_RTOL))
+    packed = borrowed_packing(case.with_solver(rtol=REFERENCE_RTOL))
     rhs_array(0.0, packed.y0, a)  # compile
     start = time.perf_counter()
     sol = solve_ivp(lambda t, y: rhs_array(t, y, a), (0.0, t_end), packed.y0, method="DOP853",
@@ -343,7 +345,7 @@ def main(argv: list[str] | None = None) -> int:
     same = dict(rtol=case.solver.rtol,
                 max_over_samples=_error(pos_c[:t_s.size], pos_e, c_r),
                 at_early=_error(pos_c[i_early], pos_e[i_early], c_r),
-                at_end=_error(pos_c[-1], _positions(res.final_state)[0], c_r))
+                at_end=_error(pos_c[-1], _positions(in_disk_order(res))[0], c_r))
     print(f"same model: CyRK against the engine at rtol {case.solver.rtol:g}: largest over "
           f"the samples {same['max_over_samples']:.2e} c_r, at {t_s[i_early]:.4f} s "
           f"{same['at_early']:.2e}, at the end {same['at_end']:.2e}")
@@ -390,7 +392,7 @@ def main(argv: list[str] | None = None) -> int:
                       f"engine / CyRK {ratio}")
 
     breakdown = dict(samples=_breakdown(case, repeats, address, a),
-                     per_evaluation=per_evaluation(case, np.asarray(res.final_state, float)))
+                     per_evaluation=per_evaluation(case, in_disk_order(res)))
     pe = breakdown["per_evaluation"]
     print(f"one evaluation: engine model {pe['engine_model_ns']:.0f} ns, CyRK RHS "
           f"{pe['cyrk_rhs_ns']:.0f} ns")
@@ -530,7 +532,7 @@ def _loop_engine_model(n, address, y, p, ip, matrices, scratch):
     dy = np.empty(y.size)
     gap = np.zeros(2)
     acc = 0.0
-    w = p[L.P_SPEED]
+    w = p[ML.P_SPEED]
     for k in range(n):
         t = 1e-6 * k
         evaluate(t, math.cos(w * t), math.sin(w * t),
@@ -541,10 +543,13 @@ def _loop_engine_model(n, address, y, p, ip, matrices, scratch):
 
 def per_evaluation(case, y_fixed, n=2_000_000, repeats=5):
     """ns per evaluation: the engine's model by address against the CyRK RHS, one state."""
-    packed = pack(case)
+    packed = pack_machine(*disk_machine(case))
     m = packed.model()
+    names = packed.layout.names
+    y_disk, y_fixed = y_fixed, np.zeros(packed.layout.size)   # the engine's own order
+    y_fixed[[names.index(name) for name in disk_layout(case).names]] = y_disk
     a = case_args(case)
-    y_rot = y_fixed.copy()  # at t = 0 the frames agree; the loops move t, the cost does not
+    y_rot = y_disk.copy()  # at t = 0 the frames agree; the loops move t, the cost does not
     _loop_cyrk_rhs(10, y_rot, a)
     _loop_engine_model(10, m.evaluation, y_fixed, m.p, m.ip, m.matrices, m.scratch)
     best_e = best_c = math.inf

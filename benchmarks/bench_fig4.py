@@ -51,8 +51,12 @@ import numpy as np
 import scipy
 
 from ambcontact import presets, simulate
-from ambcontact.crosscheck.reference import solve_reference, state_layout
-from ambcontact.engine.packing import pack
+from ambcontact.crosscheck.reference import (
+    borrowed_packing,
+    in_disk_order,
+    solve_reference,
+    state_layout,
+)
 
 TARGETS = {"vs_dop853": 100.0, "vs_lsoda": 30.0, "engine_ms": 40.0}
 ACCURACY_FACTOR = 10.0
@@ -108,7 +112,7 @@ def _engine_row(case, repeats: int, truth: dict) -> dict:
                 steps=res.stats.steps, nfev=res.stats.rhs_evaluations, events=res.stats.events,
                 episodes=len(res.episodes), in_contact_at_end=res.in_contact_at_end,
                 success=res.status.ok, message=res.status.value,
-                **_accuracy(res.final_state, _engine_orbits(res), truth, case))
+                **_accuracy(in_disk_order(res), _engine_orbits(res), truth, case))
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -138,8 +142,8 @@ def main(argv: list[str] | None = None) -> int:
     fine = {(frame, r): simulate(case.with_solver(rtol=r, frame=frame))
             for frame, r in (("fixed", 1e-12), ("fixed", 1e-11), ("rotating", 1e-12))}
     best_run = fine["fixed", 1e-12]
-    truth = dict(t=best_run.t, final=best_run.final_state, orbits=_engine_orbits(best_run))
-    checks = {key: _accuracy(r.final_state, _engine_orbits(r), truth, case)
+    truth = dict(t=best_run.t, final=in_disk_order(best_run), orbits=_engine_orbits(best_run))
+    checks = {key: _accuracy(in_disk_order(r), _engine_orbits(r), truth, case)
               for key, r in fine.items() if key != ("fixed", 1e-12)}
     for (frame, r), acc in checks.items():
         print(f"converged reference (engine rtol 1e-12, fixed frame) against the engine at "
@@ -282,7 +286,7 @@ def main(argv: list[str] | None = None) -> int:
 
     out = dict(
         case="paper fig1 (linear AMB, 0.3 m/s kick into persistent rub)", t_end=t_end,
-        rtol=rtol, atol=pack(case).atol.tolist(), quick=args.quick, repeats=repeats,
+        rtol=rtol, atol=borrowed_packing(case).atol.tolist(), quick=args.quick, repeats=repeats,
         converged=dict(method="engine rtol 1e-12, fixed frame",
                        checks=[dict(frame=frame, rtol=r, trajectory_over_cr=acc["trajectory_error"],
                                     final_pos_over_cr=acc["error"][0],

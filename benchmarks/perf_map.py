@@ -14,8 +14,8 @@ A function's size is taken to its neighbour's start, so samples of a
 function numba linked into its caller (a machine evaluation's parts are
 copies inside ``models.evaluate_whole_machine``) are counted as the
 caller's. Python's own frames come out under ``libpython``. Measured this
-way on Fig 4, the evaluation in a run costs more than in a tight loop
-(``bench_one_engine.py``): its contact branches are not predicted as well.
+way on Fig 4, the evaluation in a run costs more than in a tight loop: its
+contact branches are not predicted as well.
 """
 
 from __future__ import annotations

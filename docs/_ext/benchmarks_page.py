@@ -551,39 +551,6 @@ def _rows_machine_recovery(data: dict) -> list[Row]:
              f"every case run whole: {_seconds(data['whole_runs_s'])}")]
 
 
-def _rows_one_engine(data: dict) -> list[Row]:
-    """bench_one_engine: each paper case on the machine engine against the disk's, one run."""
-    out = []
-    for row in data["cases"]:
-        disk, machine = row["disk"], row["machine"]
-        out.append((f"paper {row['case']} as the one-disk machine, time over the disk engine's "
-                    f"(target {_ratio(data.get('target_ratio'))})",
-                    f"{_ratio(row['ratio'])} ({_num(machine['ms'])} ms; "
-                    f"{_num(machine['evaluation_ns'])} ns an evaluation, "
-                    f"{_num(machine['evaluations_per_step'])} a step, {machine['states']} "
-                    "states)",
-                    f"disk engine {_num(disk['ms'])} ms; {_num(disk['evaluation_ns'])} ns, "
-                    f"{_num(disk['evaluations_per_step'])} a step, {disk['states']} states"))
-        if "time_split_ms" in machine:
-            out.append((f"paper {row['case']}: where each engine's time goes (evaluations; "
-                        "the rest of the stepping loop; outside it)",
-                        f"machine {_split_ms(machine['time_split_ms'])}",
-                        f"disk {_split_ms(disk['time_split_ms'])}"))
-        if "careful_events_ratio" in row:
-            out.append((f"paper {row['case']}: the disk engine with the machine engine's "
-                        "careful event handling, over the disk's own",
-                        f"{_ratio(row['careful_events_ratio'])} "
-                        f"({_count(row['careful_events_steps'])} steps)",
-                        f"disk engine {_count(disk['steps'])} steps"))
-    return out
-
-
-def _split_ms(split: dict) -> str:
-    """``evaluations; rest of the loop; outside`` of a run's time split, in ms."""
-    return "; ".join(f"{_num(split[k])} ms" for k in
-                     ("evaluations", "rest_of_stepping_loop", "outside_the_loop"))
-
-
 SUMMARIES: dict[str, Callable[[dict], list[Row]]] = {
     "bench_fig4": _rows_vs_solve_ivp,
     "bench_machine": _rows_vs_solve_ivp,
@@ -602,7 +569,6 @@ SUMMARIES: dict[str, Callable[[dict], list[Row]]] = {
     "bench_coastdown": _rows_coastdown,
     "bench_coastdown_study": _rows_coastdown_study,
     "bench_machine_recovery": _rows_machine_recovery,
-    "bench_one_engine": _rows_one_engine,
 }
 
 

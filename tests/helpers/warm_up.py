@@ -7,8 +7,8 @@ processes the tests start, then load the kernels from the cache.
 
 The runs go through the public API only (a millisecond of a paper case, of a whole
 machine, and a drop onto ball TDBs), so that they keep compiling what the tests use
-whatever the integrator's internals become. The disk's kernels and the machine's are
-compiled in two processes side by side. On a warm cache the whole warm-up costs a
+whatever the integrator's internals become. The one-plane evaluation and the general
+one are compiled in two processes side by side. On a warm cache the whole warm-up costs a
 second or two (the imports). ``AMBCONTACT_SKIP_WARMUP=1`` skips it.
 
 Run alone (e.g. by CI, while something else is being installed)::
@@ -41,14 +41,13 @@ for name, module in list(sys.modules.items()):
 print(misses, hits)
 """
 
-#: One script a process: the disk's engine; a whole machine kicked into contact, then a
-#: drop (AMBs failed, gravity, a free spin) onto the ball TDBs of ``rigid-body-ball``, then
-#: the paper's disk as a one-plane machine.
+#: One script a process: the paper's disk (a one-plane machine, an evaluation of its own);
+#: a whole machine kicked into contact, then a drop (AMBs failed, gravity, a free spin)
+#: onto the ball TDBs of ``rigid-body-ball``.
 RUNS = {
-    "disk": """
-from ambcontact import presets
-from ambcontact.engine.simulate import simulate_disk
-simulate_disk(presets.paper("fig4").with_solver(t_end=1e-3))
+    "one-plane": """
+from ambcontact import presets, simulate   # the paper's disk: a one-plane machine
+simulate(presets.paper("fig4").with_solver(t_end=1e-3))
 """,
     "machine": """
 from ambcontact import Solver, presets
@@ -59,8 +58,6 @@ simulate_machine(presets.machine("rigid-body"), kick)
 drop = MachineRun(solver=Solver(t_end=2e-3), failure=AMBFailure(stations="all"),
                   gravity=Gravity(acceleration=(0.0, -9.81)), spin=Spin(free=True))
 simulate_machine(presets.machine("rigid-body-ball"), drop)
-from ambcontact import simulate   # the paper's disk, a one-plane machine: an evaluation of its own
-simulate(presets.paper("fig4").with_solver(t_end=1e-3))
 """,
 }
 

@@ -38,20 +38,20 @@ def test_kernels_use_the_stamping_locator():
 
 
 #: The Fig 1 disk pressed 1 % of its clearance into its TDB: the tangential acceleration
-#: (the friction's, the only force along y there), from the right-hand side's own cached
-#: kernel (``physics/rhs.py``), which calls the friction law in ``physics/friction.py``.
+#: (the friction's, the only force along y there), from the one-plane evaluation's own
+#: cached kernel (``physics/one_plane.py``), which calls the friction law in
+#: ``physics/friction.py``.
 _RUB = """
-import numpy as np
 from ambcontact import presets
-from ambcontact.engine.packing import pack
-from ambcontact.physics import layout as L
-from ambcontact.physics.rhs import rhs
-packed = pack(presets.paper("fig1"))
+from ambcontact.engine import integration
+from ambcontact.machine.disk_scenario import disk_machine
+from ambcontact.machine.packing import pack_machine
+machine, run = disk_machine(presets.paper("fig1"))
+packed = pack_machine(machine, run)
 y = packed.y0.copy()
-y[L.X] = 1.01 * packed.p[L.P_CLEARANCE]
-dydt = np.empty_like(y)
-rhs(0.0, y, packed.p, packed.ip, dydt)
-print(dydt[L.VY])
+y[packed.layout.offset("q")] = 1.01 * machine.tdbs[0].clearance
+dydt, _ = integration.evaluate_fixed(0.0, y, packed.model(), machine.speed, packed.n_contacts)
+print(dydt[packed.layout.offset("dq") + 1])
 """
 
 

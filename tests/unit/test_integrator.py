@@ -14,10 +14,14 @@ import pytest
 from ambcontact import Status, presets, simulate
 from ambcontact.engine import analysis, integration
 from ambcontact.engine import integrator as I
-from ambcontact.engine.packing import pack
-from ambcontact.engine.simulate import simulate_disk
-from ambcontact.physics import layout as L
-from ambcontact.physics.rhs import penetration_of
+from ambcontact.machine.disk_scenario import disk_machine
+from ambcontact.machine.packing import pack_machine
+from ambcontact.physics import machine_layout as ML
+
+
+def pack(case):
+    """The paper's case packed as the one engine runs it: its one-plane machine."""
+    return pack_machine(*disk_machine(case))
 
 
 def test_step_limit_ends_with_status_and_time():
@@ -33,7 +37,8 @@ def test_step_limit_ends_with_status_and_time():
 def test_non_finite_state_ends_with_status():
     packed = pack(presets.paper("fig3"))
     p = packed.p.copy()
-    p[L.P_MASS] = np.nan  # a poisoned parameter: every derivative is NaN
+    # a poisoned parameter, the unbalance force: every acceleration is NaN
+    p[packed.ip[packed.ip[ML.IP_UNB_START] + ML.IU_P] + ML.U_FORCE] = np.nan
     out = integration.integrate(0.0, 0.01, packed.y0, 1e-5, [False], [0.0], packed.model(p),
                                 packed.frame, packed.tolerances(1e-8), 1e-3, 10_000,
                                 np.array([0.0, 0.005]), packed.breakpoints)
@@ -53,13 +58,11 @@ def test_status_codes_are_the_integrators():
 @pytest.mark.parametrize("scheme", ["DOP853", "DOPRI5"])
 def test_contact_events_are_located_on_the_boundary(scheme):
     """At every onset and loss time the penetration is zero to 1e-2 rtol c_r (plus rounding),
-    by either scheme (DOPRI5's with the careful location, engine/packing.py); on the disk
-    engine, whose packing re-integrates the run (the one engine's events:
-    tests/validation/test_machine_transient.py)."""
+    by either scheme: the run's events, and the run integrated again to them."""
     case = presets.paper("fig4").with_solver(t_end=0.05, scheme=scheme)
     packed = pack(case)
     assert packed.scheme == I.SCHEMES[scheme]
-    r = simulate_disk(case)
+    r = simulate(case)
     times = sorted({t for e in r.episodes for t in (e.start, e.end) if t is not None})
     assert len(times) >= 5
     p = packed.p.copy()
@@ -71,7 +74,8 @@ def test_contact_events_are_located_on_the_boundary(scheme):
     y_at = out.y_out
     c_r = case.system.tdb.clearance
     for t, y in zip(times, y_at, strict=True):
-        assert abs(penetration_of(t, y, p, packed.ip)) < 1e-2 * 1e-8 * c_r + 1e-15
+        gap = integration.evaluate_fixed(t, y, packed.model(p), packed.frame[0], 1)[1]
+        assert abs(gap[0]) < 1e-2 * 1e-8 * c_r + 1e-15
 
 
 def _call(packed, case, t0, t_end, y0, h, in_contact, peak, t_out, breakpoints):

@@ -18,18 +18,20 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ambcontact import Contact, presets
-from ambcontact.engine.packing import pack
-from ambcontact.physics import layout as L
+from ambcontact.control.closed_loop import diagnostics
+from ambcontact.engine import integration
+from ambcontact.machine.disk_scenario import disk_machine
+from ambcontact.machine.packing import pack_machine
+from ambcontact.physics import machine_layout as ML
 from ambcontact.physics.contact import normal_force
 from ambcontact.physics.friction import friction_force, slip_velocity
-from ambcontact.physics.rhs import diagnostics, rhs
 
 finite = st.floats(-1e3, 1e3, allow_nan=False)
 
 
 @settings(max_examples=300, deadline=None)
 @given(delta=st.floats(-1e-3, 1e-3, allow_nan=False), rate=finite,
-       law=st.sampled_from([L.LAW_LINEAR, L.LAW_HERTZ, L.LAW_HUNT_CROSSLEY]),
+       law=st.sampled_from([ML.LAW_LINEAR, ML.LAW_HERTZ, ML.LAW_HUNT_CROSSLEY]),
        damping=st.floats(0.0, 1e5))
 def test_contact_never_pulls(delta, rate, law, damping):
     f = normal_force(delta, rate, law, 1e9, damping)
@@ -85,14 +87,27 @@ def test_slip_is_the_velocity_of_the_sleeve_over_the_ring():
         assert got == pytest.approx(expected, rel=1e-8)
 
 
-def _states(n_states, in_contact, rng, tdb_velocity=False):
-    y = np.zeros(n_states)
+def _pack(case):
+    """The paper's case as the one engine packs it (its one-plane machine)."""
+    return pack_machine(*disk_machine(case))
+
+
+def _contact(packed, t, y, p=None):
+    """The TDB's diagnostics at ``(t, y)``: the one engine's, its one AMB's before them."""
+    d = diagnostics(packed, packed.p if p is None else p, np.array([t]), y[None, :])[0]
+    return d[ML.N_DA:ML.N_DA + ML.N_DT]
+
+
+def _states(packed, in_contact, rng, tdb_velocity=False):
+    """The rotor (``q``, ``dq``: x, y, vx, vy) near the clearance circle at a random angle."""
+    y = np.zeros(packed.layout.size)
     angle = rng.uniform(-math.pi, math.pi)
     r = 0.4e-3 + (5e-6 if in_contact else -5e-6)
-    y[L.X], y[L.Y] = r * math.cos(angle), r * math.sin(angle)
-    y[L.VX], y[L.VY] = rng.normal(0, 0.2, 2)
+    y[0], y[1] = r * math.cos(angle), r * math.sin(angle)
+    y[2], y[3] = rng.normal(0, 0.2, 2)
     if tdb_velocity:  # the ring on its base (no mount deflection), moving
-        y[L.N_ROTOR + 2:L.N_ROTOR + 4] = rng.normal(0, 0.05, 2)
+        k = packed.layout.offset("tdb:ring")
+        y[k + 2:k + 4] = rng.normal(0, 0.05, 2)
     return y
 
 
@@ -111,26 +126,26 @@ def test_contact_power_is_normal_work_plus_friction_work_and_the_tdb_gets_the_re
     rng = np.random.default_rng(1)
     case = presets.paper("fig4")
     case = case.replace(system=case.system.replace(contact=Contact(damping=50.0)))
-    packed = pack(case)
-    p, ip = packed.p.copy(), packed.ip
-    k = ip[L.IP_TDB]
+    packed = _pack(case)
+    p = packed.p.copy()
+    k = packed.layout.offset("tdb:ring")
     m_b, c_r = case.system.tdb.mass, case.system.tdb.clearance
     k_c, c_c = case.system.contact.stiffness, case.system.contact.damping
     speed = case.system.rotor.speed
     radius = case.system.tdb.inner_radius - c_r
     for _ in range(50):
-        y = _states(packed.n_states, True, rng, tdb_velocity=True)
+        y = _states(packed, True, rng, tdb_velocity=True)
         t = rng.uniform(0, 0.5)
-        p[L.P_SEGMENT_START] = t
-        d = diagnostics(np.array([t]), y[None, :], p, ip)[0]
-        rel = complex(y[L.X] - y[k], y[L.Y] - y[k + 1])
-        v_rel = complex(y[L.VX] - y[k + 2], y[L.VY] - y[k + 3])
+        p[ML.P_SEGMENT_START] = t
+        d = _contact(packed, t, y, p)
+        rel = complex(y[0] - y[k], y[1] - y[k + 1])
+        v_rel = complex(y[2] - y[k + 2], y[3] - y[k + 3])
         n = rel / abs(rel)
         delta = abs(rel) - c_r
         rate = (abs(rel + v_rel * FD_STEP) - abs(rel - v_rel * FD_STEP)) / (2 * FD_STEP)
         slip = _surface_slip(n, v_rel, speed, radius)
-        force = complex(d[L.D_CONTACT_FX], d[L.D_CONTACT_FY])
-        fn, ft = d[L.D_NORMAL_FORCE], d[L.D_FRICTION_FORCE]
+        force = complex(d[ML.DT_FX], d[ML.DT_FY])
+        fn, ft = d[ML.DT_NORMAL], d[ML.DT_FRICTION]
         assert fn == pytest.approx(k_c * delta + c_c * rate, rel=1e-8)
         torque = radius * (n.conjugate() * force).imag  # (R n) x F, about the rotor centre
         power = (force.conjugate() * v_rel).real + speed * torque
@@ -138,19 +153,18 @@ def test_contact_power_is_normal_work_plus_friction_work_and_the_tdb_gets_the_re
         assert power == pytest.approx(expected, abs=1e-8 * (abs(fn * rate) + abs(ft * slip)))
         assert ft * slip < 0.0  # friction dissipates
         # reaction: what the contact adds to the ring's acceleration
-        dydt, apart = np.empty(packed.n_states), np.empty(packed.n_states)
-        rhs(t, y, p, ip, dydt)
+        model = packed.model(p)
+        dydt = integration.evaluate_fixed(t, y, model, speed, 1)[0].copy()
         y_apart = y.copy()
-        y_apart[L.X] = y_apart[L.Y] = 0.0
-        rhs(t, y_apart, p, ip, apart)
+        y_apart[0] = y_apart[1] = 0.0
+        apart = integration.evaluate_fixed(t, y_apart, model, speed, 1)[0]
         np.testing.assert_allclose(m_b * (dydt[k + 2:k + 4] - apart[k + 2:k + 4]),
                                    [-force.real, -force.imag], rtol=1e-12, atol=1e-12 * abs(force))
 
 
 def test_no_force_apart():
     rng = np.random.default_rng(2)
-    packed = pack(presets.paper("fig4"))
+    packed = _pack(presets.paper("fig4"))
     for _ in range(20):
-        y = _states(packed.n_states, False, rng)
-        d = diagnostics(np.array([0.0]), y[None, :], packed.p, packed.ip)[0]
-        assert d[L.D_NORMAL_FORCE] == d[L.D_CONTACT_FX] == d[L.D_CONTACT_FY] == 0.0
+        d = _contact(packed, 0.0, _states(packed, False, rng))
+        assert d[ML.DT_NORMAL] == d[ML.DT_FX] == d[ML.DT_FY] == 0.0

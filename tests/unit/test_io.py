@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 import re
 
@@ -12,7 +13,7 @@ import xarray as xr
 
 from ambcontact import LinearAMB, Scenario, Solver, System, presets, simulate
 from ambcontact.engine.result import Status
-from ambcontact.engine.simulate import simulate_disk
+from ambcontact.engine.state_layout import disk_layout
 from ambcontact.errors import AmbContactError, ParameterError
 from ambcontact.files.results import (
     MAGNETS,
@@ -249,7 +250,10 @@ def test_a_file_of_the_disk_engine_reads_with_the_disks_layout(tmp_path):
     engine) keeps its final state in the disk's layout; the one engine's, in its
     machine's; one whose state names are neither is refused."""
     case = presets.paper("fig4").with_solver(t_end=0.01)
-    disk, one = simulate_disk(case), simulate(case)
+    one = simulate(case)
+    # a result as the disk engine laid it out: its final state in the disk's order
+    order = [one.layout.names.index(name) for name in disk_layout(case).names]
+    disk = dataclasses.replace(one, final_state=one.final_state[order], layout=disk_layout(case))
     assert disk.layout != one.layout
     for result in (disk, one):
         save_netcdf(result, tmp_path / "r.nc")

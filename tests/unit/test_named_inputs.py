@@ -1,7 +1,7 @@
-"""Named inputs of the packed models: the same name writes each model's own slots.
+"""Named inputs of a packed machine: each name writes its own slots.
 
-Reference: the slot tables of the disk (``physics/layout.py``) and of a machine
-(``physics/machine_layout.py``), docs/design.md#state-layout.
+Reference: the slot table of a machine (``physics/machine_layout.py``),
+docs/design.md#state-layout.
 """
 
 import math
@@ -10,17 +10,15 @@ import pytest
 
 from ambcontact import presets
 from ambcontact.engine.inputs import INPUTS
-from ambcontact.engine.packing import pack
 from ambcontact.errors import ParameterError
 from ambcontact.machine.packing import pack_machine
-from ambcontact.physics import layout as L
 from ambcontact.physics import machine_layout as ML
 
 
 @pytest.mark.parametrize(("packed", "layout"), [
-    (pack(presets.paper("fig4")), L),
+    (pack_machine(*presets.paper_machine("fig4")), ML),
     (pack_machine(presets.machine("rigid-body"), presets.machine_run("rigid-body")), ML),
-], ids=["disk", "machine"])
+], ids=["paper-disk", "rigid-body"])
 def test_each_named_input_lands_in_its_models_slots(packed, layout):
     p = packed.p.copy()
     packed.set_input(p, "amb_force.amplitude", 12.5)
@@ -40,6 +38,6 @@ def test_each_named_input_lands_in_its_models_slots(packed, layout):
 
 
 def test_a_name_that_is_no_input_is_refused_naming_the_inputs():
-    packed = pack(presets.paper("fig4"))
+    packed = pack_machine(*presets.paper_machine("fig4"))
     with pytest.raises(ParameterError, match=r"one of amb_force\.amplitude"):
         packed.set_input(packed.p.copy(), "amb_force.amp", 1.0)

@@ -1,9 +1,9 @@
 """Cross-checks of the compiled engine against the independent reference model.
 
 The engine is the one engine's run of a scenario (``ambcontact.simulate``,
-the paper's disk as a machine); the right-hand side checks below are the
-disk engine's kernel (``physics/rhs.py``), which the supervisor's closed
-loop runs on.
+the paper's disk as a machine); the right-hand side checks below are its
+compiled evaluation (the one-plane machine's), its states in the disk's
+order.
 
 The reference is :mod:`ambcontact.crosscheck.reference`: the equations of
 docs/design.md#equations-of-motion written again in plain Python with
@@ -26,12 +26,15 @@ import pytest
 
 from ambcontact import presets, simulate
 from ambcontact.crosscheck.reference import (
+    borrowed_packing,
+    in_disk_order,
     pid_gains,
     reference_penetration,
     reference_rhs,
     solve_reference,
     state_layout,
 )
+from ambcontact.engine import integration
 from ambcontact.engine.model import (
     Contact,
     LinearAMB,
@@ -42,9 +45,10 @@ from ambcontact.engine.model import (
     System,
     TDBWhirl,
 )
-from ambcontact.engine.packing import disk_layout, pack, pack_params
-from ambcontact.physics import layout as L
-from ambcontact.physics.rhs import rhs as compiled_rhs
+from ambcontact.engine.state_layout import disk_layout
+from ambcontact.machine.disk_scenario import disk_machine
+from ambcontact.machine.packing import pack_machine
+from ambcontact.physics import machine_layout as ML
 
 RTOL = 1e-9
 T_END = 0.03
@@ -100,13 +104,6 @@ def test_runs_cross_several_contacts(pair):
     assert ref.t_final == pytest.approx(T_END, abs=0.0)
 
 
-def _disk_ordered(result, scenario) -> np.ndarray:
-    """The final state of the one engine's run in the disk's order, the reference's: its
-    blocks by name (the machine's energy and audit integrals left out)."""
-    blocks = (result.layout.block(b.name) for b in disk_layout(scenario).blocks)
-    return np.concatenate([result.final_state[b.start:b.stop] for b in blocks])
-
-
 def test_final_state_agrees(pair):
     """Final rotor/TDB/controller state: engine vs solve_ivp DOP853 on the reference RHS.
 
@@ -115,8 +112,8 @@ def test_final_state_agrees(pair):
     bound is larger).
     """
     case, scenario, result, ref = pair
-    scale = pack(scenario).atol / RTOL
-    err = np.abs(_disk_ordered(result, scenario) - ref.y_final) / scale
+    scale = borrowed_packing(scenario).atol / RTOL
+    err = np.abs(in_disk_order(result) - ref.y_final) / scale
     assert np.max(err) <= BOUNDS[case] * RTOL, err / RTOL
 
 
@@ -179,7 +176,8 @@ def test_rotating_frame_reference_takes_the_engines_steps():
     ref = solve_reference(scenario, rtol=RTOL, frame="rotating")
     result = simulate(scenario)
     assert ref.success and result.stats.steps == pytest.approx(ref.n_steps, rel=0.1)
-    err = np.abs(_disk_ordered(result, scenario) - ref.y_final) / (pack(scenario).atol / RTOL)
+    err = np.abs(in_disk_order(result) - ref.y_final) / (
+        borrowed_packing(scenario).atol / RTOL)
     assert np.max(err) <= BOUNDS["fig1"] * RTOL
 
 
@@ -251,11 +249,31 @@ def _random_states(scenario: Scenario, t: float, rng: np.random.Generator, n: in
     return states
 
 
+def _compiled(scenario: Scenario, t: float):
+    """The one engine's evaluation of ``scenario`` at ``t`` (the segment starting there), as
+    a function of a state in the disk's order: its derivative in that order and its
+    penetration."""
+    machine, run = disk_machine(scenario)
+    packed = pack_machine(machine, run)
+    p = packed.p.copy()
+    p[ML.P_SEGMENT_START] = t
+    model = packed.model(p)
+    order = [packed.layout.names.index(name) for name in disk_layout(scenario).names]
+
+    def evaluated(y_disk: np.ndarray) -> tuple[np.ndarray, float]:
+        y = np.zeros(packed.layout.size)
+        y[order] = y_disk
+        dydt, gap = integration.evaluate_fixed(t, y, model, machine.speed, 1)
+        return dydt[order], gap[0]
+    return evaluated
+
+
 @pytest.mark.parametrize("rigid", [False, True], ids=["resilient", "rigid"])
 @pytest.mark.parametrize("amb_name", list(AMBS))
 @pytest.mark.parametrize("law", list(LAWS))
 def test_rhs_matches_compiled(law, amb_name, rigid):
-    """reference_rhs (plain Python, complex) vs the compiled physics.rhs.rhs at random states.
+    """reference_rhs (plain Python, complex) vs the one engine's compiled evaluation at
+    random states.
 
     Reference: :func:`ambcontact.crosscheck.reference.reference_rhs`, written from
     docs/design.md#equations-of-motion. 40 states per input time, in and out of contact, near zero
@@ -267,8 +285,7 @@ def test_rhs_matches_compiled(law, amb_name, rigid):
     in_contact = 0
     for t, ramp_time in TIMES:
         scenario = _scenario(law, amb_name, rigid, ramp_time)
-        p, ip = pack_params(scenario)
-        p[L.P_SEGMENT_START] = t
+        compiled = _compiled(scenario, t)
         f_ref = reference_rhs(scenario)
         f_pen = reference_penetration(scenario)
         states = _random_states(scenario, t, rng, 40)
@@ -276,7 +293,7 @@ def test_rhs_matches_compiled(law, amb_name, rigid):
         want = np.empty_like(states)
         pen = np.empty(len(states))
         for j, y in enumerate(states):
-            pen[j] = compiled_rhs(t, y, p, ip, got[j])
+            got[j], pen[j] = compiled(y)
             want[j] = f_ref(t, y)
         in_contact += int(np.sum(pen > 0))
         scale = np.max(np.abs(want), axis=0)
@@ -290,15 +307,19 @@ def test_rhs_matches_compiled(law, amb_name, rigid):
 
 
 def test_layout_and_gains_agree_with_packing():
-    """The reference's own state layout and PID calibration vs packing and NonlinearAMB.gains."""
+    """The reference's state order and PID calibration vs the one engine's packing and
+    NonlinearAMB.gains: every block of the disk's order is one of the machine's, of the same
+    kind and states."""
     for amb in AMBS.values():
         for rigid in (False, True):
             scenario = _scenario("linear", "linear", rigid, 0.1)
             scenario = scenario.replace(system=scenario.system.replace(amb=amb))
+            machine = pack_machine(*disk_machine(scenario)).layout
+            for block in disk_layout(scenario).blocks:
+                assert machine.block(block.name).names == block.names
+                assert machine.block(block.name).kind == block.kind
             lay = state_layout(scenario)
-            _, ip = pack_params(scenario)
-            assert (lay.tdb, lay.pid, lay.filt, lay.n_states) == tuple(
-                int(ip[k]) for k in (L.IP_TDB, L.IP_PID, L.IP_FILTER, L.IP_N_STATES))
+            assert lay.n_states == disk_layout(scenario).size
         if isinstance(amb, NonlinearAMB):
             np.testing.assert_allclose(pid_gains(amb, 4.25), amb.gains(4.25), rtol=1e-14)
 

@@ -21,7 +21,6 @@ from ambcontact import presets, simulate
 from ambcontact.crosscheck.machine_reference import reference_machine_rhs
 from ambcontact.engine import integration
 from ambcontact.engine.model import Solver
-from ambcontact.engine.simulate import simulate_disk
 from ambcontact.errors import ParameterError
 from ambcontact.machine import (
     AMBStation,
@@ -40,71 +39,39 @@ from ambcontact.physics import machine_layout as ML
 KICK = MachineInitial(rotor_velocity=(0.3, 0.0))
 
 
-@pytest.mark.parametrize("name", ["fig1", "fig3", "fig4", "fig5", "fig8"])
-def test_a_disk_machine_moves_as_the_disk_engine(name):
-    """The paper's cases as one-disk machines, to 1e-9 c_r with the same events.
-
-    Fig 1: kick into persistent rub, linear AMB; Fig 3: contact-free
-    whirl; Fig 4: the nonlinear 8-pole AMB under PID (as a nonlinear AMB
-    station); Fig 5: Fig 4 plus the synchronous AMB force ramped in at
-    the station, which ends the rub.
-    """
-    case = presets.paper(name).with_solver(rtol=1e-10)
-    disk = simulate_disk(case)
-    machine, run = disk_machine(case)
-    r = simulate_machine(machine, run)
-    c_r = case.system.tdb.clearance
-    bound = (1e-9 if case.system.amb.kind == "linear" else 1e-7) * c_r
-    trace = r.tdbs[0]
-    assert np.max(np.abs(trace.position - disk.rotor_position)) < bound
-    assert np.max(np.abs(trace.ring_position - disk.tdb_position)) < bound
-    assert np.max(np.abs(trace.base_position - disk.base_position)) < 1e-12 * c_r
-    assert len(trace.episodes) == len(disk.episodes)
-    for mine, theirs in zip(trace.episodes, disk.episodes, strict=True):
-        assert mine.start == pytest.approx(theirs.start, abs=1e-9)
-        # the disk's peak is the largest force at a step end; the machine's is searched for
-        # between them (docs/design.md#event-location), so it is the higher, by what the
-        # steps missed (measured up to 1.2 %)
-        assert theirs.peak_force * (1 - 1e-9) <= mine.peak_force
-        assert mine.peak_force == pytest.approx(theirs.peak_force, rel=3e-2)
-    assert trace.in_contact_at_end == disk.in_contact_at_end
-
-
 def test_the_phases_of_a_disk_scenario_are_the_machines():
     """Fig 5 with the unbalance at 40 deg: a scenario and a machine both phase their
     unbalance and AMB force from the key mark (docs/design.md#conventions); the adapter
-    carries the phases as they are, and the two engines agree as at 0 deg."""
-    case = presets.paper("fig5").with_solver(rtol=1e-10)
+    carries the phases as they are (their symmetry: tests/validation/test_phase_conventions.py)."""
+    case = presets.paper("fig5")
     case = case.replace(system=case.system.replace(
         rotor=case.system.rotor.replace(unbalance_phase_deg=40.0)))
     machine, run = disk_machine(case)
     assert run.amb_force.phase_deg == case.amb_force.phase_deg
     assert machine.unbalances[0].phase_deg == 40.0
-    disk, r = simulate_disk(case), simulate_machine(machine, run)
-    c_r = case.system.tdb.clearance
-    assert np.max(np.abs(r.tdbs[0].position - disk.rotor_position)) < 1e-7 * c_r
 
 
-def test_an_unbalance_stepped_in_late_and_a_ring_started_off_its_base_move_as_on_the_disk():
+def test_an_unbalance_stepped_in_late_and_a_ring_started_off_its_base_are_carried():
     """Fig 1 with its unbalance stepping in at 0.0123 s and the TDB ring started off its
-    base and moving: the adapter carries both, and the two engines agree as on the paper's
-    cases."""
-    case = presets.paper("fig1").with_solver(rtol=1e-10, t_end=0.05)
+    base and moving: the adapter carries both, and the run starts from them (the step
+    against Eq. 11: tests/validation/literature/test_closed_form.py; a ring started on a
+    branch: test_rub_hardware.py)."""
+    case = presets.paper("fig1").with_solver(t_end=0.05)
     case = case.replace(
         system=case.system.replace(rotor=case.system.rotor.replace(unbalance_on_time=0.0123)),
         initial=case.initial.replace(tdb_offset=(2e-5, -1e-5), tdb_velocity=(0.01, 0.02)))
     machine, run = disk_machine(case)
     assert machine.unbalances[0].on_time == 0.0123
     assert run.initial.ring_offset == (2e-5, -1e-5)
-    disk, r = simulate_disk(case), simulate_machine(machine, run)
-    c_r = case.system.tdb.clearance
+    r = simulate_machine(machine, run)
     trace = r.tdbs[0]
-    assert np.max(np.abs(trace.position - disk.rotor_position)) < 1e-9 * c_r
-    assert np.max(np.abs(trace.ring_position - disk.tdb_position)) < 1e-9 * c_r
-    assert len(trace.episodes) == len(disk.episodes) > 0
+    assert trace.ring_position[0] == complex(2e-5, -1e-5)
+    k = r.layout.offset("tdb:ring")
+    assert tuple(r.states[0, k + 2:k + 4]) == (0.01, 0.02)
     # the counter-check: the same machine with its unbalance on from the start parts from it
     early = simulate_machine(machine.replace(unbalances=(machine.unbalances[0].replace(
         on_time=0.0),)), run)
+    c_r = case.system.tdb.clearance
     assert np.max(np.abs(early.tdbs[0].position - trace.position)) > 1e-2 * c_r
 
 
@@ -379,41 +346,51 @@ def test_the_kernel_matches_the_numpy_reference_on_a_damped_shaft(reduced):
         np.testing.assert_allclose(dydt, expected, rtol=1e-9, atol=1e-11 * np.abs(expected).max())
 
 
-_RESULT_FIELDS = ("rotor_position", "rotor_velocity", "tdb_position", "tdb_velocity",
-                  "base_position", "penetration")
-
-
-@pytest.mark.parametrize("name", ["fig5", "fig8"])
-def test_a_scenarios_result_on_the_one_engine_is_the_disk_engines(name):
-    """``ambcontact.simulate`` (the one engine, machine/scenario_run.py) against the disk
-    engine: every time history of the scenario's Result, the forces, coil currents and
-    episodes (Fig 5: the AMB force; Fig 8: the TDB whirl, the ring on its mount)."""
-    scenario = presets.paper(name).with_solver(rtol=1e-10, t_end=0.3)
-    one, disk = simulate(scenario), simulate_disk(scenario)
-    c_r = scenario.system.tdb.clearance
-    speed = scenario.system.rotor.speed
-    for field in _RESULT_FIELDS:
-        scale = c_r * (speed if "velocity" in field else 1.0)
-        assert np.max(np.abs(getattr(one, field) - getattr(disk, field))) < 1e-6 * scale, field
-    # forces: the contact's stiffness turns the positions' 1e-8 c_r into some 1e-4 N
-    for field in ("normal_force", "friction_force", "amb_force"):
-        assert np.max(np.abs(getattr(one, field) - getattr(disk, field))) < 1e-2, field
-    assert np.max(np.abs(one.coil_currents - disk.coil_currents)) < 1e-6
-    assert [e.start for e in one.episodes] == pytest.approx([e.start for e in disk.episodes],
-                                                            abs=1e-9)
-    assert one.layout.names[:4] == ("q:x", "q:y", "dq:x", "dq:y")
-    assert one.final_state.size == one.layout.size
+def test_a_scenarios_result_holds_its_machines_run():
+    """``ambcontact.simulate`` (machine/scenario_run.py) on Fig 5 (a rub that the AMB force
+    ends, the ring on its mount): the rotor's velocity is the derivative of its position
+    (central differences of the samples away from the impacts, whose error is some 1e-3 of
+    the speed at 64 samples a revolution: 5 % of ``c_r Omega`` tells a right velocity from
+    a wrong one), the ring's its states, the forces the TDB's and the AMB's, the final
+    state the machine's."""
+    scenario = presets.paper("fig5").with_solver(t_end=0.3)
+    one = simulate(scenario)
+    machine, run = disk_machine(scenario)
+    whole = simulate_machine(machine, run)
+    dt = one.t[1] - one.t[0]
+    scale = scenario.system.tdb.clearance * scenario.system.rotor.speed
+    # no impact between the differences' samples: no episode from t_(j-1) to t_(j+1)
+    apart = np.ones(one.t.size - 2, dtype=bool)
+    for e in one.episodes:
+        end = one.t_final if e.end is None else e.end
+        apart &= (one.t[2:] < e.start) | (one.t[:-2] > end)
+    assert 0.2 < np.mean(apart) < 0.98
+    central = (one.rotor_position[2:] - one.rotor_position[:-2]) / (2 * dt)
+    assert np.max(np.abs(central - one.rotor_velocity[1:-1])[apart]) < 5e-2 * scale
+    assert np.max(np.abs(one.rotor_velocity)) > 0.5 * scale
+    # the ring rings on its mount far faster than the samples: its own states
+    k = whole.layout.offset("tdb:ring")
+    assert np.array_equal(one.tdb_velocity, whole.states[:, k + 2] + 1j * whole.states[:, k + 3])
+    assert np.array_equal(one.normal_force, whole.tdbs[0].normal_force)
+    assert np.array_equal(one.amb_force, whole.amb_force["amb"])
+    assert np.array_equal(one.coil_currents, whole.coil_currents["amb"])
+    assert one.episodes == whole.tdbs[0].episodes
+    assert one.layout == whole.layout and np.array_equal(one.final_state, whole.final_state)
 
 
 def test_a_rigid_rings_velocity_is_its_whirling_bases():
-    """Fig 8 with a rigid TDB: the ring is its base, and the one engine's Result takes its
-    velocity from the ramped whirl, ``(a'/a + i Omega) z_b`` (reference: the disk engine's,
-    the whirl's derivative evaluated in the kernel), over the ramp and after it."""
-    scenario = presets.paper("fig8").with_solver(rtol=1e-10, t_end=0.2)
+    """Fig 8 with a rigid TDB: the ring is its base, and the Result takes its velocity from
+    the ramped whirl, ``(a'/a + i Omega) z_b`` (reference: the whirl's derivative,
+    ``(a' + i Omega a) e^{i(Omega t + phi)}``, written out), over the ramp and after it."""
+    scenario = presets.paper("fig8").with_solver(t_end=0.3)
     scenario = scenario.replace(system=scenario.system.replace(
         tdb=scenario.system.tdb.replace(rigid=True)))
-    one, disk = simulate(scenario), simulate_disk(scenario)
-    scale = scenario.system.tdb.clearance * scenario.system.rotor.speed
-    assert np.max(np.abs(disk.tdb_velocity)) > 0.5 * 1e-4 * scenario.system.rotor.speed
-    assert np.max(np.abs(one.tdb_velocity - disk.tdb_velocity)) < 1e-12 * scale
-    assert np.max(np.abs(one.tdb_position - one.base_position)) == 0.0
+    one = simulate(scenario)
+    whirl, speed, t = scenario.tdb_whirl, scenario.system.rotor.speed, one.t
+    a = whirl.radius * np.clip((t - whirl.ramp_start) / whirl.ramp_time, 0.0, 1.0)
+    ramping = (t > whirl.ramp_start) & (t < whirl.ramp_start + whirl.ramp_time)
+    rate = np.where(ramping, whirl.radius / whirl.ramp_time, 0.0)
+    exact = (rate + 1j * speed * a) * np.exp(1j * (speed * t + np.radians(whirl.phase_deg)))
+    assert np.max(np.abs(one.tdb_velocity - exact)) < 1e-12 * whirl.radius * speed
+    assert np.max(np.abs(exact)) > 0.9 * whirl.radius * speed
+    assert np.array_equal(one.tdb_position, one.base_position)

@@ -8,8 +8,9 @@ It deliberately does not import :mod:`ambcontact.physics`: a slip in a
 compiled kernel then shows up as a disagreement instead of being copied.
 It borrows from the package only the parameter objects of
 :mod:`ambcontact.engine.model` and, in :func:`solve_reference`, the initial state,
-absolute tolerances and breakpoints of :func:`ambcontact.engine.packing.pack`,
-and the state layout (:func:`ambcontact.engine.packing.disk_layout`, read by
+absolute tolerances, breakpoints and largest step of the one engine's run
+(:func:`borrowed_packing`: the scenario's machine packed), and the disk's state
+order (:func:`ambcontact.engine.state_layout.disk_layout`, read by
 :func:`state_layout`), as the machine's reference shares a machine's.
 
 Equations (SI units, every phase measured from the key mark,
@@ -51,7 +52,9 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..engine.model import NonlinearAMB, Scenario
-from ..engine.packing import disk_layout, pack
+from ..engine.state_layout import disk_layout
+from ..machine.disk_scenario import disk_machine
+from ..machine.packing import pack_machine
 
 __all__ = [
     "ReferenceSolution",
@@ -82,8 +85,8 @@ class StateLayout:
 
 
 def state_layout(scenario: Scenario) -> StateLayout:
-    """The state layout of ``scenario``: the offsets of the engine's own layout
-    (:func:`ambcontact.engine.packing.disk_layout`), the one thing the two share.
+    """The state layout of ``scenario``: the offsets of the disk's order
+    (:func:`ambcontact.engine.state_layout.disk_layout`), the one thing the two share.
 
     Examples
     --------
@@ -419,13 +422,54 @@ def rotating_frame(fun: Callable[[float, np.ndarray], np.ndarray], speed: float,
     return rotating
 
 
+@dataclass(frozen=True)
+class BorrowedPacking:
+    """What :func:`solve_reference` takes from the one engine: the start and the absolute
+    tolerances (in the disk's order), the breakpoints and the largest step."""
+
+    y0: np.ndarray
+    atol: np.ndarray
+    breakpoints: np.ndarray
+    max_step: float
+
+
+def borrowed_packing(scenario: Scenario) -> BorrowedPacking:
+    """The one engine's packing of ``scenario`` (its machine,
+    :func:`~ambcontact.machine.packing.pack_machine`), the states in the disk's order.
+
+    >>> from ambcontact import presets
+    >>> packed = borrowed_packing(presets.paper("fig4"))
+    >>> packed.y0.size, float(packed.y0[2]), round(packed.max_step, 12)   # a kick; T / 8
+    (10, 0.3, 0.000785398163)
+    """
+    packed = pack_machine(*disk_machine(scenario))
+    names = packed.layout.names
+    order = [names.index(name) for name in disk_layout(scenario).names]
+    return BorrowedPacking(packed.y0[order], packed.atol[order], packed.breakpoints,
+                           packed.max_step)
+
+
+def in_disk_order(result) -> np.ndarray:
+    """The final state of a scenario's :class:`~ambcontact.engine.result.Result` in the
+    disk's order (:func:`~ambcontact.engine.state_layout.disk_layout`), the reference's: its
+    blocks by name, the machine's energy and audit integrals left out.
+
+    >>> from ambcontact import presets, simulate
+    >>> result = simulate(presets.paper("fig4").with_solver(t_end=0.01))
+    >>> result.final_state.size, in_disk_order(result).size
+    (18, 10)
+    """
+    blocks = (result.layout.block(b.name) for b in disk_layout(result.scenario).blocks)
+    return np.concatenate([result.final_state[b.start:b.stop] for b in blocks])
+
+
 def solve_reference(scenario: Scenario, method: str = "DOP853", rtol: float | None = None,
                     t_eval: np.ndarray | None = None, events: bool = True,
                     max_wall_time: float | None = None, frame: str = "fixed"
                     ) -> ReferenceSolution:
     """Integrate ``scenario`` with :func:`scipy.integrate.solve_ivp` on :func:`reference_rhs`.
 
-    The run is split at the breakpoints of :func:`ambcontact.engine.packing.pack`
+    The run is split at the breakpoints of the one engine's run (:func:`borrowed_packing`)
     (input steps and ramp ends), each segment a fresh ``solve_ivp`` call
     whose step inputs are decided on its start. With ``events`` the
     penetration is a terminal event, so the solver also stops at every
@@ -441,7 +485,7 @@ def solve_reference(scenario: Scenario, method: str = "DOP853", rtol: float | No
     rtol : float, optional
         Relative tolerance (default ``scenario.solver.rtol``). The absolute
         tolerances are the engine's: ``rtol`` times the natural size of each
-        state (:func:`ambcontact.engine.packing.pack`).
+        state (:func:`borrowed_packing`).
     t_eval : ndarray, optional
         Increasing output times in ``[0, t_end]``; default every step.
     events : bool
@@ -463,10 +507,10 @@ def solve_reference(scenario: Scenario, method: str = "DOP853", rtol: float | No
     rotating = frame == "rotating"
     speed = scenario.system.rotor.speed if rotating else 0.0
     lay = state_layout(scenario)
-    packed = pack(scenario.replace(solver=scenario.solver.replace(rtol=rtol)))
-    if packed.n_states != lay.n_states:
+    packed = borrowed_packing(scenario.replace(solver=scenario.solver.replace(rtol=rtol)))
+    if packed.y0.size != lay.n_states:
         raise RuntimeError(f"state layout: reference has {lay.n_states} states, "
-                           f"packing has {packed.n_states}")
+                           f"packing has {packed.y0.size}")
     t_end = scenario.solver.t_end
     edges = [0.0, *(float(b) for b in packed.breakpoints), t_end]
     fixed_pen = reference_penetration(scenario)

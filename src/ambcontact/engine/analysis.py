@@ -11,8 +11,6 @@ import math
 
 import numpy as np
 
-from .integrator import scheme_name
-from .packing import disk_scheme
 from .result import Result
 
 CONVENTIONS = {
@@ -137,6 +135,6 @@ def summary(result: Result, n_revs: int = 10) -> dict:
         "rhs_evaluations": result.stats.rhs_evaluations,
         "wall_time_s": result.stats.wall_time_s,
         "integration_frame": result.scenario.solver.frame,
-        "integration_scheme": scheme_name(disk_scheme(result.scenario)),
+        "integration_scheme": result.integration_scheme,
         "conventions": CONVENTIONS,
     }

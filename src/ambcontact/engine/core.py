@@ -10,8 +10,8 @@ calls the model's evaluation and its own peak search by address
 so these two compile in a second process while this one compiles the
 stepping loop and the integrator's other entry points.
 
->>> seconds = prepare("disk")
->>> seconds >= 0.0 and is_ready("disk")
+>>> seconds = prepare("one-plane")
+>>> seconds >= 0.0 and is_ready("one-plane")
 True
 """
 
@@ -28,7 +28,6 @@ import numpy as np
 from numba import typeof
 
 from ..physics import models
-from ..physics.rhs import diagnostics
 from . import integration
 from . import integrator as I
 
@@ -36,7 +35,7 @@ log = logging.getLogger(__name__)
 
 #: The kinds of model, as :func:`ambcontact.physics.models.evaluation_address` names them: a
 #: one-plane machine's evaluation is a kind of its own, its integrator the machine's.
-KINDS = ("disk", "machine", "one-plane")
+KINDS = ("machine", "one-plane")
 #: What a user reads while the core compiles.
 NOTICE = "compiling the numerical core (first run only, about half a minute)"
 
@@ -46,8 +45,6 @@ _READY: set[str] = set()
 def _dummy_model(kind: str) -> models.Model:
     """A model of ``kind`` with arrays of the right types (its values unused)."""
     p, ip = np.zeros(4), np.zeros(4, dtype=np.int64)
-    if kind == "disk":
-        return models.Model(0, 0, p, ip, np.zeros((1, 1)), np.zeros(1))
     return models.Model(0, 0, p, ip, np.zeros((2, 2)), np.zeros(2))
 
 
@@ -61,7 +58,7 @@ def _integrator_signatures(kind: str) -> list[tuple[object, tuple]]:
     y, t_out = np.zeros(n), np.zeros(2)
     model = _dummy_model(kind)
     frame = I.Frame(0.0, False, 0)
-    tolerances = I.Tolerances(1e-6, np.ones(n), 1e-8, 1.0, False, I.SCHEME_DOP853, False)
+    tolerances = I.Tolerances(1e-6, np.ones(n), 1e-8, 1.0, I.SCHEME_DOP853, False)
     loop = integration.loop_at(0.0, y, 1e-3, np.zeros(n_c, dtype=np.bool_), np.zeros(n_c), t_out,
                                np.zeros(0), 1.0, peak_search=0)
     march = integration.march_arguments(loop, 1.0, model, frame, tolerances, 1.0, 10, np.zeros(0))
@@ -69,12 +66,8 @@ def _integrator_signatures(kind: str) -> list[tuple[object, tuple]]:
     calls = [(I.march, march), (I.restart, (0.0, y, y, model, frame, y, gap)),
              (I.to_fixed, (0.0, y, frame)),
              (I.evaluate_fixed, (0.0, y, model, 0.0, n_c)),
-             (I.initial_step, (0.0, y, model, 0.0, n_c, 1e-6, y, 1.0))]
-    if kind != "disk":
-        calls.append((I.scratch_samples, (t_out, np.zeros((2, n)), model, 0.0, n_c, 0, 1)))
-    else:
-        calls.append((diagnostics, (t_out, np.zeros((2, n)), np.zeros(4),
-                                    np.zeros(4, dtype=np.int64))))
+             (I.initial_step, (0.0, y, model, 0.0, n_c, 1e-6, y, 1.0)),
+             (I.scratch_samples, (t_out, np.zeros((2, n)), model, 0.0, n_c, 0, 1))]
     return [(kernel, tuple(typeof(a) for a in args)) for kernel, args in calls]
 
 

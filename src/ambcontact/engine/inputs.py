@@ -1,12 +1,10 @@
 """Named inputs of a packed model: what control code sets by name, not by slot.
 
 A run's synchronous AMB force and TDB whirl sit in slots of the packed
-float parameters ``p`` whose numbers differ between the disk's layout
-(:mod:`ambcontact.physics.layout`) and a machine's
-(:mod:`ambcontact.physics.machine_layout`); the names here are the same
-for both, and those of the run's tables (``amb_force.amplitude``, ...). A
+float parameters ``p`` (:mod:`ambcontact.physics.machine_layout`); the
+names here are those of the run's tables (``amb_force.amplitude``, ...). A
 phase (deg) is written as its cosine and sine, as the compiled inputs read
-it. Both packed models have ``set_input(p, name, value)``.
+it. A packed machine has ``set_input(p, name, value)``.
 
 Examples
 --------

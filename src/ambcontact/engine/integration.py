@@ -127,9 +127,7 @@ def integrate(t0, t_end, y0, h, in_contact, peak, model, frame, tolerances, max_
         a :class:`~ambcontact.engine.integrator.Frame`, or any triple of those.
     tolerances : Tolerances
         The run's tolerances and event handling
-        (:class:`~ambcontact.engine.integrator.Tolerances`). The disk keeps,
-        with DOP853, the plain event handling its golden results were made
-        with (``careful`` false).
+        (:class:`~ambcontact.engine.integrator.Tolerances`).
     max_step : float
         Largest step allowed (s).
     max_steps : int

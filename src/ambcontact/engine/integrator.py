@@ -2,8 +2,8 @@
 
 Two schemes of Dormand and Prince, with the coefficients of
 :mod:`scipy.integrate` (the algorithms scipy's ``DOP853`` and ``RK45`` run,
-compiled here with numba and driven by the compiled right-hand side
-:func:`ambcontact.physics.rhs.rhs`; Hairer, Norsett and Wanner, *Solving
+compiled here with numba and driven by a model's compiled evaluation
+(:mod:`ambcontact.physics.models`); Hairer, Norsett and Wanner, *Solving
 ODEs I*, II.4-5 and II.10):
 
 * ``SCHEME_DOP853``: order 8 with the 5th/3rd-order error estimate and the
@@ -58,8 +58,8 @@ from numba.extending import intrinsic
 from scipy.integrate._ivp import dop853_coefficients as _dop
 from scipy.integrate._ivp.rk import RK45 as _RK45
 
+from ..physics.actuation import spin_phasor
 from ..physics.models import Model, evaluation_at
-from ..physics.rhs import spin_phasor
 from ..physics.views import addresses
 
 # DOP853 (scheme 0)
@@ -261,22 +261,16 @@ class Tolerances(NamedTuple):
     dense_limit : float
         The largest stiffness ``|h lambda|`` of a step whose samples come from its dense
         output (``docs/design.md#output-sampling``).
-    careful : bool
-        The machine's event handling: each contact episode's peak force searched for
-        between the step ends, a crossing trial error-tested before its event is located,
-        the location safeguarded (``docs/design.md#event-location``).
     scheme : int
         ``SCHEME_DOP853`` or ``SCHEME_DOPRI5``.
     dense_events : bool
-        Whether a careful DOPRI5 run locates each event on its trial step's interpolant
-        first.
+        Whether a DOPRI5 run locates each event on its trial step's interpolant first.
     """
 
     rtol: float
     atol: np.ndarray
     event_tol: float
     dense_limit: float
-    careful: bool
     scheme: int
     dense_events: bool
 
@@ -684,14 +678,14 @@ def _sample_by_steps(t, t_new, y, f, model, frame, work, in_contact, t_out, i_ou
 
 
 @njit(**_INNER)
-def _next_trial(a, qa, b, qb, trial, width, event_tol, safeguarded):
+def _next_trial(a, qa, b, qb, trial, width, event_tol):
     """The Illinois iteration's next trial in the bracket ``(a, b)``, and the width the
     safeguard checks the bracket's progress against (:func:`_locate_event`)."""
-    if safeguarded and -qa <= 0.5 * event_tol:
+    if -qa <= 0.5 * event_tol:
         hm = a + (0.5 * event_tol - qa) * (b - a) / (qb - qa)
     else:
         hm = (a * qb - b * qa) / (qb - qa)
-    if safeguarded and trial % 3 == 0:
+    if trial % 3 == 0:
         if b - a > 0.5 * width:
             hm = 0.5 * (a + b)
         width = b - a
@@ -733,7 +727,7 @@ def _dense_crossing(t, y, h, q_start, q_end, event_tol, model, frame, work, in_c
     for trial in range(1, 101):
         if qb <= event_tol or (b - a) <= 4e-16 * max(abs(t), abs(h)):
             break
-        hm, width = _next_trial(a, qa, b, qb, trial, width, event_tol, True)
+        hm, width = _next_trial(a, qa, b, qb, trial, width, event_tol)
         # the interpolated state in F's spare row
         _evaluate_interpolated(F, y, hm / h, t + hm, F, N_DENSE_45, model, frame, kbuf, yfix,
                                gap, SCHEME_DOPRI5)
@@ -749,24 +743,23 @@ def _dense_crossing(t, y, h, q_start, q_end, event_tol, model, frame, work, in_c
 
 @njit(**_INNER)
 def _locate_event(t, y, f, h, model, frame, work, in_contact, q_start, q_end, event_tol,
-                  safeguarded, counters, scheme, dense):
+                  counters, scheme, dense):
     """Shorten the step to the first contact boundary crossed; returns the new ``h``.
 
     ``q`` is :func:`_crossing`, positive once a plane has crossed. On
     return ``K``, ``y_new`` and ``gap`` of ``work`` hold the step to the
     far side of the boundary, within ``event_tol`` of it. The iteration is
-    Illinois'. ``safeguarded`` (machines) adds two rules. Every third trial
+    Illinois', with two safeguards. Every third trial
     bisects if the last three have not halved the bracket: a plane that
     has just flipped starts at ``q = 0`` to rounding, and the secant then
     crawls from it, 1e-7 of the step at a time, towards a crossing near
     the step's end. And once the near end is within half the tolerance,
     the next trial is put just past the crossing on the secant. On a 1 s
     drop of ``rigid-body-ball`` these and the error test before location
-    (:func:`_accept_step`) took the trials per event from 10.6 to 5.4.
-    Safeguarded, it counts the evaluations of its trials in ``counters``
-    (the disk's count, two steps a location, stays as its results have it).
+    (:func:`_accept_step`) took the trials per event from 10.6 to 5.4. It
+    counts the evaluations of its trials in ``counters``.
 
-    ``dense`` (DOPRI5, safeguarded) locates the crossing on the trial step's
+    ``dense`` (DOPRI5) locates the crossing on the trial step's
     interpolant first (:func:`_dense_crossing`); the first two Runge-Kutta
     trials are then its time and a Newton step on its slope, aimed at half
     the tolerance past the boundary, before the iteration goes on from
@@ -791,14 +784,13 @@ def _locate_event(t, y, f, h, model, frame, work, in_contact, q_start, q_end, ev
     for trial in range(1, 101):
         if qb <= event_tol or (b - a) <= 4e-16 * max(abs(t), abs(h)):
             break
-        hm, width = _next_trial(a, qa, b, qb, trial, width, event_tol, safeguarded)
+        hm, width = _next_trial(a, qa, b, qb, trial, width, event_tol)
         if guess > 0.0:
             hm = guess if a < guess < b else 0.5 * (a + b)
             width = b - a
         _rk_step(t, y, f, hm, model, frame, K, y_new, ystage, kbuf, yfix, gap, in_contact,
                       scheme)
-        if safeguarded:
-            counters[2] += n_stages(scheme)
+        counters[2] += n_stages(scheme)
         qm = _crossing(gap, in_contact)
         guess = -1.0
         if newton > 0:
@@ -806,13 +798,11 @@ def _locate_event(t, y, f, h, model, frame, work, in_contact, q_start, q_end, ev
             guess = hm - (qm - 0.5 * event_tol) / slope
         at_b = qm > 0.0
         a, qa, b, qb, side = _narrowed(hm, qm, a, qa, b, qb, side)
-    if not (safeguarded and at_b):
-        # the step to b again, unless the last trial was that step (the disk keeps its
-        # results' count of two steps a location, and so takes it again)
+    if not at_b:
+        # the step to b again, unless the last trial was that step
         _rk_step(t, y, f, b, model, frame, K, y_new, ystage, kbuf, yfix, gap,
                       in_contact, scheme)
-        if safeguarded:
-            counters[2] += n_stages(scheme)
+        counters[2] += n_stages(scheme)
     return b
 
 
@@ -908,7 +898,7 @@ def restart(t, y, f, model, frame, yfix, gap):
 
 @njit(inline="always", **_INNER)
 def _accept_step(t, t_stop, y, f, h, in_contact, q_start, min_step, model, frame, rtol, atol,
-                 event_tol, work, counters, max_steps, careful, scheme, control, dense):
+                 event_tol, work, counters, max_steps, scheme, control, dense):
     """Try steps from ``(t, y)`` until one is accepted, or fail.
 
     A trial step that crosses a contact boundary is cut back to the
@@ -951,7 +941,7 @@ def _accept_step(t, t_stop, y, f, h, in_contact, q_start, min_step, model, frame
         counters[2] += n_st
         q_end = _crossing(gap, in_contact)
         event = q_end > 0.0
-        if event and careful:
+        if event:
             # a trial that fails its error test is shortened before any location: one
             # taken too long across a stiff contact can end anywhere (seen: q = 3e45), and
             # locating on it wastes up to 100 trials
@@ -964,9 +954,7 @@ def _accept_step(t, t_stop, y, f, h, in_contact, q_start, min_step, model, frame
                 continue
         if event:
             h_found = _locate_event(t, y, f, h_try, model, frame, work, in_contact, q_start,
-                                    q_end, event_tol, careful, counters, scheme, dense)
-            if not careful:
-                counters[2] += 2 * n_st
+                                    q_end, event_tol, counters, scheme, dense)
             if h_found < min_step:
                 # a "crossing" where time cannot advance is rounding at a boundary the state
                 # sits on (a penetration of a few units of its last place), found from a
@@ -1366,7 +1354,7 @@ def march(clock, t_end, y, f, contacts, model, frame, tolerances, max_step, max_
     breakpoint and number of events (updated in place), ``work`` the scratch
     arrays (a :class:`WorkArrays`) and ``counters`` accumulates ``[steps,
     rejected, rhs evaluations]``; ``peaks`` (a :class:`PeakSearch`) holds what
-    :func:`refine_peaks` keeps between steps, used when ``careful``;
+    :func:`refine_peaks` keeps between steps;
     ``control`` the step control's memory (DOPRI5's
     ``err_old``, reset at each breakpoint). Returns the status;
     ``ST_EVENTS_FULL`` asks the caller for larger event arrays, ``ST_PAUSED``
@@ -1378,13 +1366,13 @@ def march(clock, t_end, y, f, contacts, model, frame, tolerances, max_step, max_
     in_contact, peak, gap_now = contacts.in_contact, contacts.peak, contacts.gap
     search_peaks = peak_search_at(peaks.address)
     rtol, atol, event_tol = tolerances.rtol, tolerances.atol, tolerances.event_tol
-    dense_limit, careful, scheme = tolerances.dense_limit, tolerances.careful, tolerances.scheme
+    dense_limit, scheme = tolerances.dense_limit, tolerances.scheme
     dense_events = tolerances.dense_events
     n_st = n_stages(scheme)
     # DOPRI5 sampled by its dense output everywhere: the peaks are searched on it too
     dense_peaks = scheme == SCHEME_DOPRI5 and not dense_limit < np.inf
     # and, if asked, the events located on it first
-    dense_location = dense_events and careful and scheme == SCHEME_DOPRI5
+    dense_location = dense_events and scheme == SCHEME_DOPRI5
     K, y_new, yfix, gap, gap_new = work.K, work.y_new, work.yfix, work.gap, work.gap_new
     i_out, i_bp, n_events = cursor[0], cursor[1], cursor[2]
     t, h = clock[0], clock[1]
@@ -1407,17 +1395,16 @@ def march(clock, t_end, y, f, contacts, model, frame, tolerances, max_step, max_
         q_start = min(_crossing(gap_now, in_contact), 0.0)
         status, h, h_try, to_stop, event, h_lambda, h_next = _accept_step(
             t, t_stop, y, f, h, in_contact, q_start, min_step, model, frame, rtol, atol,
-            event_tol, work, counters, max_steps, careful, scheme, control, dense_location)
+            event_tol, work, counters, max_steps, scheme, control, dense_location)
         if status != ST_SUCCESS:
             break
         counters[0] += 1
         t_new = t_stop if to_stop else t + h_try
         i_out = _sample_step(t, t_new, h_try, h_lambda, dense_limit, y, f, model, frame,
                              in_contact, out, i_out, work, counters, scheme)
-        if careful:
-            search_peaks(t, t_new, y, f, gap_now, gap_new, in_contact, peak, event, to_stop,
-                         model, frame, rtol, peaks.history, peaks.scratch, counters, scheme,
-                         K, dense_peaks)
+        search_peaks(t, t_new, y, f, gap_now, gap_new, in_contact, peak, event, to_stop,
+                     model, frame, rtol, peaks.history, peaks.scratch, counters, scheme, K,
+                     dense_peaks)
         t = t_new
         for j in range(n):
             y[j] = y_new[j]

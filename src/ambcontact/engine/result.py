@@ -102,6 +102,9 @@ class Result:
     layout : StateLayout
         The named blocks of the state vector: the machine's the one engine
         ran (:func:`ambcontact.machine.layout.state_layout`).
+    integration_scheme : str
+        The Runge-Kutta scheme the integrator used (``"DOP853"`` or
+        ``"DOPRI5"``; ``solver.scheme`` with ``auto`` resolved).
     """
 
     scenario: Scenario
@@ -122,6 +125,7 @@ class Result:
     stats: SolverStats
     final_state: np.ndarray = field(repr=False)
     layout: StateLayout = field(repr=False)
+    integration_scheme: str = "DOP853"
 
     @property
     def revolution(self) -> float:

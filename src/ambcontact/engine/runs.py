@@ -1,18 +1,10 @@
-"""Runs: the typed state of a run, its integration in segments, and the Result built from it.
+"""Runs: the typed state of a run and its integration in segments.
 
 A run is integrated by one or more calls of
 :func:`ambcontact.engine.integration.integrate` (one per progress tick, per
 supervisor sample, or the continuation of a checkpoint). Between calls the
 run is a :class:`RunState`: where the integrator stopped and everything
-sampled so far. :func:`collect` turns the finished state into a
-:class:`~ambcontact.engine.result.Result`.
-
->>> from ambcontact import presets
->>> from ambcontact.engine.packing import pack
->>> case = presets.paper("fig3").with_solver(t_end=0.01)
->>> run = run_segments(pack(case), case, output_times(case), None)
->>> run.t_final, run.status == integrator.ST_SUCCESS
-(0.01, True)
+sampled so far (:mod:`ambcontact.machine.transient` builds a machine's result from it).
 """
 
 from __future__ import annotations
@@ -24,13 +16,9 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..errors import Interrupted
-from ..physics import layout as L
-from ..physics.rhs import diagnostics
 from . import integration, integrator
 from .integrator import Frame
-from .model import Scenario
-from .packing import Packed
-from .result import ContactEpisode, Result, SolverStats, Status
+from .result import ContactEpisode
 
 
 @dataclass(frozen=True, eq=False)
@@ -87,12 +75,6 @@ class RunState:
                        peak=self.peak.copy(), totals=self.totals.copy())
 
 
-def output_times(scenario: Scenario) -> np.ndarray:
-    """Uniform output grid from 0 to ``t_end`` (inclusive where it falls on the grid)."""
-    return uniform_grid(scenario.system.rotor.speed, scenario.solver.samples_per_revolution,
-                        scenario.solver.t_end)
-
-
 def uniform_grid(speed: float, samples_per_revolution: int, t_end: float) -> np.ndarray:
     """``samples_per_revolution`` times a revolution at ``speed`` (rad/s) from 0 to ``t_end``
     (s), ``t_end`` included where it falls on the grid to rounding.
@@ -121,24 +103,6 @@ def start_state(y0: np.ndarray, model: tuple, frame: Frame, n_contacts: int,
                     started_in_contact=in_contact.copy(), y_out=np.empty((0, y.size)),
                     ev_time=empty, ev_kind=np.empty(0, np.int64), ev_peak=empty,
                     ev_plane=np.empty(0, np.int64), totals=np.zeros(3, dtype=np.int64))
-
-
-def fresh_start(packed: Packed, scenario: Scenario) -> RunState:
-    """The run at ``t = 0``: the packed initial state and the first trial step."""
-    return start_state(packed.y0, packed.model(), packed.frame, 1, scenario.solver.rtol,
-                       packed.atol, packed.max_step)
-
-
-def advance(packed: Packed, p: np.ndarray, now: RunState, t_end: float, scenario: Scenario,
-            t_out: np.ndarray, progress: Callable[[float], None] | None = None
-            ) -> integration.Segment:
-    """Integrate the disk model with parameters ``p`` from where ``now`` stopped to ``t_end``
-    (``progress`` called with the time reached, as :func:`integration.integrate` says)."""
-    rtol = scenario.solver.rtol
-    return integration.integrate(now.t_final, t_end, now.y_final, now.step, now.in_contact,
-                                now.peak, packed.model(p), packed.frame, packed.tolerances(rtol),
-                                packed.max_step, steps_left(scenario.solver.max_steps, now),
-                                t_out, packed.breakpoints, progress)
 
 
 def steps_left(max_steps: int, now: RunState) -> int:
@@ -186,20 +150,6 @@ class RunBuilder:
                        ev_plane=np.concatenate([e[3] for e in evs]),
                        diag=_padded(self._diags, self.n_out, self._diags[0].shape[1])
                        if self._diags else None)
-
-
-def run_segments(packed: Packed, scenario: Scenario, t_out: np.ndarray, progress,
-                 start: RunState | None = None) -> RunState:
-    """Integrate the disk to its end time.
-
-    ``start`` is the run so far (stopped at a breakpoint); without it the
-    run starts at ``t = 0``. ``progress``, if given, is called with the
-    fraction done as the run goes (:func:`in_segments`).
-    """
-    start = fresh_start(packed, scenario) if start is None else start
-    p = packed.p.copy()
-    return in_segments(start, t_out, scenario.solver.t_end, progress,
-                       lambda now, t, out, tick: advance(packed, p, now, t, scenario, out, tick))
 
 
 #: The step of :func:`in_segments`: ``step(now, t_stop, t_out_part, progress)``.
@@ -268,36 +218,3 @@ def episodes(run: RunState, plane: int = 0) -> tuple[ContactEpisode, ...]:
     if run.in_contact[plane] and start is not None:
         out.append(ContactEpisode(start, None, float(run.peak[plane])))
     return tuple(out)
-
-
-def collect(scenario: Scenario, packed: Packed, t_out: np.ndarray, run: RunState,
-            wall: float) -> Result:
-    """Build the Result of a finished run: state columns, diagnostics, episodes, statistics."""
-    y = run.y_out
-    diag = run.diag
-    if diag is None:
-        diag = diagnostics(t_out, np.nan_to_num(y), packed.p, packed.ip)
-    diag[np.isnan(y[:, 0])] = np.nan
-    cplx = lambda a, b: diag[:, a] + 1j * diag[:, b]  # noqa: E731
-    nonlinear = packed.ip[L.IP_AMB_MODEL] == L.AMB_NONLINEAR
-    n_steps, n_rej, n_rhs = (int(v) for v in run.totals)
-    return Result(
-        scenario=scenario,
-        status=Status.from_code(int(run.status)),
-        t_final=float(run.t_final),
-        t=t_out,
-        rotor_position=y[:, L.X] + 1j * y[:, L.Y],
-        rotor_velocity=y[:, L.VX] + 1j * y[:, L.VY],
-        tdb_position=cplx(L.D_TDB_X, L.D_TDB_Y),
-        tdb_velocity=cplx(L.D_TDB_VX, L.D_TDB_VY),
-        base_position=cplx(L.D_BASE_X, L.D_BASE_Y),
-        normal_force=diag[:, L.D_NORMAL_FORCE],
-        friction_force=diag[:, L.D_FRICTION_FORCE],
-        penetration=diag[:, L.D_PENETRATION],
-        amb_force=cplx(L.D_AMB_FX, L.D_AMB_FY),
-        coil_currents=diag[:, L.D_CURRENT_XP:L.D_CURRENT_YM + 1].copy() if nonlinear else None,
-        episodes=episodes(run),
-        stats=SolverStats(steps=n_steps, rejected_steps=n_rej, rhs_evaluations=n_rhs,
-                          events=int(run.ev_time.size), wall_time_s=wall),
-        final_state=np.asarray(run.y_final).copy(), layout=packed.layout,
-    )

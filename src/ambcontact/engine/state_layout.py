@@ -5,8 +5,8 @@ touches the state: packing (offsets), the absolute tolerances (a
 characteristic size per block), the integrator (how many leading states
 its rotating frame turns: the planar blocks come first), the results
 (state names) and the results files (``docs/design.md#state-layout``).
-The disk's is :func:`ambcontact.engine.packing.disk_layout`, a machine's
-:func:`ambcontact.machine.layout.state_layout`.
+A machine's is :func:`ambcontact.machine.layout.state_layout`; :func:`disk_layout` is
+the paper's disk's in its own order.
 
 >>> layout = StateLayout((Block("q", 0, ("q:x", "q:y"), "position"),
 ...                       Block("dq", 2, ("dq:x", "dq:y"), "velocity")), n_coordinates=2)
@@ -18,6 +18,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
+
+from .model import NonlinearAMB, Scenario
 
 #: What each kind of block holds; the tolerances scale by kind. Scalars: ``energy``
 #: (the heat each TDB's friction has dissipated), ``race`` (a ball TDB's race speed and
@@ -93,3 +95,35 @@ class StateLayout:
             return self.block(name).start
         except KeyError:
             return -1
+
+
+def disk_layout(scenario: Scenario) -> StateLayout:
+    """The paper's disk's state vector in the disk's own order, as named blocks: the order
+    of the plain-numpy reference (:mod:`ambcontact.crosscheck.reference`) and of results
+    files written before the scenarios ran on the one engine.
+
+    ``q`` (the disk's ``x, y``), ``dq``, then a resilient TDB's ring, then
+    the nonlinear AMB's PID integral and derivative filter where it has
+    them; every block planar.
+
+    >>> from ambcontact import presets
+    >>> disk_layout(presets.paper("fig4")).names      # doctest: +NORMALIZE_WHITESPACE
+    ('q:x', 'q:y', 'dq:x', 'dq:y', 'tdb:x', 'tdb:y', 'tdb:vx', 'tdb:vy', 'amb:int_x',
+     'amb:int_y')
+    """
+    blocks: list[Block] = []
+
+    def add(name: str, names: tuple[str, ...], kind: str) -> None:
+        blocks.append(Block(name, blocks[-1].stop if blocks else 0, names, kind))
+
+    add("q", ("q:x", "q:y"), "position")
+    add("dq", ("dq:x", "dq:y"), "velocity")
+    if not scenario.system.tdb.rigid:
+        add("tdb:ring", ("tdb:x", "tdb:y", "tdb:vx", "tdb:vy"), "ring")
+    amb = scenario.system.amb
+    if isinstance(amb, NonlinearAMB):
+        if amb.integral_pole_ratio > 0.0:
+            add("amb:integral", ("amb:int_x", "amb:int_y"), "integral")
+        if amb.derivative_filter_time > 0.0:
+            add("amb:filter", ("amb:filter_x", "amb:filter_y"), "filter")
+    return StateLayout(blocks=tuple(blocks), n_coordinates=2)

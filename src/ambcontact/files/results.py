@@ -34,12 +34,13 @@ import numpy as np
 import xarray as xr
 
 from .._version import __version__
-from ..engine.packing import disk_layout
+from ..engine.integrator import scheme_name
 from ..engine.result import ContactEpisode, Result, SolverStats, Status
-from ..engine.state_layout import StateLayout
+from ..engine.state_layout import StateLayout, disk_layout
 from ..errors import AmbContactError
 from ..machine.disk_scenario import disk_machine
 from ..machine.layout import state_layout
+from ..machine.packing import run_scheme
 from .atomic import WriteError, atomic_write, reason
 from .interrupts import interrupt_deferred
 from .serialize import scenario_from_dict, scenario_to_dict
@@ -359,6 +360,7 @@ def _result_from_dataset(ds: xr.Dataset) -> Result:
         stats=stats,
         final_state=np.asarray(ds["final_state"].values, float),
         layout=_layout_named(scenario, tuple(str(n) for n in ds["state"].values)),
+        integration_scheme=scheme_name(run_scheme(*disk_machine(scenario))),
         **fields,
     )
 

@@ -20,7 +20,6 @@ import numpy as np
 from ..engine import integrator
 from ..engine.inputs import set_input
 from ..errors import ParameterError
-from ..physics import layout as L
 from ..physics import machine_layout as ML
 from ..physics.models import Model, machine_model
 from ..physics.one_plane import is_one_plane
@@ -63,7 +62,7 @@ DENSE_LIMIT_45_FIXED = math.inf
 #: 5.4 steps (tests/unit/test_drop.py).
 DENSE_EVENTS_45_FIXED = True
 
-_LAWS = {"linear": L.LAW_LINEAR, "hertz": L.LAW_HERTZ, "hunt-crossley": L.LAW_HUNT_CROSSLEY}
+_LAWS = {"linear": ML.LAW_LINEAR, "hertz": ML.LAW_HERTZ, "hunt-crossley": ML.LAW_HUNT_CROSSLEY}
 #: The stations' fields that a run writes as it goes, by kind: each one's offset in its
 #: station's record of ``p`` (an AMB's values held at a failure; a ball TDB's gap, which a
 #: coast-down's thermal growth can close into a preload).
@@ -187,12 +186,13 @@ class PackedMachine:
     def tolerances(self, rtol: float) -> integrator.Tolerances:
         """The run's :class:`~ambcontact.engine.integrator.Tolerances`: events to
         ``1e-2 rtol`` of the smallest clearance; samples by the dense output up to
-        :attr:`dense_limit`; the careful event handling (each episode's peak force searched
-        for between the step ends, crossing trials error-tested before location, the location
-        safeguarded); the run's Runge-Kutta scheme (:func:`run_scheme`); events located on
-        the interpolant first (:attr:`dense_events`)."""
+        :attr:`dense_limit` (each episode's peak force searched for between the step ends,
+        crossing trials error-tested before location, the location safeguarded:
+        ``docs/design.md#event-location``); the run's Runge-Kutta scheme
+        (:func:`run_scheme`); events located on the interpolant first
+        (:attr:`dense_events`)."""
         return integrator.Tolerances(rtol, self.atol, 1e-2 * rtol * self.event_tolerance_scale,
-                                     self.dense_limit, careful=True, scheme=self.scheme,
+                                     self.dense_limit, scheme=self.scheme,
                                      dense_events=self.dense_events)
 
     @property
@@ -320,7 +320,7 @@ def _pack_params(machine: Machine, run: MachineRun, layout: StateLayout,
         ip[rec:rec + ML.IA_SIZE] = (po, rows[("actuator", k)], rows[("sensor", k)],
                                     layout.offset(f"{amb.name}:integral"),
                                     layout.offset(f"{amb.name}:filter"),
-                                    L.AMB_NONLINEAR if nonlinear else L.AMB_LINEAR,
+                                    ML.AMB_NONLINEAR if nonlinear else ML.AMB_LINEAR,
                                     1 if machine.controller_of(amb.name)[0] >= 0 else -1)
         po += ML.AMB_SIZE
     at = records + extra  # the ball sets' directions, after gravity and the shock

@@ -173,4 +173,5 @@ def scenario_result(scenario: Scenario, result: MachineResult) -> Result:
         friction_force=trace.friction_force, penetration=trace.penetration,
         amb_force=result.amb_force[AMB_NAME],
         coil_currents=result.coil_currents.get(AMB_NAME), episodes=trace.episodes,
-        stats=result.stats, final_state=result.final_state, layout=result.layout)
+        stats=result.stats, final_state=result.final_state, layout=result.layout,
+        integration_scheme=result.integration_scheme)

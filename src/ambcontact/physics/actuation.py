@@ -4,9 +4,10 @@ Every synchronous input is ``A(t) exp(i(Omega t + phase))``: phases are
 measured from the key mark, the unbalance's (``phi_u``) as the inputs'. A ramp with zero duration
 is a step; steps switch on the *segment* start time ``t_seg`` (set by the
 integrator at each breakpoint), so that no Runge-Kutta stage straddles a
-jump.
+jump. :func:`spin_phasor` turns the key mark's phasor over a stage.
 """
 
+import math
 
 from numba import njit
 
@@ -63,3 +64,31 @@ def whirl_position_velocity(t: float, t_seg: float, radius: float, speed: float,
     ex, ey = synchronous(1.0, c, s, c_phase, s_phase)
     # d/dt [a e^{i theta}] = (da + i speed a) e^{i theta}
     return a * ex, a * ey, da * ex - speed * a * ey, da * ey + speed * a * ex
+
+
+# Taylor coefficients of cos and sin: (-1)^k / (2k)! and (-1)^k / (2k+1)!
+_C2, _C4, _C6, _C8, _C10, _C12, _C14 = (
+    (-1) ** k / math.factorial(2 * k) for k in range(1, 8))
+_S3, _S5, _S7, _S9, _S11, _S13, _S15 = (
+    (-1) ** k / math.factorial(2 * k + 1) for k in range(1, 8))
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def spin_phasor(c0, s0, dx):
+    """``cos, sin(a + dx)`` from ``c0, s0 = cos, sin(a)``.
+
+    For the small angles of a Runge-Kutta stage (``|dx| < 0.25``) the
+    rotation uses Taylor series exact to rounding (truncation below
+    1e-21), which costs a fraction of two calls to ``cos`` and ``sin``.
+    """
+    if abs(dx) >= 0.25:
+        cd, sd = math.cos(dx), math.sin(dx)
+    else:
+        # Horner in x^2 with the Taylor coefficients as products (a division
+        # per term would cost more than the libm calls this replaces)
+        x2 = dx * dx
+        cd = 1.0 + x2 * (_C2 + x2 * (_C4 + x2 * (_C6 + x2 * (_C8 + x2 * (_C10 + x2 * (
+            _C12 + x2 * _C14))))))
+        sd = dx * (1.0 + x2 * (_S3 + x2 * (_S5 + x2 * (_S7 + x2 * (_S9 + x2 * (_S11 + x2 * (
+            _S13 + x2 * _S15)))))))
+    return c0 * cd - s0 * sd, s0 * cd + c0 * sd

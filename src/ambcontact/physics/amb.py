@@ -1,22 +1,6 @@
-"""AMB force laws: the linearised bearing and the nonlinear 8-pole bearing under PID."""
+"""The 8-pole AMB's force law: its coil currents and the magnet force along an axis."""
 
 from numba import njit
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def linear_amb_force(x: float, y: float, vx: float, vy: float, mass: float, wn: float,
-                     xi: float) -> tuple[float, float]:
-    """Force ``-m wn^2 z - 2 xi wn m dz/dt`` of the linearised AMB (paper Eq. 2)."""
-    k = mass * wn * wn
-    c = 2.0 * xi * wn * mass
-    return -k * x - c * vx, -k * y - c * vy
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def pid_current(displacement: float, integral: float, rate: float, kp: float, ki: float,
-                kd: float) -> float:
-    """Control current ``i_c = -(kp s + ki int(s) + kd ds/dt)`` of one axis (A)."""
-    return -(kp * displacement + ki * integral + kd * rate)
 
 
 @njit(cache=True, inline="always", error_model="numpy")

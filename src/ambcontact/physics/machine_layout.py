@@ -178,13 +178,20 @@ AU_CAGE = 5  # work of the cages turning their loaded ball sets (the varying com
 AU_SHOCK = 6  # work of a base shock's inertial forces on the rotor and the rings
 N_AUDIT = 7
 
+# --- an AMB's model (IA_MODEL) and a contact's law (IT_LAW) ---
+AMB_LINEAR = 0
+AMB_NONLINEAR = 1
+LAW_LINEAR = 0
+LAW_HERTZ = 1
+LAW_HUNT_CROSSLEY = 2
+
 # --- ip, one AMB record ---
 IA_P = 0  # start of its record in p
 IA_ACTUATOR_ROW = 1
 IA_SENSOR_ROW = 2
 IA_INTEGRAL = 3  # state offset of (w_x, w_y), -1: none
 IA_FILTER = 4  # state offset of (v_x, v_y), -1: none
-IA_MODEL = 5  # layout.AMB_LINEAR or layout.AMB_NONLINEAR
+IA_MODEL = 5  # AMB_LINEAR or AMB_NONLINEAR
 IA_CONTROLLER = 6  # 1: a general controller sets its currents, -1: its own PID
 IA_SIZE = 7
 
@@ -200,7 +207,7 @@ IC_SIZE = 5
 IT_P = 0
 IT_ROW = 1
 IT_RING = 2  # state offset of the ring, -1: rigid
-IT_LAW = 3  # contact law, layout.LAW_*
+IT_LAW = 3  # contact law, LAW_*
 IT_HEAT = 4  # state offset of the energy its friction has dissipated (a scalar)
 IT_RACE = 5  # ball: state offset of (race speed, cage angle), -1: a bushing
 IT_BALLS = 6  # ball: where in p the balls' directions in the cage start (cos, sin of 2 pi j / Z)

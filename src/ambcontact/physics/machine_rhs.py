@@ -32,7 +32,6 @@ import math
 
 from numba import njit
 
-from . import layout as L
 from . import machine_layout as ML
 from .actuation import ramp, synchronous, whirl_position_velocity
 from .amb import axis_force, coil_currents
@@ -180,7 +179,7 @@ def magnets(ax, ay, ix, iy, p, po, diag, d, record):
 def actuator_force(ax, ay, ix, iy, model, p, po, diag, d, record):
     """The force of AMB ``po`` at actuator displacement ``(ax, ay)`` under control currents
     ``(ix, iy)``: the 8-pole magnets' (:func:`magnets`), or ``k_s a + k_i i`` per axis."""
-    if model == L.AMB_NONLINEAR:
+    if model == ML.AMB_NONLINEAR:
         return magnets(ax, ay, ix, iy, p, po, diag, d, record)
     ks, ki = p[po + ML.A_KS], p[po + ML.A_KI]
     return ks * ax + ki * ix, ks * ay + ki * iy

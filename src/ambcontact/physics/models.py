@@ -12,11 +12,10 @@ positive in contact) and ``gap[n + k]`` its normal force (N), ``n`` the
 number of planes. It takes the arrays by their data's addresses
 (:class:`.views.Addresses`): a call passes an array as seven words, its
 address as one, and the integrator evaluates the model 12 to 15 times a
-step. Three are compiled: :func:`evaluate_disk` (the paper's
-disk, :mod:`.rhs`; it reads no ``matrices`` or ``scratch``),
-:func:`evaluate_whole_machine` (:mod:`.machine_rhs`) and
-:func:`evaluate_one_plane_machine` (:mod:`.one_plane`), which a machine of one
-plane takes (:func:`.one_plane.is_one_plane`).
+step. Two are compiled: :func:`evaluate_whole_machine` (:mod:`.machine_rhs`)
+and :func:`evaluate_one_plane_machine` (:mod:`.one_plane`), which a machine
+of one plane takes (:func:`.one_plane.is_one_plane`), the paper's disk among
+them.
 
 Why by address: the integrator calls the evaluation through a function
 pointer (numba's first-class function type, built by
@@ -39,11 +38,9 @@ from numba.core.errors import NumbaExperimentalFeatureWarning
 from numba.experimental.function_type import _get_jit_address
 from numba.extending import intrinsic
 
-from . import layout as L
 from . import machine_layout as ML
 from .machine_rhs import evaluate_machine
 from .one_plane import evaluate_one_plane
-from .rhs import evaluate
 from .views import ADDRESSES
 
 # numba calls its first-class function type experimental and says so at every compile of
@@ -59,14 +56,6 @@ EVALUATION_FUNCTION = types.FunctionType(EVALUATION)
 # called by address only: no entry points for Python
 _EVALUATION_JIT = {"cache": True, "error_model": "numpy", "_nrt": False, "no_cpython_wrapper": True,
                    "no_cfunc_wrapper": True}
-
-
-@njit(**_EVALUATION_JIT)
-def evaluate_disk(t, c, s, at):
-    """The paper's disk (:func:`.rhs.evaluate`) behind the common signature."""
-    v = evaluate(t, c, s, at.y, at.p, at.ip, at.dydt)
-    at.gap[0] = v[L.D_PENETRATION]
-    at.gap[1] = v[L.D_NORMAL_FORCE]
 
 
 @njit(**_EVALUATION_JIT)
@@ -95,9 +84,9 @@ class Model(NamedTuple):
     p, ip : ndarray
         Float and integer parameters.
     matrices : ndarray
-        The rotor's matrices and station maps (2-d; unused by the disk).
+        The rotor's matrices and station maps (2-d).
     scratch : ndarray
-        Work and diagnostics array of the evaluation (unused by the disk).
+        Work and diagnostics array of the evaluation.
     """
 
     evaluation: int
@@ -109,11 +98,7 @@ class Model(NamedTuple):
 
 
 #: The compiled evaluation of each kind of model.
-EVALUATORS = {"disk": evaluate_disk, "machine": evaluate_whole_machine,
-              "one-plane": evaluate_one_plane_machine}
-#: The disk's stand-ins for the arrays it does not read.
-_NO_MATRICES = np.zeros((1, 1))
-_NO_SCRATCH = np.zeros(1)
+EVALUATORS = {"machine": evaluate_whole_machine, "one-plane": evaluate_one_plane_machine}
 _ADDRESSES: dict[str, int] = {}
 
 
@@ -123,7 +108,7 @@ def evaluation_address(kind: str) -> int:
     The first call in a process compiles it, or loads it from numba's
     on-disk cache.
 
-    >>> evaluation_address("disk") > 0
+    >>> evaluation_address("one-plane") > 0
     True
     """
     if kind not in _ADDRESSES:
@@ -131,12 +116,6 @@ def evaluation_address(kind: str) -> int:
         dispatcher.compile(EVALUATION.args)
         _ADDRESSES[kind] = _get_jit_address(dispatcher, EVALUATION)
     return _ADDRESSES[kind]
-
-
-def disk_model(p: np.ndarray, ip: np.ndarray) -> Model:
-    """The paper's disk with parameters ``p, ip`` (:mod:`.layout`)."""
-    return Model(evaluation_address("disk"), L.P_SEGMENT_START, p, ip, _NO_MATRICES,
-                 _NO_SCRATCH)
 
 
 def machine_model(p: np.ndarray, ip: np.ndarray, matrices: np.ndarray, scratch: np.ndarray,
