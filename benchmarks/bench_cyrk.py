@@ -14,7 +14,7 @@ parameter objects as the plain-numpy cross-check does,
 :mod:`ambcontact.crosscheck.reference`) in the same rotating frame
 (``Y = y e^{-i Omega t}`` for every pair of the state), with the same
 ``rtol``, the same absolute tolerance of every state
-(:func:`ambcontact.engine.packing.pack`), the same largest step and the
+(:func:`ambcontact.crosscheck.reference.borrowed_packing`), the same largest step and the
 engine's sample times as ``t_eval``. How it differs from the engine:
 
 - no event location: CyRK's numba path has no events, so contact onset and
@@ -79,7 +79,7 @@ from ambcontact.engine.model import NonlinearAMB
 from ambcontact.engine.state_layout import disk_layout
 from ambcontact.machine.disk_scenario import disk_machine
 from ambcontact.machine.packing import pack_machine
-from ambcontact.physics import machine_layout as ML
+from ambcontact.physics import layout as ML
 from ambcontact.physics.models import evaluation_at
 from ambcontact.physics.views import addresses
 

@@ -63,7 +63,7 @@ from ambcontact.machine import (
     simulate_machine,
 )
 from ambcontact.machine.packing import pack_machine
-from ambcontact.physics import machine_layout as ML
+from ambcontact.physics import layout as ML
 from bench_machine import Accuracy, solve_machine_reference
 
 RTOL = 1e-8

@@ -3,7 +3,7 @@
 The case is ``presets.paper("fig1")``: linearised AMB, linear contact,
 0.3 m/s kick along +x into persistent forward rub, 0.5 s, rtol 1e-8 (the
 paper's Fig 4 kick with the linear AMB). Every integrator gets the same
-``rtol`` and the same ``atol`` vector (:func:`ambcontact.engine.packing.pack`);
+``rtol`` and the same ``atol`` vector (:func:`ambcontact.crosscheck.reference.borrowed_packing`);
 solve_ivp runs :func:`ambcontact.crosscheck.reference.reference_rhs` (plain Python)
 segment by segment with contact onset and loss as terminal events
 (:func:`ambcontact.crosscheck.reference.solve_reference`).

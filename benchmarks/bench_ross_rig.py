@@ -92,7 +92,7 @@ from ambcontact.engine.model import Solver
 from ambcontact.machine import Machine, MachineRun, Unbalance, simulate_machine
 from ambcontact.machine.packing import fastest_frequency, pack_machine, step_frequency
 from ambcontact.machine.reduction import ReducedRotor, reduction_error
-from ambcontact.physics.machine_rhs import evaluate_machine
+from ambcontact.physics.rhs import evaluate_machine
 from ambcontact.presets import machine as preset_machine
 from ambcontact.theory.machine_rub import unbalance_response
 from bench_machine import Accuracy, _episodes, _jsonable, solve_machine_reference

@@ -33,7 +33,7 @@ LAYERS = ("unit", "validation", "system")
 #: 2026-12-24): they start first, so that none is left running alone at the end of a run.
 #: A file that is not listed runs after these, in the order collected.
 RUN_FIRST = (
-    "system/test_numba_cache.py",                        # 69: recompiles the disk's kernels
+    "system/test_numba_cache.py",                        # 69: recompiles the kernels
     "validation/literature/test_ross_rig_against_ross.py",  # 56: ROSS's own modal analyses
     "system/test_faults_sweep.py",                       # 50
     "system/test_cli.py",                                # 48

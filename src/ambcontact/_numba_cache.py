@@ -2,7 +2,7 @@
 
 numba keys a cached function by the file that defines it, and only that
 file. The integrator inlines kernels from ``physics/`` and reads the
-constants of ``physics/machine_layout.py``: after an edit there (a ``git pull``,
+constants of ``physics/layout.py``: after an edit there (a ``git pull``,
 or a developer's change), the integrator's old machine code would be
 loaded and the new physics silently ignored. Here every compiled function
 of the package is stamped with a hash of all of :data:`KERNEL_FILES`, so

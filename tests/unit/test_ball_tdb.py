@@ -17,7 +17,7 @@ from ambcontact.errors import ParameterError
 from ambcontact.files.machine_file import machine_from_toml, machine_to_toml
 from ambcontact.machine import AMBFailure, Gravity, MachineRun, Spin, TDBStation
 from ambcontact.machine.packing import pack_machine
-from ambcontact.physics import machine_layout as ML
+from ambcontact.physics import layout as ML
 
 
 def _ball_machine(clearance=10e-6, **ball):

@@ -29,7 +29,7 @@ from ambcontact.machine.controllers import pid_transfer_function
 from ambcontact.machine.layout import state_layout
 from ambcontact.machine.packing import pack_machine
 from ambcontact.machine.transient import _reset_integrals
-from ambcontact.physics import machine_layout as ML
+from ambcontact.physics import layout as ML
 
 from ..helpers.optional import lazy, skip_without
 

@@ -2,7 +2,7 @@
 
 References: the linear loop's contact-free orbit
 (:func:`ambcontact.theory.machine_rub.unbalance_response`), which the scaled
-unbalances must give and the run must keep; the disk engine's own detection delay
+unbalances must give and the run must keep; the disk supervisor's own detection delay
 on the paper's Fig 4 rub, which the paper's disk read as a machine must repeat; the
 true contact state of each run, which decides whether an alarm is false.
 """

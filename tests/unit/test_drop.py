@@ -28,7 +28,7 @@ from ambcontact.machine import (
 )
 from ambcontact.machine.packing import gravity_force, pack_machine
 from ambcontact.machine.run import MachineInitial, StationForce
-from ambcontact.physics import machine_layout as ML
+from ambcontact.physics import layout as ML
 
 G = (0.0, -9.81)
 

@@ -16,7 +16,7 @@ from ambcontact.engine import analysis, integration
 from ambcontact.engine import integrator as I
 from ambcontact.machine.disk_scenario import disk_machine
 from ambcontact.machine.packing import pack_machine
-from ambcontact.physics import machine_layout as ML
+from ambcontact.physics import layout as ML
 
 
 def pack(case):

@@ -17,7 +17,7 @@ from ambcontact.engine.model import Solver
 from ambcontact.engine.runs import start_state
 from ambcontact.machine import AMBFailure, Gravity, MachineRun, Spin
 from ambcontact.machine.packing import pack_machine
-from ambcontact.physics import machine_layout as ML
+from ambcontact.physics import layout as ML
 
 RTOL = 1e-6
 

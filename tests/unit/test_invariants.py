@@ -22,7 +22,7 @@ from ambcontact.control.closed_loop import diagnostics
 from ambcontact.engine import integration
 from ambcontact.machine.disk_scenario import disk_machine
 from ambcontact.machine.packing import pack_machine
-from ambcontact.physics import machine_layout as ML
+from ambcontact.physics import layout as ML
 from ambcontact.physics.contact import normal_force
 from ambcontact.physics.friction import friction_force, slip_velocity
 

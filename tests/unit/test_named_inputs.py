@@ -1,6 +1,6 @@
 """Named inputs of a packed machine: each name writes its own slots.
 
-Reference: the slot table of a machine (``physics/machine_layout.py``),
+Reference: the slot table of a machine (``physics/layout.py``),
 docs/design.md#state-layout.
 """
 
@@ -12,7 +12,7 @@ from ambcontact import presets
 from ambcontact.engine.inputs import INPUTS
 from ambcontact.errors import ParameterError
 from ambcontact.machine.packing import pack_machine
-from ambcontact.physics import machine_layout as ML
+from ambcontact.physics import layout as ML
 
 
 @pytest.mark.parametrize(("packed", "layout"), [

@@ -1,6 +1,6 @@
 """The one-plane evaluation computes what the general machine evaluation computes, to the bit.
 
-Reference: the general evaluation (``physics/machine_rhs.py``) of the same packed
+Reference: the general evaluation (``physics/rhs.py``) of the same packed
 machine, on the same states. A one-plane machine (``docs/design.md#one-plane-machines``)
 is evaluated by ``physics/one_plane.py``, the same operations in the same order with the
 station maps and the rotor's matrices written out; so its derivatives, contacts and
@@ -20,7 +20,7 @@ from ambcontact.machine import AMBFailure, Gravity, MachineRun, Spin
 from ambcontact.machine.disk_scenario import disk_machine
 from ambcontact.machine.packing import PackedMachine, pack_machine
 from ambcontact.machine.transient import simulate_machine
-from ambcontact.physics import machine_layout as ML
+from ambcontact.physics import layout as ML
 from ambcontact.physics import models
 
 

@@ -1,6 +1,6 @@
 """Each rotor matrix's shape, as the machine kernel reads it (docs/design.md#reduction-for-contact).
 
-The kernel skips a rotor matrix's exact zeros (``physics.machine_layout.KIND_*``); a
+The kernel skips a rotor matrix's exact zeros (``physics.layout.KIND_*``); a
 reduced rotor's basis is made so that its mass is the identity and its stiffness diagonal.
 Whether the kernel's products are right is the numpy reference's test
 (``test_machine_transient.py::test_the_kernel_matches_the_numpy_reference_on_a_damped_shaft``,
@@ -15,7 +15,7 @@ import pytest
 from ambcontact.machine import MachineRun
 from ambcontact.machine.packing import matrix_kind, pack_machine
 from ambcontact.machine.reduction import ReducedRotor, free_free_modes
-from ambcontact.physics import machine_layout as ML
+from ambcontact.physics import layout as ML
 from ambcontact.presets import machine
 
 SLOTS = (ML.IP_KIND_MINV, ML.IP_KIND_C, ML.IP_KIND_G, ML.IP_KIND_K)

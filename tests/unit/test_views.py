@@ -66,8 +66,8 @@ def test_the_machine_parts_never_ask_a_view_for_its_size():
     its data there). Read from the source."""
     import ast
 
-    import ambcontact.physics.machine_rhs as rhs
     import ambcontact.physics.one_plane as one_plane
+    import ambcontact.physics.rhs as rhs
 
     parts = [f for f in _compiled_functions(rhs)
              if any(isinstance(n, ast.Call) and getattr(n.func, "id", "") == "arrays"

@@ -25,7 +25,7 @@ from ambcontact.machine.energy import energy_audit
 from ambcontact.machine.impact import ball_damping
 from ambcontact.machine.layout import AUDIT
 from ambcontact.machine.packing import effective_mass, pack_machine
-from ambcontact.physics import machine_layout as ML
+from ambcontact.physics import layout as ML
 
 DROP = MachineRun(failure=AMBFailure(stations="all", time=0.0),
                   gravity=Gravity(acceleration=(0.0, -9.81)), spin=Spin(free=True))

@@ -48,7 +48,7 @@ from ambcontact.engine.model import (
 from ambcontact.engine.state_layout import disk_layout
 from ambcontact.machine.disk_scenario import disk_machine
 from ambcontact.machine.packing import pack_machine
-from ambcontact.physics import machine_layout as ML
+from ambcontact.physics import layout as ML
 
 RTOL = 1e-9
 T_END = 0.03

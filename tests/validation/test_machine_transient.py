@@ -1,9 +1,8 @@
 """Transient runs of whole machines: the general engine against independent references.
 
 References (docs/design.md#independent-references):
-- the paper's disk engine (physics/rhs.py), which a one-disk machine on
-  one equivalent AMB and one TDB must reproduce (the disk is the smallest
-  case of the general engine);
+- a scenario's result against its own machine run, central differences of
+  its positions and the ramped whirl's derivative written out;
 - a symmetric rigid body forced at its centre moves as a disk of its mass
   on both bearings (cylindrical mode; Friswell et al., *Dynamics of
   Rotating Machines*, 2010, sec. 3.6), and a couple unbalance leaves its
@@ -34,7 +33,7 @@ from ambcontact.machine.disk_scenario import disk_machine
 from ambcontact.machine.packing import pack_machine
 from ambcontact.machine.run import MachineInitial, MachineRun, StationForce, StationWhirl
 from ambcontact.machine.transient import simulate_machine
-from ambcontact.physics import machine_layout as ML
+from ambcontact.physics import layout as ML
 
 KICK = MachineInitial(rotor_velocity=(0.3, 0.0))
 

@@ -126,8 +126,9 @@ def _disk_parting(first, second, degrees: float, clearance: float) -> float:
 
 
 def test_a_disk_scenario_turned_whole_moves_turned():
-    """The disk engine: the unbalance's, the AMB force's and the TDB whirl's phases, all from
-    the key mark, and the kick turned by 40 deg (measured 3.2e-10 of the clearance)."""
+    """A scenario on the one engine: the unbalance's, the AMB force's and the TDB whirl's
+    phases, all from the key mark, and the kick turned by 40 deg (measured 3.2e-10 of the
+    clearance on the disk's own engine)."""
     case = _disk_scenario_with_every_input()
     first, second = simulate(case), simulate(_turned_scenario(case, 40.0))
     assert _disk_parting(first, second, 40.0, case.system.tdb.clearance) < 1e-8

@@ -26,7 +26,7 @@ from ..machine.machine import Machine
 from ..machine.packing import PackedMachine, effective_mass, pack_machine
 from ..machine.run import MachineRun
 from ..machine.transient import MachineResult, advance, result_of
-from ..physics import machine_layout as ML
+from ..physics import layout as ML
 from ..thermal.lubricant import WaltherOil
 from .heat import TDBHeat, tdb_heats
 from .window import WindowMeasures, measure

@@ -46,7 +46,7 @@ from ..machine.disk_scenario import TDB_NAME, disk_machine
 from ..machine.packing import PackedMachine, pack_machine
 from ..machine.scenario_run import scenario_result
 from ..machine.transient import advance, output_times, result_of
-from ..physics import machine_layout as ML
+from ..physics import layout as ML
 from .detector import ContactDetector
 from .estimator import MachineModel
 from .machine_estimator import find_station

@@ -1,7 +1,7 @@
 """Named inputs of a packed model: what control code sets by name, not by slot.
 
 A run's synchronous AMB force and TDB whirl sit in slots of the packed
-float parameters ``p`` (:mod:`ambcontact.physics.machine_layout`); the
+float parameters ``p`` (:mod:`ambcontact.physics.layout`); the
 names here are those of the run's tables (``amb_force.amplitude``, ...). A
 phase (deg) is written as its cosine and sine, as the compiled inputs read
 it. A packed machine has ``set_input(p, name, value)``.
@@ -9,7 +9,7 @@ it. A packed machine has ``set_input(p, name, value)``.
 Examples
 --------
 >>> import numpy as np
->>> from ambcontact.physics import machine_layout as ML
+>>> from ambcontact.physics import layout as ML
 >>> p = np.zeros(ML.P_WHIRL_TIME + 1)
 >>> set_input(p, ML, "amb_force.phase_deg", 90.0)
 >>> round(float(p[ML.P_AMBF_COS]), 12), float(p[ML.P_AMBF_SIN])

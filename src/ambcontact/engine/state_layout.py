@@ -30,7 +30,7 @@ from .model import NonlinearAMB, Scenario
 KINDS = ("position", "velocity", "integral", "filter", "controller", "ring", "energy", "race",
          "audit", "spin")
 SCALAR_KINDS = ("energy", "race", "audit", "spin")
-#: The energy audit's integrals, in the order of ``physics.machine_layout.AU_*`` (J).
+#: The energy audit's integrals, in the order of ``physics.layout.AU_*`` (J).
 AUDIT = ("amb_work", "drive_work", "unbalance_work", "damping_loss", "drag_loss",
          "cage_work", "shock_work")
 

@@ -25,7 +25,7 @@ __all__ = ["AUDIT", "KINDS", "SCALAR_KINDS", "Block", "StateLayout", "state_layo
 
 
 def state_layout(machine: Machine, free_spin: bool = False) -> StateLayout:
-    """The state vector of ``machine``'s transient (:mod:`ambcontact.physics.machine_layout`).
+    """The state vector of ``machine``'s transient (:mod:`ambcontact.physics.layout`).
 
     ``free_spin`` adds the spin block ``(phi, Omega)``: the key mark's angle
     (rad) and the spin speed (rad/s), when the speed is a state

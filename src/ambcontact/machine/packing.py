@@ -1,6 +1,6 @@
 """A machine and its run as the arrays the compiled core reads.
 
-Indices: :mod:`ambcontact.physics.machine_layout`.
+Indices: :mod:`ambcontact.physics.layout`.
 
 :func:`pack_machine` lays the rotor's matrices and every station into the
 model arrays ``(p, ip, matrices, scratch)`` that the machine's evaluation
@@ -20,7 +20,7 @@ import numpy as np
 from ..engine import integrator
 from ..engine.inputs import set_input
 from ..errors import ParameterError
-from ..physics import machine_layout as ML
+from ..physics import layout as ML
 from ..physics.models import Model, machine_model
 from ..physics.one_plane import is_one_plane
 from .impact import ball_damping
@@ -44,11 +44,10 @@ from .run_checks import check_run_cost, check_start
 #: 1e-12), for 1.3 % more evaluations on the shipped machine's 0.5 s run.
 DENSE_LIMIT = 0.1
 #: The blocks of states whose stiffness Hairer's estimate misjudges (above): a machine with
-#: none samples by the dense output up to the disk's ``engine.integrator.DENSE_LIMIT``.
-#: The paper's disk read as a machine (no derivative filter) then takes the disk's
+#: none samples by the dense output up to ``engine.integrator.DENSE_LIMIT``. The paper's
+#: disk read as a machine (no derivative filter) then took the disk's own engine's
 #: evaluations: Fig 3 4,096 against 27,721 at DENSE_LIMIT, Fig 4 224,896 against
-#: 266,437, its samples within 8e-8 of the clearance of the disk engine's
-#: (benchmarks/bench_one_engine.py).
+#: 266,437, its samples within 8e-8 of the clearance of that engine's.
 MISJUDGED_STATES = ("filter", "controller")
 #: DOPRI5 in the fixed frame (a drop) samples every step by its free dense output: over
 #: 0.1 s of the rigid-body-ball drop at rtol 1e-6 its samples were within 0.17 rtol of
@@ -250,7 +249,7 @@ def _matrices(machine: Machine, station_maps: np.ndarray) -> np.ndarray:
 
     Transposed, a matrix's column ``i`` is a contiguous row: the evaluation adds each
     column times one coordinate into every product at once, as vector arithmetic, in the
-    same order as the product's row sums (the same bits; ``physics/machine_rhs.py``).
+    same order as the product's row sums (the same bits; ``physics/rhs.py``).
     """
     rotor = machine.rotor
     return np.ascontiguousarray(np.vstack([np.linalg.inv(rotor.mass_matrix()).T,

@@ -456,7 +456,7 @@ class ReducedRotor(Validated):
         """The identity: ``T`` is M-orthonormal by construction, and ``T^T M T`` departs from
         it by rounding only (checked to :data:`ROUNDING` at every build). Exact, it has no
         off-diagonal entries for the machine kernel to multiply by
-        (``physics.machine_layout.IP_KIND_MINV``)."""
+        (``physics.layout.IP_KIND_MINV``)."""
         return np.eye(len(self.dofs))
 
     def stiffness_matrix(self) -> np.ndarray:

@@ -38,7 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ParameterError
-from ..physics import machine_layout as ML
+from ..physics import layout as ML
 from .layout import StateLayout, state_layout
 from .linear import closed_loop_eigenvalues
 from .machine import Machine

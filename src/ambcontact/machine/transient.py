@@ -34,7 +34,7 @@ from ..engine.checkpoint import input_starts
 from ..engine.result import ContactEpisode, SolverStats, Status
 from ..engine.runs import RunState, episodes, in_segments, start_state, steps_left, uniform_grid
 from ..errors import Interrupted, ParameterError
-from ..physics import machine_layout as ML
+from ..physics import layout as ML
 from .checkpoint import MachineCheckpoint, continued_run
 from .layout import StateLayout
 from .machine import Machine

@@ -2,7 +2,7 @@
 
 Nothing here imports plotting, I/O or the command line: the kernels see
 only floats and the packed parameter arrays described in
-:mod:`ambcontact.physics.machine_layout`.
+:mod:`ambcontact.physics.layout`.
 """
 
 from .._numba_cache import install as _install_kernel_cache

@@ -4,7 +4,7 @@ import math
 
 from numba import njit
 
-from .machine_layout import LAW_HERTZ, LAW_HUNT_CROSSLEY
+from .layout import LAW_HERTZ, LAW_HUNT_CROSSLEY
 
 
 @njit(cache=True, inline="always", error_model="numpy")

@@ -13,7 +13,7 @@ r"""Drag laws of a coasting rotor and of a rolling-element TDB's race, compiled.
   mm, ``M`` in N mm), ``160e-7 f0 d_m^3`` below, and ``M1 = f1 P1 d_m`` with
   ``f1 = z (P1 / C0)^y`` (a radial load on a deep-groove ball bearing:
   ``P0 = P1``). Its magnitude: the race's drag turns it against the race's
-  speed (``machine_rhs._race``).
+  speed (``rhs._race``).
 
 Each is compiled and cached on its own (``docs/design.md#integrator``,
 "Compiled once, in parts"); :func:`palmgren_moment` keeps its Python entry

@@ -12,7 +12,7 @@ positive in contact) and ``gap[n + k]`` its normal force (N), ``n`` the
 number of planes. It takes the arrays by their data's addresses
 (:class:`.views.Addresses`): a call passes an array as seven words, its
 address as one, and the integrator evaluates the model 12 to 15 times a
-step. Two are compiled: :func:`evaluate_whole_machine` (:mod:`.machine_rhs`)
+step. Two are compiled: :func:`evaluate_whole_machine` (:mod:`.rhs`)
 and :func:`evaluate_one_plane_machine` (:mod:`.one_plane`), which a machine
 of one plane takes (:func:`.one_plane.is_one_plane`), the paper's disk among
 them.
@@ -38,9 +38,9 @@ from numba.core.errors import NumbaExperimentalFeatureWarning
 from numba.experimental.function_type import _get_jit_address
 from numba.extending import intrinsic
 
-from . import machine_layout as ML
-from .machine_rhs import evaluate_machine
+from . import layout as ML
 from .one_plane import evaluate_one_plane
+from .rhs import evaluate_machine
 from .views import ADDRESSES
 
 # numba calls its first-class function type experimental and says so at every compile of
@@ -60,7 +60,7 @@ _EVALUATION_JIT = {"cache": True, "error_model": "numpy", "_nrt": False, "no_cpy
 
 @njit(**_EVALUATION_JIT)
 def evaluate_whole_machine(t, c, s, at):
-    """A whole machine (:func:`.machine_rhs.evaluate_machine`) behind the common signature."""
+    """A whole machine (:func:`.rhs.evaluate_machine`) behind the common signature."""
     evaluate_machine(t, c, s, at)
 
 
@@ -120,7 +120,7 @@ def evaluation_address(kind: str) -> int:
 
 def machine_model(p: np.ndarray, ip: np.ndarray, matrices: np.ndarray, scratch: np.ndarray,
                   kind: str) -> Model:
-    """A whole machine's packed arrays (:mod:`.machine_layout`) evaluated by the evaluation
+    """A whole machine's packed arrays (:mod:`.layout`) evaluated by the evaluation
     of ``kind``: ``"machine"``, or ``"one-plane"`` where :func:`.one_plane.is_one_plane`."""
     return Model(evaluation_address(kind), ML.P_SEGMENT_START, p, ip, matrices, scratch)
 

@@ -5,7 +5,7 @@ rotor of two coordinates ``(x, y)`` whose every station map is the identity,
 no damping, gyroscopic or stiffness matrix, one AMB station under its own PID
 (or its linearised equivalent), one TDB station without a ball set, and its
 unbalances. :func:`evaluate_one_plane` computes what
-:func:`.machine_rhs.evaluate_machine` computes for such a machine, the same
+:func:`.rhs.evaluate_machine` computes for such a machine, the same
 operations in the same order, with the station loops, the maps and the
 matrix products written out: the same derivatives, contacts and diagnostics
 to the bit (``tests/unit/test_one_plane.py``), at a fraction of the cost
@@ -18,9 +18,9 @@ take the general evaluation.
 import numpy as np
 from numba import njit
 
-from . import machine_layout as ML
+from . import layout as ML
 from .actuation import ramp, synchronous
-from .machine_rhs import (
+from .rhs import (
     INLINE,
     actuator_force,
     arrays,
@@ -125,7 +125,7 @@ def _tdb(t, c, s, speed, y, p, ip, diag, dydt, gap, k_audit, record):
 @njit(**INLINE)
 def evaluate_one_plane(t, c, s, at):
     """Write ``dy/dt`` of a one-plane machine into ``dydt``, its contact into ``gap`` and its
-    diagnostics into ``scratch``, as :func:`.machine_rhs.evaluate_machine` does.
+    diagnostics into ``scratch``, as :func:`.rhs.evaluate_machine` does.
 
     ``at`` holds the arrays' addresses (:class:`.views.Addresses`); ``c, s =
     cos, sin(Omega t)``. The generalised forces are summed as the general
@@ -157,7 +157,7 @@ def evaluate_one_plane(t, c, s, at):
 
 def is_one_plane(ip: np.ndarray, matrices: np.ndarray, p: np.ndarray) -> bool:
     """Whether :func:`evaluate_one_plane` evaluates the packed machine ``ip, matrices, p``
-    (:mod:`.machine_layout`) as the general evaluation does.
+    (:mod:`.layout`) as the general evaluation does.
 
     >>> from ambcontact import presets
     >>> from ambcontact.machine import MachineRun

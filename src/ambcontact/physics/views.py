@@ -2,7 +2,7 @@
 
 A call between separately compiled numba functions passes each array as
 seven words (its memory record, parent, size, item size, data, shape and
-strides). The parts of a machine's evaluation (:mod:`.machine_rhs`) take
+strides). The parts of a machine's evaluation (:mod:`.rhs`) take
 seven arrays each, and on a small machine those calls had cost a quarter of
 an evaluation: the paper's disk as a machine, 102 ns an evaluation against
 88 ns with its parts taking addresses (``benchmarks/bench_one_engine.py``

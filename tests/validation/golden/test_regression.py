@@ -2,7 +2,9 @@
 
 They guard against unintended changes; update them only with a reason in
 the commit message. Tolerances are loose against solver noise, tight
-against model changes.
+against model changes. Recorded on the disk's own engine; the one engine
+(the paper's disk as a machine) gives every one of them at these digits,
+so they stand as recorded.
 """
 
 from __future__ import annotations

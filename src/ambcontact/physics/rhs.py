@@ -12,7 +12,7 @@ the actuator, under the current ``i = -(k_p s + k_I w + k_D r)`` from the
 displacement ``s`` at its sensor, clipped to the amplifier limit; ``r``
 is the sensed rate, or its first-order filtered estimate. Each TDB is
 today's contact (:mod:`.contact`, :mod:`.friction`) at its own plane,
-with a rigid ring or a ring on a mount. Indices: :mod:`.machine_layout`.
+with a rigid ring or a ring on a mount. Indices: :mod:`.layout`.
 
 A drop (``docs/design.md#rotor-drop``) adds gravity (a constant
 generalised force), the failure of AMB axes (their force times
@@ -32,7 +32,7 @@ import math
 
 from numba import njit
 
-from . import machine_layout as ML
+from . import layout as ML
 from .actuation import ramp, synchronous, whirl_position_velocity
 from .amb import axis_force, coil_currents
 from .contact import normal_force, penetration
@@ -485,7 +485,7 @@ def contact(x, yy, vx, vy, xb, yb, vxb, vyb, surface, law, p, po, dydt, k_audit)
 
 @njit(**INLINE)
 def record_contact(diag, d, delta, fn, ft, slip, cfx, cfy, x, yy, xb, yb, bx, by, power):
-    """A contact's diagnostics from ``diag[d]`` on (:mod:`.machine_layout`, ``DT_*``)."""
+    """A contact's diagnostics from ``diag[d]`` on (:mod:`.layout`, ``DT_*``)."""
     diag[d + ML.DT_PENETRATION] = delta
     diag[d + ML.DT_NORMAL] = fn
     diag[d + ML.DT_FRICTION] = ft
@@ -682,7 +682,7 @@ def evaluate_machine(t, c, s, at):
     cos, sin(Omega t)``, or of the free spin's ``phi`` (a state).
     ``gap[k]`` is the penetration at TDB ``k``, ``gap[n_tdb + k]`` its
     normal force; the diagnostics of every station are left in
-    ``scratch`` (:mod:`.machine_layout`).
+    ``scratch`` (:mod:`.layout`).
     """
     y, p, ip, mat, scratch, dydt, _ = arrays(at)
     n = ip[ML.IP_N_Q]

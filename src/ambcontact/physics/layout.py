@@ -1,4 +1,4 @@
-"""Indices into the packed arrays of a whole machine (:mod:`.machine_rhs`).
+"""Indices into the packed arrays of a whole machine (:mod:`.rhs`).
 
 A machine is packed into four arrays (``docs/design.md#state-layout``):
 
