@@ -18,7 +18,6 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ambcontact import Contact, presets
-from ambcontact.control.closed_loop import diagnostics
 from ambcontact.engine import integration
 from ambcontact.machine.disk_scenario import disk_machine
 from ambcontact.machine.packing import pack_machine
@@ -94,7 +93,7 @@ def _pack(case):
 
 def _contact(packed, t, y, p=None):
     """The TDB's diagnostics at ``(t, y)``: the one engine's, its one AMB's before them."""
-    d = diagnostics(packed, packed.p if p is None else p, np.array([t]), y[None, :])[0]
+    d = packed.diagnostics(packed.p if p is None else p, np.array([t]), y[None, :])[0]
     return d[ML.N_DA:ML.N_DA + ML.N_DT]
 
 

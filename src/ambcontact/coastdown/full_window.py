@@ -26,7 +26,6 @@ from ..machine.machine import Machine
 from ..machine.packing import PackedMachine, effective_mass, pack_machine
 from ..machine.run import MachineRun
 from ..machine.transient import MachineResult, advance, result_of
-from ..physics import layout as ML
 from ..thermal.lubricant import WaltherOil
 from .heat import TDBHeat, tdb_heats
 from .window import WindowMeasures, measure
@@ -161,10 +160,7 @@ def run_full_window(machine: Machine, run: MachineRun, stand: Stand, length: flo
     # the window's start as its first sample: its energy and heat are counted from there
     state = replace(state, y_out=np.vstack([y[None, :], state.y_out]))
     t_out = np.concatenate(([t0], t_out))
-    d0 = int(packed.ip[ML.IP_DIAG])
-    diag = integration.scratch_samples(t_out, np.nan_to_num(state.y_out),
-                                      packed.model(p.copy()), window_machine.speed,
-                                      packed.n_contacts, d0, packed.scratch.size - d0)
+    diag = packed.diagnostics(p, t_out, state.y_out)
     result = result_of(window_machine, window_run, packed, state, diag, 0.0, t=t_out)
     stand.state = state
     stand.steps += int(state.totals[0] + state.totals[1])

@@ -36,7 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
-from ..engine import integration, integrator
+from ..engine import integrator
 from ..engine.model import MAX_OUTPUT_SAMPLES, Scenario
 from ..engine.result import Result
 from ..engine.runs import RunBuilder, RunState, start_state
@@ -192,24 +192,12 @@ class Probe:
         x, yy = self.map @ y[: self.n]
         force, currents = (0.0, 0.0), None
         if self.amb is not None:
-            d = diagnostics(self.packed, p, np.array([t]), y[None, :])[0]
+            d = self.packed.diagnostics(p, np.array([t]), y[None, :])[0]
             d = d[self.amb * ML.N_DA:(self.amb + 1) * ML.N_DA]
             force = (d[ML.DA_FX], d[ML.DA_FY])
             if self.nonlinear:
                 currents = d[ML.DA_I_XP:ML.DA_I_YM + 1]
         return sensors.measure(t, float(x), float(yy), force, self.speed, currents)
-
-
-def diagnostics(packed: PackedMachine, p: np.ndarray, t: np.ndarray, y: np.ndarray
-                ) -> np.ndarray:
-    """Every station's diagnostics at the samples ``(t, y)`` with the inputs ``p`` (fixed frame;
-    a failed run's NaN states evaluated as zeros)."""
-    d0 = int(packed.ip[ML.IP_DIAG])
-    if not np.isfinite(y).all():   # nan_to_num copies, and costs more than a sample's step
-        y = np.nan_to_num(y)
-    return integration.scratch_samples(t, y, packed.model(p.copy()),
-                                      float(p[ML.P_SPEED]), packed.n_contacts, d0,
-                                      packed.scratch.size - d0)
 
 
 _COLUMNS = ("t", "state", "mode", "amplitude", "phase", "force_estimate")
@@ -237,7 +225,7 @@ def supervised_loop(machine: Machine, run: MachineRun, packed: PackedMachine, se
     for k, t_next in enumerate(samples):
         hi = int(np.searchsorted(t_out, t_next, side="right"))
         seg = advance(packed, p, builder.state, t_next, run, t_out[lo:hi])
-        builder.add(seg, diagnostics(packed, p, t_out[lo:hi], seg.y_out))
+        builder.add(seg, packed.diagnostics(p, t_out[lo:hi], seg.y_out))
         lo = hi
         if seg.status != integrator.ST_SUCCESS:
             break

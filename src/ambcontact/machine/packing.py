@@ -17,7 +17,7 @@ from functools import cached_property
 
 import numpy as np
 
-from ..engine import integrator
+from ..engine import integration, integrator
 from ..engine.inputs import set_input
 from ..errors import ParameterError
 from ..physics import layout as ML
@@ -148,6 +148,16 @@ class PackedMachine:
         """The model the integrator evaluates, ``p`` a working copy if given."""
         return machine_model(self.p if p is None else p, self.ip, self.matrices, self.scratch,
                              self.evaluation_kind)
+
+    def diagnostics(self, p: np.ndarray, t: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """Every station's diagnostics (``ML.DA_*`` of each AMB, then ``ML.DT_*`` of each
+        TDB) at the samples ``(t, y)`` with the inputs ``p``, fixed frame; a failed run's
+        NaN states evaluated as zeros."""
+        if not np.isfinite(y).all():  # nan_to_num copies: only where a run failed
+            y = np.nan_to_num(y)
+        d0 = int(self.ip[ML.IP_DIAG])
+        return integration.scratch_samples(t, y, self.model(p.copy()), float(p[ML.P_SPEED]),
+                                          self.n_contacts, d0, self.scratch.size - d0)
 
     @cached_property
     def evaluation_kind(self) -> str:

@@ -387,10 +387,7 @@ def checkpoint(machine: Machine, history: MachineRun) -> MachineCheckpoint:
 def _collected(machine: Machine, run: MachineRun, packed: PackedMachine, p: np.ndarray,
                t_out: np.ndarray, state: RunState, wall: float) -> MachineResult:
     """The result of ``state``, its diagnostics evaluated at every sample."""
-    d0 = int(packed.ip[ML.IP_DIAG])
-    diag = integration.scratch_samples(t_out, np.nan_to_num(state.y_out),
-                                      packed.model(p.copy()), machine.speed,
-                                      packed.n_contacts, d0, packed.scratch.size - d0)
+    diag = packed.diagnostics(p, t_out, state.y_out)
     return result_of(machine, run, packed, state, diag, wall)
 
 
