@@ -190,13 +190,7 @@ def in_segments(start: RunState, t_out: np.ndarray, t_end: float, progress,
 
 
 def _padded(parts: list[np.ndarray], rows: int, columns: int) -> np.ndarray:
-    """The pieces stacked, NaN below them up to ``rows`` (the samples a failed run missed).
-
-    One piece of every row (a run in one segment, the common case) is returned as it is:
-    a run's samples are half a megabyte, which a copy would write again.
-    """
-    if len(parts) == 1 and parts[0].shape == (rows, columns):
-        return parts[0]
+    """The pieces stacked, NaN below them up to ``rows`` (the samples a failed run missed)."""
     out = np.full((rows, columns), np.nan)
     done = np.concatenate(parts)
     out[: done.shape[0]] = done

@@ -340,6 +340,7 @@ def load_netcdf(path: str | os.PathLike) -> Result:
 
 def _result_from_dataset(ds: xr.Dataset) -> Result:
     scenario = scenario_from_dict(json.loads(ds.attrs["scenario"]))
+    machine, run = disk_machine(scenario)
     ends = ds["episode_end"].values
     episodes = tuple(
         ContactEpisode(float(s), None if math.isnan(e) else float(e), float(p))
@@ -359,16 +360,17 @@ def _result_from_dataset(ds: xr.Dataset) -> Result:
         episodes=episodes,
         stats=stats,
         final_state=np.asarray(ds["final_state"].values, float),
-        layout=_layout_named(scenario, tuple(str(n) for n in ds["state"].values)),
-        integration_scheme=scheme_name(run_scheme(*disk_machine(scenario))),
+        layout=_layout_named(scenario, machine, tuple(str(n) for n in ds["state"].values)),
+        integration_scheme=scheme_name(run_scheme(machine, run)),
         **fields,
     )
 
 
-def _layout_named(scenario, names: tuple[str, ...]) -> StateLayout:
-    """The layout whose state names a file holds: the one engine's machine, or the disk
-    engine's of a file written before the scenarios ran on the one engine."""
-    for layout in (state_layout(disk_machine(scenario)[0]), disk_layout(scenario)):
+def _layout_named(scenario, machine, names: tuple[str, ...]) -> StateLayout:
+    """The layout whose state names a file holds: the one engine's, of the scenario's
+    ``machine``, or the disk engine's of a file written before the scenarios ran on the one
+    engine."""
+    for layout in (state_layout(machine), disk_layout(scenario)):
         if layout.names == names:
             return layout
     raise ValueError(f"its states ({', '.join(names)}) are neither the scenario's "

@@ -28,6 +28,7 @@ from ..engine.result import Result
 from ..errors import Interrupted, ParameterError
 from .checkpoint import MachineCheckpoint
 from .disk_scenario import AMB_NAME, disk_machine
+from .machine import Machine
 from .run import MachineRun, StationForce, StationWhirl
 from .transient import MachineResult, simulate_machine
 from .transient import checkpoint as machine_checkpoint
@@ -56,7 +57,7 @@ class Checkpoint:
         return self.machine.t
 
 
-def _history_run(history: Scenario) -> tuple:
+def _history_run(history: Scenario) -> tuple[Machine, MachineRun]:
     """``history`` as a machine and the run :func:`~.checkpoint.history_of` gives it: no
     AMB force or TDB whirl at all, not one of amplitude 0 at the adapter's stations."""
     machine, run = disk_machine(history)
@@ -144,14 +145,14 @@ def evaluation_kind(scenario: Scenario) -> str:
     return machine_evaluation_kind(*disk_machine(scenario))
 
 
-def _ring_velocity(result: MachineResult, run: MachineRun) -> np.ndarray:
+def _ring_velocity(result: MachineResult) -> np.ndarray:
     """The TDB ring's velocity at each sample (complex, m/s): its states, or a rigid ring's
     base, ``d/dt (a e^{i theta}) = (a'/a + i Omega) a e^{i theta}`` of the ramped whirl."""
     trace = result.tdbs[0]
     k = result.layout.offset(f"{trace.name}:ring")
     if k >= 0:
         return result.states[:, k + 2] + 1j * result.states[:, k + 3]
-    whirl, t = run.tdb_whirl, result.t
+    whirl, t = result.run.tdb_whirl, result.t
     ramping = (whirl.ramp_time > 0.0) & (t > whirl.ramp_start) & (
         t < whirl.ramp_start + whirl.ramp_time)
     growth = np.where(ramping, 1.0 / np.where(ramping, t - whirl.ramp_start, 1.0), 0.0)
@@ -168,7 +169,7 @@ def scenario_result(scenario: Scenario, result: MachineResult) -> Result:
         scenario=scenario, status=result.status, t_final=result.t_final, t=result.t,
         rotor_position=states[:, 0] + 1j * states[:, 1],
         rotor_velocity=states[:, n] + 1j * states[:, n + 1],
-        tdb_position=trace.ring_position, tdb_velocity=_ring_velocity(result, result.run),
+        tdb_position=trace.ring_position, tdb_velocity=_ring_velocity(result),
         base_position=trace.base_position, normal_force=trace.normal_force,
         friction_force=trace.friction_force, penetration=trace.penetration,
         amb_force=result.amb_force[AMB_NAME],
